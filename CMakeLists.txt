@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(nbv VERSION 0.1.0 DESCRIPTION "Next-best-view active object recognition testbed"
+        LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(NBV_WERROR "Treat compiler warnings in project targets as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(NbvTargets)
+
+# Third-party dependencies, all from Debian 12 packages (.ci/debian-packages.txt).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d flann)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet>=3.0)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET libdc1394-2)
+find_package(assimp 5.2 REQUIRED)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+
+# Where the repository's assets live, compiled into the binaries as the default search root.
+set(NBV_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(hw)
+add_subdirectory(experiments)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest 1.12 REQUIRED)
+  find_package(benchmark 1.7 REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,51 @@
+# The NBV testbed: the README's commands.
+#   make demo   install missing Debian packages, build Release, run the default experiment
+#   make test   the same set-up, then every ctest label (unit, render, integration, hw)
+#   make bench  build and run the Google Benchmarks; JSON goes to build/bench/
+
+BUILD      ?= build
+JOBS       ?= $(shell nproc)
+NBV_WERROR ?= OFF
+PACKAGES   := $(shell sed -e 's/\#.*//' .ci/debian-packages.txt)
+NBV        := $(BUILD)/experiments/nbv
+
+.PHONY: all deps configure build demo test bench clean
+
+all: build
+
+# Installs only the packages that are missing, so it is quick and offline when all are there.
+deps:
+	@missing=$$(for p in $(PACKAGES); do \
+	    dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; \
+	  done); \
+	if [ -n "$$missing" ]; then \
+	  echo "deps: installing missing Debian packages:" $$missing; \
+	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; \
+	  elif command -v sudo >/dev/null; then SUDO=sudo; \
+	  else echo "deps: not root and no sudo; install as root: apt-get install $$missing" >&2; exit 1; fi; \
+	  $$SUDO apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "deps: all Debian packages present"; fi
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DNBV_WERROR=$(NBV_WERROR)
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(NBV) doctor
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+bench: build
+	@mkdir -p $(BUILD)/bench
+	@set -e; for b in $(BUILD)/tests/bench/nbv_bench_*; do \
+	  n=$$(basename $$b); echo "== $$n"; \
+	  $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+	      --benchmark_out=$(BUILD)/bench/$$n.json --benchmark_out_format=json; \
+	done; echo "bench: results in $(BUILD)/bench/"
+
+clean:
+	rm -rf $(BUILD)

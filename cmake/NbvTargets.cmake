@@ -1,0 +1,51 @@
+# Helpers shared by every project target.
+
+# nbv_target_warnings(<target>): the project's warning set; errors when NBV_WERROR is ON (CI).
+function(nbv_target_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
+                         -Wno-unused-parameter)
+  if(NBV_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# nbv_add_test(NAME <name> SOURCES <files...> LIBS <targets...> LABELS <labels...>
+#              [TIMEOUT <seconds>] [WORKING_DIRECTORY <dir>])
+# One GoogleTest executable registered with ctest under the given labels
+# (unit, render, integration, hw). Tests find the repository through NBV_SOURCE_DIR.
+function(nbv_add_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;WORKING_DIRECTORY" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_NAME OR NOT T_SOURCES OR NOT T_LABELS)
+    message(FATAL_ERROR "nbv_add_test needs NAME, SOURCES and LABELS")
+  endif()
+  foreach(label IN LISTS T_LABELS)
+    if(NOT label MATCHES "^(unit|render|integration|hw)$")
+      message(FATAL_ERROR "nbv_add_test(${T_NAME}): label '${label}' is not one of unit, render, integration, hw")
+    endif()
+  endforeach()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  if(NOT T_WORKING_DIRECTORY)
+    set(T_WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${T_NAME} PRIVATE
+    NBV_SOURCE_DIR="${NBV_SOURCE_DIR}"
+    NBV_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    NBV_EXE="$<TARGET_FILE:nbv>")
+  nbv_target_warnings(${T_NAME})
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} WORKING_DIRECTORY ${T_WORKING_DIRECTORY})
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+# nbv_add_benchmark(NAME <name> SOURCES <files...> LIBS <targets...>)
+# A Google Benchmark executable named nbv_bench_<name>; `make bench` runs every one.
+function(nbv_add_benchmark)
+  cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(nbv_bench_${B_NAME} ${B_SOURCES})
+  target_link_libraries(nbv_bench_${B_NAME} PRIVATE ${B_LIBS} benchmark::benchmark)
+  target_compile_definitions(nbv_bench_${B_NAME} PRIVATE NBV_SOURCE_DIR="${NBV_SOURCE_DIR}")
+  nbv_target_warnings(nbv_bench_${B_NAME})
+endfunction()

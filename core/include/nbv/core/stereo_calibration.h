@@ -1,0 +1,38 @@
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace nbv {
+
+/// Intrinsics of a rectified stereo pair. Both rectified images share the pinhole matrix K;
+/// the right camera sits at +baseline_m along the left camera's x axis (optical frame:
+/// z forward, x right, y down), so a point at depth Z has disparity d = fx * baseline / Z.
+struct StereoCalibration {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  ///< rectified pinhole matrix (px)
+  double baseline_m = 0.0;                          ///< distance between optical centres (m)
+  cv::Size size;                                    ///< image size (px)
+
+  double fx() const { return K(0, 0); }
+  double fy() const { return K(1, 1); }
+  double cx() const { return K(0, 2); }
+  double cy() const { return K(1, 2); }
+
+  /// Throws std::invalid_argument naming the bad field and value when the calibration
+  /// is unusable (non-positive focal length, baseline or size, centre outside the image).
+  void Validate() const;
+};
+
+/// Reads a calibration from an OpenCV FileStorage YAML file with keys `image_width`,
+/// `image_height`, `camera_matrix` (3x3, rectified) and `baseline` (m). Files written by
+/// `nbv calibrate` also carry the raw stereo calibration (M1, D1, M2, D2, R, T, R1, R2,
+/// P1, P2, Q); when `camera_matrix` is absent, K is taken from P1 and the baseline from P2.
+/// Throws std::runtime_error naming the file and the missing or bad key.
+StereoCalibration LoadStereoCalibration(const std::string& path);
+
+/// Writes the keys LoadStereoCalibration reads. Throws std::runtime_error naming the file.
+void SaveStereoCalibration(const StereoCalibration& calibration, const std::string& path);
+
+}  // namespace nbv

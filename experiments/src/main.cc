@@ -1,0 +1,35 @@
+// nbv: the testbed's command line. Each subcommand lives in its own *_command.cc.
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"nbv — next-best-view active object recognition testbed"};
+  app.require_subcommand(1);
+  int status = 0;
+  nbv::cli::AddDoctorCommand(app, status);
+  nbv::cli::AddNotBuiltCommand(app, "render", "Render a scene's stereo frames to PNG",
+                               "issue 4, simulation", status);
+  nbv::cli::AddNotBuiltCommand(app, "train", "Build the model database and view tables",
+                               "issue 5, perception and training", status);
+  nbv::cli::AddNotBuiltCommand(app, "run", "Run one experiment", "issue 6, experiments",
+                               status);
+  nbv::cli::AddNotBuiltCommand(app, "sweep", "Run seeded trials over models and planners",
+                               "issue 6, experiments", status);
+  nbv::cli::AddNotBuiltCommand(app, "features", "Sparse stereo SIFT features of an image pair",
+                               "issue 5, perception and training", status);
+  nbv::cli::AddNotBuiltCommand(app, "calibrate", "Chessboard stereo calibration",
+                               "issue 7, hardware", status);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "nbv: error: " << e.what() << "\n";
+    return 1;
+  }
+  return status;
+}

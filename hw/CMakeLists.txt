@@ -1,0 +1,9 @@
+# nbv::hw — ER-1 driver over serial, BumbleBee2 capture via libdc1394, calibration,
+# recorder, HwBackend, ReplayBackend and the device emulators used by tests.
+file(GLOB NBV_HW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+add_library(nbv_hw ${NBV_HW_SOURCES})
+add_library(nbv::hw ALIAS nbv_hw)
+target_include_directories(nbv_hw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(nbv_hw PUBLIC nbv::core PRIVATE PkgConfig::DC1394 Threads::Threads)
+nbv_target_warnings(nbv_hw)

@@ -1,0 +1,2 @@
+nbv_add_test(NAME stereo_calibration_test SOURCES stereo_calibration_test.cc
+             LIBS nbv::core nbv_test_common LABELS unit)

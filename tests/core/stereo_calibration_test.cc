@@ -1,0 +1,101 @@
+#include "nbv/core/stereo_calibration.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "compare_matrices.h"
+
+namespace nbv {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("nbv_calib_test_" + name)).string();
+}
+
+StereoCalibration Bumblebee320() {
+  StereoCalibration c;
+  c.K << 256.08, 0, 168.2, 0, 256.08, 125.6, 0, 0, 1;
+  c.baseline_m = 0.120022;
+  c.size = cv::Size(320, 240);
+  return c;
+}
+
+TEST(StereoCalibration, SaveThenLoadRoundTrips) {
+  const std::string path = TempPath("roundtrip.yaml");
+  SaveStereoCalibration(Bumblebee320(), path);
+  const StereoCalibration loaded = LoadStereoCalibration(path);
+  EXPECT_TRUE(test::CompareMatrices(loaded.K, Bumblebee320().K, 1e-12));
+  EXPECT_DOUBLE_EQ(loaded.baseline_m, 0.120022);
+  EXPECT_EQ(loaded.size, cv::Size(320, 240));
+}
+
+TEST(StereoCalibration, ShippedBumblebeeFileLoads) {
+  const StereoCalibration c =
+      LoadStereoCalibration(std::string(NBV_SOURCE_DIR) + "/assets/calibration/bumblebee2_320x240.yaml");
+  EXPECT_EQ(c.size, cv::Size(320, 240));
+  EXPECT_NEAR(c.fx(), 256.0, 1.0);
+  EXPECT_NEAR(c.baseline_m, 0.12, 1e-3);
+}
+
+TEST(StereoCalibration, BaselineFromRectifiedProjectionMatrices) {
+  // OpenCV stereoRectify convention: P2 = [K | (-fx * b, 0, 0)].
+  const std::string path = TempPath("p1p2.yaml");
+  {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    fs << "image_width" << 640 << "image_height" << 480;
+    fs << "P1" << (cv::Mat_<double>(3, 4) << 500, 0, 320, 0, 0, 500, 240, 0, 0, 0, 1, 0);
+    fs << "P2" << (cv::Mat_<double>(3, 4) << 500, 0, 320, -60, 0, 500, 240, 0, 0, 0, 1, 0);
+  }
+  const StereoCalibration c = LoadStereoCalibration(path);
+  EXPECT_NEAR(c.baseline_m, 0.12, 1e-12);
+  EXPECT_DOUBLE_EQ(c.fx(), 500.0);
+}
+
+TEST(StereoCalibration, MissingFileErrorNamesThePath) {
+  try {
+    LoadStereoCalibration("/nonexistent/calib.yaml");
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/calib.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(StereoCalibration, NegativeBaselineIsRejectedWithItsValue) {
+  const std::string path = TempPath("negative.yaml");
+  {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    fs << "image_width" << 320 << "image_height" << 240;
+    fs << "camera_matrix" << (cv::Mat_<double>(3, 3) << 256, 0, 160, 0, 256, 120, 0, 0, 1);
+    fs << "baseline" << -0.12;
+  }
+  try {
+    LoadStereoCalibration(path);
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("baseline_m"), std::string::npos) << what;
+    EXPECT_NE(what.find("-0.12"), std::string::npos) << what;
+  }
+}
+
+TEST(StereoCalibration, MissingKeyIsNamed) {
+  const std::string path = TempPath("nokey.yaml");
+  {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    fs << "image_width" << 320;
+  }
+  try {
+    LoadStereoCalibration(path);
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("image_height"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace nbv

@@ -1,0 +1,1 @@
+# Hardware backend tests against emulated devices (issue 7), label hw.

@@ -1,0 +1,1 @@
+# Perception and training tests (issue 5).

@@ -1,0 +1,3 @@
+nbv_add_test(NAME gl_context_test SOURCES gl_context_test.cc
+             LIBS nbv::sim PkgConfig::OSMESA LABELS render)
+target_include_directories(gl_context_test PRIVATE ${NBV_SOURCE_DIR}/sim/src)
