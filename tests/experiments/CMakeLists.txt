@@ -1,2 +1,9 @@
 nbv_add_test(NAME cli_test SOURCES cli_test.cc LIBS nbv_test_common LABELS integration)
 add_dependencies(cli_test nbv)
+nbv_add_test(NAME config_reader_test SOURCES config_reader_test.cc
+             LIBS nbv::experiments yaml-cpp LABELS unit)
+target_include_directories(config_reader_test PRIVATE ${NBV_SOURCE_DIR}/experiments/src)
+nbv_add_test(NAME model_set_yaml_test SOURCES model_set_yaml_test.cc
+             LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME run_summary_test SOURCES run_summary_test.cc
+             LIBS nbv::experiments nbv_test_common LABELS unit)

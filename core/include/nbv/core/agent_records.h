@@ -1,0 +1,55 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nbv/core/ring_action.h"
+
+namespace nbv {
+
+/// A pose as the paper plots it: (x, y, z, alpha, beta, gamma) in metres and radians,
+/// R = Rz(gamma) Ry(beta) Rx(alpha).
+using PoseVector = Eigen::Matrix<double, 6, 1>;
+
+/// One model's state estimate and probability after a frame (paper Fig. 2).
+struct ModelEstimateRecord {
+  PoseVector mean_X_WO = PoseVector::Zero();    ///< filter mean of the object pose in W
+  PoseVector stddev_X_WO = PoseVector::Zero();  ///< square roots of the covariance diagonal
+  double probability = 0.0;                     ///< p_k,i (Eq. 7)
+  int matches = 0;                              ///< features matched to this model
+};
+
+/// What the agent logs every frame.
+struct FrameRecord {
+  int frame = 0;
+  double stamp_s = 0.0;
+  std::optional<PoseVector> true_X_WO;  ///< ground truth where the backend has it
+  std::optional<PoseVector> true_X_WC;  ///< true left-camera pose, where known
+  double ring_angle_rad = 0.0;          ///< from odometry
+  std::optional<double> true_ring_angle_rad;
+  std::vector<ModelEstimateRecord> models;  ///< index i is model M_i
+  double entropy_bits = 0.0;                ///< H_k (Eq. 4)
+  int features = 0;                         ///< stereo features in D_k
+  bool robot_idle = false;
+};
+
+/// What the agent logs at every planning decision (paper Fig. 3).
+struct DecisionRecord {
+  int decision = 0;
+  int frame = 0;
+  double stamp_s = 0.0;
+  std::string planner;                       ///< planner kind that decided
+  double ring_angle_rad = 0.0;               ///< where the robot was (odometry)
+  double entropy_bits = 0.0;                 ///< H_k when deciding
+  std::vector<double> candidate_angles_rad;  ///< target ring angle of each candidate
+  std::vector<Eigen::Vector3d> candidate_p_WC;  ///< camera position each candidate reaches
+  std::vector<double> information_gain_bits;    ///< I_u (Eq. 3) per candidate; empty for
+                                                ///< planners that do not compute it
+  int chosen = -1;                              ///< index into the candidates
+  RingAction action;                            ///< u* as executed
+};
+
+}  // namespace nbv

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nbv/core/agent_records.h"
+#include "nbv/core/model_set.h"
+
+namespace nbv::experiments {
+
+/// The numbers `summary.json` reports for one run.
+struct RunSummary {
+  std::string true_model;                   ///< empty when unknown (hardware)
+  std::string identified_model;             ///< most probable model at the end
+  std::string planner;
+  unsigned long long seed = 0;
+  double p_true_final = 0.0;                ///< P(true model) at the last frame
+  std::optional<double> time_to_identify_s; ///< first time P(true) >= threshold
+  std::optional<int> decisions_to_identify; ///< decisions made before that time
+  /// First time the true model's distinguishing face faced the camera (ground truth:
+  /// its outward normal within 60 degrees of the direction to the camera).
+  std::optional<double> first_distinguishing_view_s;
+  /// max |p_i - prior_i| over all models and frames before that time.
+  double max_deviation_before_distinguishing_view = 0.0;
+  std::optional<double> position_error_m;      ///< final, true model, vs ground truth
+  std::optional<double> orientation_error_rad; ///< final, true model: angle of R_est^T R_true
+  double simulated_duration_s = 0.0;
+  double wall_time_s = 0.0;
+  int frames = 0;
+  int decisions = 0;
+  double identify_threshold = 0.95;
+  bool interrupted = false;  ///< stopped by a signal before the configured duration
+};
+
+/// Computes a RunSummary from a run's records. `true_model` < 0 means unknown.
+/// Errors use the final frame; identification is the first frame with
+/// P(true) >= identify_threshold.
+RunSummary Summarize(const ModelSet& models, int true_model,
+                     const std::vector<FrameRecord>& frames,
+                     const std::vector<DecisionRecord>& decisions, double identify_threshold);
+
+/// Whether the face of `model` with outward normal n_O (its centre on the box surface)
+/// faces a camera at p_WC: angle between the world normal and the direction to the camera
+/// below 60 degrees.
+bool FaceFacesCamera(const ModelSpec& model, const Eigen::Vector3d& normal_O,
+                     const PoseVector& X_WO, const Eigen::Vector3d& p_WC);
+
+/// Rotation angle between two (alpha, beta, gamma) orientations (rad, in [0, pi]).
+double OrientationError(const PoseVector& a, const PoseVector& b);
+
+/// The JSON text of a summary (keys as in the struct; null for absent values).
+std::string ToJson(const RunSummary& summary);
+
+}  // namespace nbv::experiments
