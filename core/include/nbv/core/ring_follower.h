@@ -15,6 +15,11 @@ struct RingFollowerOptions {
   double angle_tolerance_rad = 0.005; ///< done when |target - angle| is below this (rad)
   double radial_gain = 1.5;           ///< heading correction per metre of radial error (rad/m)
   double heading_gain = 2.0;          ///< yaw-rate correction per radian of heading error (1/s)
+  /// Near the target the speed is cut to approach_gain * (distance left along the ring),
+  /// but not below min_approach_speed_mps, so the base stops on the target (1/s, m/s).
+  double approach_gain = 2.0;
+  double min_approach_speed_mps = 0.01;
+  double max_heading_correction_rad = 0.5;  ///< bound on the radial heading correction (rad)
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;
@@ -35,10 +40,15 @@ class RingFollower {
  public:
   explicit RingFollower(const RingFollowerOptions& options);
 
-  /// Begins `action` (replacing any running one).
+  /// Begins `action` (replacing any running one). On the first Step the base's ring angle
+  /// is taken on the turn that leaves between -pi/4 and 7pi/4 rad to go in the direction
+  /// of travel, so the target may be given wrapped or unwrapped.
   void Start(const RingAction& action);
   /// One control step given the base pose X_WB (from odometry on hardware, from odometry
-  /// or truth in simulation). Returns zero wheels and done once the target is reached.
+  /// or truth in simulation). Returns zero wheels and done once the target is reached (or
+  /// passed) within angle_tolerance_rad; the action then is no longer active. Wheel speeds
+  /// never exceed max_wheel_speed_mps (both are scaled down together, keeping the turn
+  /// radius). Without an active action returns zero wheels and done.
   WheelCommand Step(const Eigen::Isometry3d& X_WB);
   /// Abandons the running action.
   void Cancel();
@@ -53,6 +63,7 @@ class RingFollower {
   RingFollowerOptions options_;
   RingAction action_;
   bool active_ = false;
+  bool first_step_ = false;
   double last_angle_rad_ = 0.0;
 };
 
