@@ -30,7 +30,7 @@ std::string Text(T value) {
 }  // namespace
 
 ConfigReader::ConfigReader(std::string path, YAML::Node node, std::string prefix)
-    : path_(std::move(path)), node_(node), prefix_(std::move(prefix)) {
+    : path_(std::move(path)), resolved_(YAML::NodeType::Map), node_(node), prefix_(std::move(prefix)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
     ::nbv::experiments::internal::Fail(
         path_, node_, "'" + (prefix_.empty() ? std::string("the file") : prefix_) +
@@ -73,13 +73,13 @@ double ConfigReader::Number(const std::string& key, double min, double max) {
   if (!std::isfinite(v) || v < min || v > max) {
     Fail(key, "value " + Text(v) + " is out of range [" + Text(min) + ", " + Text(max) + "]");
   }
-  return v;
+  return Record(key, v);
 }
 
 double ConfigReader::Number(const std::string& key, double fallback, double min, double max) {
   if (!Has(key)) {
     read_.insert(key);
-    return fallback;
+    return Record(key, fallback);
   }
   return Number(key, min, max);
 }
@@ -97,24 +97,24 @@ int ConfigReader::Integer(const std::string& key, int min, int max) {
   if (v < min || v > max) {
     Fail(key, "value " + Text(v) + " is out of range [" + Text(min) + ", " + Text(max) + "]");
   }
-  return static_cast<int>(v);
+  return Record(key, static_cast<int>(v));
 }
 
 int ConfigReader::Integer(const std::string& key, int fallback, int min, int max) {
   if (!Has(key)) {
     read_.insert(key);
-    return fallback;
+    return Record(key, fallback);
   }
   return Integer(key, min, max);
 }
 
 std::uint64_t ConfigReader::Seed(const std::string& key, std::uint64_t fallback) {
   read_.insert(key);
-  if (!Has(key)) return fallback;
+  if (!Has(key)) return Record(key, fallback);
   const YAML::Node n = node_[key];
   try {
     if (!n.IsScalar() || n.Scalar().empty() || n.Scalar()[0] == '-') throw YAML::BadConversion(n.Mark());
-    return n.as<std::uint64_t>();
+    return Record(key, n.as<std::uint64_t>());
   } catch (const YAML::Exception&) {
     Fail(key, "must be a non-negative integer, got " + Describe(n));
   }
@@ -122,11 +122,11 @@ std::uint64_t ConfigReader::Seed(const std::string& key, std::uint64_t fallback)
 
 bool ConfigReader::Bool(const std::string& key, bool fallback) {
   read_.insert(key);
-  if (!Has(key)) return fallback;
+  if (!Has(key)) return Record(key, fallback);
   const YAML::Node n = node_[key];
   try {
     if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-    return n.as<bool>();
+    return Record(key, n.as<bool>());
   } catch (const YAML::Exception&) {
     Fail(key, "must be true or false, got " + Describe(n));
   }
@@ -136,13 +136,13 @@ std::string ConfigReader::String(const std::string& key) {
   const YAML::Node n = Required(key);
   read_.insert(key);
   if (!n.IsScalar()) Fail(key, "must be a string, got " + Describe(n));
-  return n.Scalar();
+  return Record(key, n.Scalar());
 }
 
 std::string ConfigReader::String(const std::string& key, const std::string& fallback) {
   if (!Has(key)) {
     read_.insert(key);
-    return fallback;
+    return Record(key, fallback);
   }
   return String(key);
 }
@@ -162,7 +162,7 @@ std::vector<std::string> ConfigReader::Choices(const std::string& key,
                                                std::vector<std::string> fallback,
                                                std::initializer_list<const char*> allowed) {
   read_.insert(key);
-  if (!Has(key)) return fallback;
+  if (!Has(key)) return Record(key, fallback);
   const YAML::Node n = node_[key];
   if (!n.IsSequence() || n.size() == 0) Fail(key, "must be a non-empty list of strings");
   std::vector<std::string> out;
@@ -178,7 +178,7 @@ std::vector<std::string> ConfigReader::Choices(const std::string& key,
     if (!ok) Fail(key, "entry '" + v + "' is not one of: " + list);
     out.push_back(v);
   }
-  return out;
+  return Record(key, out);
 }
 
 std::string ConfigReader::Path(const std::string& key) {
@@ -186,29 +186,54 @@ std::string ConfigReader::Path(const std::string& key) {
   if (v.empty()) Fail(key, "must be a non-empty path");
   fs::path p(v);
   if (p.is_relative()) p = fs::absolute(path_).parent_path() / p;
-  return p.lexically_normal().string();
+  return Record(key, p.lexically_normal().string());
 }
 
 std::string ConfigReader::Path(const std::string& key, const std::string& fallback) {
   if (!Has(key)) {
     read_.insert(key);
-    if (fallback.empty()) return fallback;
+    if (fallback.empty()) return Record(key, fallback);
     fs::path p(fallback);
     if (p.is_relative()) p = fs::absolute(path_).parent_path() / p;
-    return p.lexically_normal().string();
+    return Record(key, p.lexically_normal().string());
   }
   return Path(key);
 }
 
+std::vector<double> ConfigReader::Numbers(const std::string& key, double min, double max) {
+  read_.insert(key);
+  std::vector<double> out;
+  if (!Has(key)) return Record(key, out);
+  const YAML::Node list = node_[key];
+  if (!list.IsSequence()) Fail(key, "must be a list of numbers, got " + Describe(list));
+  for (const auto& item : list) {
+    double v = 0;
+    try {
+      if (!item.IsScalar()) throw YAML::BadConversion(item.Mark());
+      v = item.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(key, "every entry must be a number, got " + Describe(item));
+    }
+    if (!std::isfinite(v) || v < min || v > max) {
+      Fail(key, "entry " + Text(v) + " is out of range [" + Text(min) + ", " + Text(max) + "]");
+    }
+    out.push_back(v);
+  }
+  return Record(key, out);
+}
+
 Eigen::Vector3d ConfigReader::Vector3(const std::string& key, const Eigen::Vector3d& fallback) {
   read_.insert(key);
-  if (!Has(key)) return fallback;
-  return GetVector3(path_, node_, prefix_, key);
+  const Eigen::Vector3d v = Has(key) ? GetVector3(path_, node_, prefix_, key) : fallback;
+  Record(key, std::vector<double>{v.x(), v.y(), v.z()});
+  return v;
 }
 
 ConfigReader ConfigReader::Sub(const std::string& key) {
   read_.insert(key);
-  return ConfigReader(path_, Has(key) ? node_[key] : YAML::Node(), Qualified(key));
+  ConfigReader sub(path_, Has(key) ? node_[key] : YAML::Node(), Qualified(key));
+  resolved_[key] = sub.resolved_;  // aliases: the section fills in as it is read
+  return sub;
 }
 
 void ConfigReader::Ignore(const std::string& key) { read_.insert(key); }

@@ -43,6 +43,8 @@ class ConfigReader {
   /// A path, resolved against the config file's folder when relative.
   std::string Path(const std::string& key, const std::string& fallback);
   std::string Path(const std::string& key);  ///< required
+  /// A list of numbers each in [min, max] (empty when absent).
+  std::vector<double> Numbers(const std::string& key, double min, double max);
   /// A list of exactly three numbers.
   Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback);
 
@@ -54,6 +56,10 @@ class ConfigReader {
   /// Throws for every key present but never read.
   void Finish();
 
+  /// Every value read so far, defaults included, as a YAML tree of the same shape: the
+  /// config "as resolved", written into each run directory.
+  YAML::Node resolved() const { return resolved_; }
+
   /// "FILE:LINE: message" for the key (or the section when the key is absent).
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
   std::string Qualified(const std::string& key) const;
@@ -61,7 +67,13 @@ class ConfigReader {
 
  private:
   YAML::Node Required(const std::string& key) const;
+  template <typename T>
+  T Record(const std::string& key, const T& value) {
+    resolved_[key] = value;
+    return value;
+  }
   std::string path_;
+  YAML::Node resolved_;
   YAML::Node node_;
   std::string prefix_;
   std::set<std::string> read_;

@@ -7,3 +7,5 @@ nbv_add_test(NAME model_set_yaml_test SOURCES model_set_yaml_test.cc
              LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME run_summary_test SOURCES run_summary_test.cc
              LIBS nbv::experiments nbv_test_common LABELS unit)
+nbv_add_test(NAME experiment_config_test SOURCES experiment_config_test.cc
+             LIBS nbv::experiments LABELS unit)

@@ -1,0 +1,27 @@
+# The paper's Fig. 4: every model of the four boxes as the unknown object, several seeded
+# trials each, for the information-gain planner and the three baselines.
+#   nbv sweep experiments/configs/paper_sweep.yaml --trials 5 --jobs 2
+models: ../../assets/models/box4/models.yaml
+database: ../../build/databases/box4.nbvdb
+true_model: box1          # replaced per trial by the sweep
+seed: 100                 # first seed; trial s uses seed + s
+duration_s: 120
+
+camera:
+  calibration: ../../assets/calibration/bumblebee2_320x240.yaml
+  rate_hz: 5
+
+ring:
+  radius_m: 1.0
+
+planner:
+  kind: information_gain  # replaced per trial by the sweep
+  compare: [information_gain, random, fixed_sweep, greedy]
+  candidates: 36
+  monte_carlo_samples: 100
+  particles: 500
+
+sim:
+  operator:
+    policy: adversarial
+    max_turn_rate_radps: 0.15

@@ -1,0 +1,84 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "nbv/core/backend.h"
+#include "nbv/core/model_set.h"
+#include "nbv/core/stereo_calibration.h"
+#include "nbv/sim/sim_options.h"
+
+namespace nbv::experiments {
+
+/// The planner kinds a config can name (issue 6: the information-gain planner and three
+/// baselines to compare it with).
+inline constexpr const char* kPlannerKinds[] = {"information_gain", "random", "fixed_sweep",
+                                                "greedy"};
+
+/// planner: — how the agent decides where to look next.
+struct PlannerConfig {
+  std::string kind = "information_gain";
+  /// Planners a sweep compares (each model true, each of these deciding).
+  std::vector<std::string> compare = {"information_gain", "random", "fixed_sweep", "greedy"};
+  int candidates = 36;              ///< candidate positions evenly spaced around the ring
+  double speed_mps = 0.25;          ///< wheel speed along the ring while executing u*
+  double action_cost_lambda = 0.0;  ///< information gain minus lambda * metres travelled
+  int monte_carlo_samples = 100;    ///< N of Eq. 19
+  int particles = 500;              ///< per model pose filter
+  double fixed_sweep_step_rad = 1.0471975511965976;  ///< fixed_sweep: pi/3 per decision
+  double identify_threshold = 0.95;  ///< P(true) at which a model counts as identified
+  bool reference_mode = false;       ///< F2 exactly as written (slow; for checking)
+  // Filter noise (the paper's "simple random walk" motion model, Gaussian measurement).
+  double motion_position_sigma_mps = 0.05;   ///< random-walk position noise (m / sqrt(s))
+  double motion_angle_sigma_radps = 0.10;    ///< random-walk yaw noise (rad / sqrt(s))
+  double measurement_sigma_m = 0.01;         ///< per-axis 3-D point noise (m)
+  double outlier_probability = 0.1;          ///< probability a match is clutter
+};
+
+/// training: — how the model database is built when missing or stale.
+struct TrainingConfig {
+  int views = 36;                                  ///< ring positions per radius and height
+  std::vector<double> radii_m;                     ///< empty = the ring radius
+  std::vector<double> camera_heights_m;            ///< empty = the robot's camera height
+};
+
+/// hw: — the hardware backend (read only when running on hardware).
+struct HwConfig {
+  std::string er1_port = "/dev/ttyUSB0";
+  int er1_baud = 230400;
+  double metres_per_tick = 5.8351e-6;
+  std::string camera_calibration;  ///< stereo calibration written by `nbv calibrate`
+  bool left_is_first_half = true;  ///< which deinterlaced half is the left camera
+  int camera_index = 0;            ///< which 1394 camera when several are on the bus
+};
+
+/// A whole experiment, loaded from one YAML file (experiments/configs/*.yaml). The same
+/// file runs on every backend: `sim:` is read only in simulation, `hw:` only on hardware.
+struct ExperimentConfig {
+  std::string source_path;    ///< the YAML file (absolute)
+  std::string resolved_yaml;  ///< every key with its value in force, after --set
+  ModelSet model_set;
+  std::string database_path;  ///< trained model database (built by `nbv train`)
+  int true_model = -1;        ///< index into model_set (simulation; -1 on hardware)
+  std::uint64_t seed = 1;
+  double duration_s = 300.0;
+  BackendKind backend = BackendKind::kSim;
+  std::string replay_dir;     ///< replay: the recording to rerun
+  std::string calibration_path;
+  StereoCalibration calibration;
+  double camera_rate_hz = 5.0;
+  double ring_radius_m = 1.0;
+  PlannerConfig planner;
+  TrainingConfig training;
+  sim::SimOptions sim;        ///< complete simulator options (model set, seed, ring, camera)
+  HwConfig hw;
+};
+
+/// Loads `path`, applying each "dotted.key=value" of `overrides` first (as `nbv run --set`),
+/// and validates everything. Relative paths resolve against the config file's folder.
+/// Throws std::runtime_error naming the file, line, key, bad value and what is allowed.
+ExperimentConfig LoadExperimentConfig(const std::string& path,
+                                      const std::vector<std::string>& overrides = {});
+
+}  // namespace nbv::experiments

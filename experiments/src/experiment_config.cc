@@ -1,0 +1,201 @@
+#include "nbv/experiments/experiment_config.h"
+
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+#include "config_reader.h"
+#include "nbv/experiments/model_set_yaml.h"
+#include "yaml_errors.h"
+
+namespace nbv::experiments {
+namespace fs = std::filesystem;
+using internal::ConfigReader;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+
+void ReadPlanner(ConfigReader r, PlannerConfig& p) {
+  p.kind = r.Choice("kind", p.kind, {"information_gain", "random", "fixed_sweep", "greedy"});
+  p.compare = r.Choices("compare", p.compare, {"information_gain", "random", "fixed_sweep", "greedy"});
+  p.candidates = r.Integer("candidates", p.candidates, 2, 3600);
+  p.speed_mps = r.Number("speed_mps", p.speed_mps, 0.01, 0.5);
+  p.action_cost_lambda = r.Number("action_cost_lambda", p.action_cost_lambda, 0.0, 1e6);
+  p.monte_carlo_samples = r.Integer("monte_carlo_samples", p.monte_carlo_samples, 1, 1000000);
+  p.particles = r.Integer("particles", p.particles, 1, 10000000);
+  p.fixed_sweep_step_rad = r.Number("fixed_sweep_step_rad", p.fixed_sweep_step_rad, 1e-3, 2 * kPi);
+  p.identify_threshold = r.Number("identify_threshold", p.identify_threshold, 0.5, 1.0);
+  p.reference_mode = r.Bool("reference_mode", p.reference_mode);
+  p.motion_position_sigma_mps = r.Number("motion_position_sigma_mps", p.motion_position_sigma_mps, 0.0, 10.0);
+  p.motion_angle_sigma_radps = r.Number("motion_angle_sigma_radps", p.motion_angle_sigma_radps, 0.0, 10.0);
+  p.measurement_sigma_m = r.Number("measurement_sigma_m", p.measurement_sigma_m, 1e-5, 1.0);
+  p.outlier_probability = r.Number("outlier_probability", p.outlier_probability, 0.0, 0.99);
+  r.Finish();
+}
+
+void ReadSim(ConfigReader r, sim::SimOptions& s) {
+  {
+    ConfigReader o = r.Sub("object");
+    const Eigen::Vector3d p = o.Vector3("position", Eigen::Vector3d(s.base_position_W.x(),
+                                                                    s.base_position_W.y(), 0));
+    s.base_position_W = p.head<2>();
+    s.base_yaw_rad = o.Number("yaw_rad", s.base_yaw_rad, -1e6, 1e6);
+    s.base_height_m = o.Number("base_height_m", s.base_height_m, 0.0, 2.0);
+    s.base_radius_m = o.Number("base_radius_m", s.base_radius_m, 0.01, 2.0);
+    o.Finish();
+  }
+  {
+    ConfigReader b = r.Sub("robot");
+    s.robot_start_angle_rad = b.Number("start_angle_rad", s.robot_start_angle_rad, -1e6, 1e6);
+    s.camera_height_m = b.Number("camera_height_m", s.camera_height_m, 0.05, 3.0);
+    s.camera_pitch_down_rad = b.Number("camera_pitch_down_rad", s.camera_pitch_down_rad, -1.2, 1.2);
+    s.follow_true_pose = b.Bool("follow_true_pose", s.follow_true_pose);
+    s.max_wheel_speed_mps = b.Number("max_wheel_speed_mps", s.max_wheel_speed_mps, 0.01, 5.0);
+    s.axle_length_m = b.Number("axle_length_m", s.axle_length_m, 0.05, 2.0);
+    s.wheel_radius_m = b.Number("wheel_radius_m", s.wheel_radius_m, 0.005, 1.0);
+    b.Finish();
+  }
+  {
+    ConfigReader o = r.Sub("operator");
+    sim::OperatorOptions& op = s.operator_policy;
+    const std::string kind = o.Choice("policy", sim::ToString(op.kind),
+                                      {"static", "random_walk", "adversarial", "scripted"});
+    op.kind = sim::ParseOperatorKind(kind);
+    op.walk_speed_sigma_mps = o.Number("walk_speed_sigma_mps", op.walk_speed_sigma_mps, 0, 5);
+    op.walk_yaw_rate_sigma_radps = o.Number("walk_yaw_rate_sigma_radps", op.walk_yaw_rate_sigma_radps, 0, 10);
+    op.change_period_s = o.Number("change_period_s", op.change_period_s, 1e-3, 1e4);
+    op.max_offset_m = o.Number("max_offset_m", op.max_offset_m, 0, 10);
+    op.max_turn_rate_radps = o.Number("max_turn_rate_radps", op.max_turn_rate_radps, 0, 10);
+    op.dead_band_rad = o.Number("dead_band_rad", op.dead_band_rad, 0, kPi);
+    op.waypoints_path = o.Path("waypoints", op.waypoints_path);
+    if (op.kind == sim::OperatorKind::kScripted && op.waypoints_path.empty()) {
+      o.Fail("waypoints", "the scripted operator needs a waypoints file");
+    }
+    o.Finish();
+  }
+  {
+    ConfigReader o = r.Sub("odometry");
+    sim::OdometryNoiseOptions& n = s.odometry;
+    n.slip_mean = o.Number("slip_mean", n.slip_mean, 0, 0.5);
+    n.slip_sigma = o.Number("slip_sigma", n.slip_sigma, 0, 0.5);
+    n.slip_period_s = o.Number("slip_period_s", n.slip_period_s, 1e-3, 1e4);
+    n.encoder_sigma_m_per_sqrt_m = o.Number("encoder_sigma_m_per_sqrt_m", n.encoder_sigma_m_per_sqrt_m, 0, 1);
+    n.scale_sigma = o.Number("scale_sigma", n.scale_sigma, 0, 0.5);
+    o.Finish();
+  }
+  s.pixel_noise_sigma = r.Number("pixel_noise_sigma", s.pixel_noise_sigma, 0, 100);
+  s.physics_step_s = r.Number("physics_step_s", s.physics_step_s, 1e-4, 0.1);
+  s.control_period_s = r.Number("control_period_s", s.control_period_s, 1e-3, 1.0);
+  r.Finish();
+}
+
+void ReadHw(ConfigReader r, HwConfig& h) {
+  h.er1_port = r.String("er1_port", h.er1_port);
+  h.er1_baud = r.Integer("er1_baud", h.er1_baud, 1200, 4000000);
+  h.metres_per_tick = r.Number("metres_per_tick", h.metres_per_tick, 1e-9, 1e-3);
+  h.camera_calibration = r.Path("camera_calibration", h.camera_calibration);
+  h.left_is_first_half = r.Bool("left_is_first_half", h.left_is_first_half);
+  h.camera_index = r.Integer("camera_index", h.camera_index, 0, 63);
+  r.Finish();
+}
+
+}  // namespace
+
+ExperimentConfig LoadExperimentConfig(const std::string& path,
+                                      const std::vector<std::string>& overrides) {
+  YAML::Node root = internal::LoadYamlFile(path);
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const std::string& o : overrides) internal::ApplyOverride(root, o);
+
+  ExperimentConfig c;
+  c.source_path = fs::absolute(path).lexically_normal().string();
+  ConfigReader r(c.source_path, root);
+
+  const std::string models_path = r.Path("models");
+  try {
+    c.model_set = LoadModelSet(models_path);
+  } catch (const std::runtime_error& e) {
+    r.Fail("models", e.what());
+  }
+  c.database_path = r.Path("database", fs::path(models_path).replace_extension(".nbvdb").string());
+  c.seed = r.Seed("seed", c.seed);
+  c.duration_s = r.Number("duration_s", c.duration_s, 0.1, 1e6);
+  const std::string backend = r.Choice("backend", "sim", {"sim", "hw", "replay"});
+  c.backend = ParseBackendKind(backend);
+  {
+    ConfigReader cam = r.Sub("camera");
+    c.calibration_path = cam.Path("calibration", sim::DefaultCalibrationPath());
+    c.camera_rate_hz = cam.Number("rate_hz", c.camera_rate_hz, 0.1, 200.0);
+    cam.Finish();
+    try {
+      c.calibration = LoadStereoCalibration(c.calibration_path);
+    } catch (const std::runtime_error& e) {
+      r.Fail("camera", std::string("calibration: ") + e.what());
+    }
+  }
+  {
+    ConfigReader ring = r.Sub("ring");
+    c.ring_radius_m = ring.Number("radius_m", c.ring_radius_m, 0.2, 20.0);
+    ring.Finish();
+  }
+  ReadPlanner(r.Sub("planner"), c.planner);
+  {
+    ConfigReader t = r.Sub("training");
+    c.training.views = t.Integer("views", c.training.views, 4, 3600);
+    c.training.radii_m = t.Numbers("radii_m", 0.2, 20.0);
+    c.training.camera_heights_m = t.Numbers("camera_heights_m", 0.05, 3.0);
+    t.Finish();
+  }
+
+  // The model shown in simulation, by name.
+  const std::string true_model = r.String("true_model", "");
+  if (!true_model.empty()) {
+    for (size_t i = 0; i < c.model_set.models.size(); ++i) {
+      if (c.model_set.models[i].name == true_model) c.true_model = static_cast<int>(i);
+    }
+    if (c.true_model < 0) {
+      std::string names;
+      for (const auto& m : c.model_set.models) names += (names.empty() ? "" : ", ") + m.name;
+      r.Fail("true_model", "'" + true_model + "' is not a model of " + models_path +
+                               " (models: " + names + ")");
+    }
+  }
+  // Backend sections: each read only by its backend, but checked for typos always.
+  c.sim.model_set = c.model_set;
+  c.sim.true_model_index = std::max(c.true_model, 0);
+  c.sim.seed = c.seed;
+  c.sim.ring_radius_m = c.ring_radius_m;
+  c.sim.calibration = c.calibration;
+  c.sim.calibration_path = c.calibration_path;
+  c.sim.camera_rate_hz = c.camera_rate_hz;
+  ReadSim(r.Sub("sim"), c.sim);
+  ReadHw(r.Sub("hw"), c.hw);
+  {
+    ConfigReader rep = r.Sub("replay");
+    c.replay_dir = rep.Path("dir", "");
+    rep.Finish();
+  }
+  r.Finish();
+
+  if (c.backend == BackendKind::kSim) {
+    if (c.true_model < 0) r.Fail("true_model", "simulation needs the name of the model to show");
+    try {
+      c.sim.Validate();
+    } catch (const std::invalid_argument& e) {
+      r.Fail("sim", e.what());
+    }
+  }
+  if (c.backend == BackendKind::kReplay && c.replay_dir.empty()) {
+    r.Fail("replay", "the replay backend needs replay.dir (a recording made with --record)");
+  }
+  YAML::Emitter out;
+  out << r.resolved();
+  c.resolved_yaml = std::string("# resolved from ") + c.source_path + "\n" + out.c_str() + "\n";
+  return c;
+}
+
+}  // namespace nbv::experiments
