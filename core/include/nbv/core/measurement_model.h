@@ -1,0 +1,97 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "nbv/core/measurement.h"
+#include "nbv/core/model_database.h"
+#include "nbv/core/model_matcher.h"
+
+namespace nbv {
+
+/// Parameters of p(D | X, M_i) (Eq. 2 with Gaussian xi, paper Sec. IV-A).
+struct MeasurementModelOptions {
+  /// Isotropic standard deviation added to every measured point's covariance cov_C: the
+  /// uncertainty of the trained model point itself (m), >= 0.
+  double model_point_sigma_m = 0.004;
+  /// epsilon: probability that a descriptor match is wrong (the point is clutter), in [0, 1).
+  double outlier_probability = 0.05;
+  /// c: density of clutter points in the camera frame (1/m^3), > 0. Unmatched measured
+  /// features and wrong matches are scored with it.
+  double clutter_density_per_m3 = 1.0;
+  /// Detection probabilities from the view table are clamped into [p, 1 - p], p in (0, 0.5).
+  double min_detect_probability = 0.02;
+  /// Negative information: model features the view table predicts visible that were not
+  /// matched count with log(1 - P_detect); matched ones with log(P_detect).
+  bool negative_information = true;
+
+  /// Throws std::invalid_argument naming the field and value.
+  void Validate() const;
+};
+
+/// A measurement prepared for one model: the matched features with their information
+/// matrices, everything that does not depend on the pose X, computed once per update.
+struct PreparedMeasurement {
+  struct Term {
+    Eigen::Vector3d p_C = Eigen::Vector3d::Zero();  ///< measured point (m)
+    int model_feature = 0;
+    Eigen::Matrix3d information = Eigen::Matrix3d::Identity();  ///< (cov_C + s^2 I)^-1
+    double log_normalizer = 0.0;  ///< -0.5 log det(2 pi (cov_C + s^2 I))
+  };
+  std::vector<Term> matched;
+  int num_measured = 0;   ///< all measured features (matched + unmatched)
+  int num_unmatched = 0;  ///< measured features without a match: scored as clutter
+};
+
+/// p(D | X_CO, M_i) for a measurement made of 3-D points with descriptor matches (Eq. 2):
+///   log p = sum_matched [ log P_d(f|bin) + log((1 - eps) N(p_C; X_CO p_O,f, Sigma) + eps c) ]
+///         + sum_{f in bin, unmatched} log(1 - P_d(f|bin))          (negative information)
+///         + num_unmatched * log c                                    (clutter)
+/// where bin is the view-table bin of X_CO. Keeps a pointer to `model`: the database must
+/// outlive it.
+class MeasurementModel {
+ public:
+  MeasurementModel(const ModelEntry& model, const MeasurementModelOptions& options);
+
+  /// Prepares a real measurement with its matches to this model. Throws
+  /// std::invalid_argument for a match index out of range.
+  PreparedMeasurement Prepare(const Measurement& measurement,
+                              const std::vector<FeatureMatch>& matches) const;
+
+  /// log p(D | X_CO, M_i). Finite for any finite X_CO.
+  double LogLikelihood(const PreparedMeasurement& prepared,
+                       const Eigen::Isometry3d& X_CO) const;
+  /// Number of matched features whose Mahalanobis residual at X_CO is below
+  /// sqrt(chi2_threshold).
+  int CountInliers(const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_CO,
+                   double chi2_threshold) const;
+  /// The log-likelihood when every measured feature is clutter (no pose information).
+  double ClutterOnlyLogLikelihood(const PreparedMeasurement& prepared) const;
+
+  /// Per-bin terms: sum over the bin's features of log(1 - P_d) and, per feature,
+  /// log P_d - log(1 - P_d) (clamped; both zero without negative information).
+  double LogMissSum(int bin) const { return log_miss_sum_[bin]; }
+  double HitBonus(int bin, int feature) const {
+    return hit_bonus_[static_cast<size_t>(bin) * num_features_ + feature];
+  }
+  /// log((1 - eps) N(r; 0, Sigma) + eps c) given the Mahalanobis square and log-normalizer.
+  double LogMatchDensity(double mahalanobis_sq, double log_normalizer) const;
+
+  const ModelEntry& model() const { return *model_; }
+  const MeasurementModelOptions& options() const { return options_; }
+  double log_clutter() const { return log_clutter_; }
+
+ private:
+  const ModelEntry* model_;
+  MeasurementModelOptions options_;
+  int num_features_;
+  double log_clutter_;
+  double log_inlier_;   // log(1 - eps)
+  double log_outlier_;  // log(eps * c), -inf when eps = 0
+  std::vector<double> log_miss_sum_;
+  std::vector<float> hit_bonus_;
+};
+
+}  // namespace nbv

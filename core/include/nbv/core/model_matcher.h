@@ -1,0 +1,65 @@
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "nbv/core/measurement.h"
+#include "nbv/core/model_database.h"
+
+namespace nbv {
+
+/// A correspondence between a measured feature and a model feature.
+struct FeatureMatch {
+  int measured = 0;       ///< index into Measurement::features
+  int model_feature = 0;  ///< index into ModelEntry::points_O
+  float distance = 0.0f;  ///< descriptor distance (L2)
+};
+
+struct ModelMatcherOptions {
+  enum class Method {
+    kBestBinFirst,  ///< Lowe's BBF: cv::FlannBasedMatcher, one kd-tree, bounded checks
+    kBruteForce,    ///< cv::BFMatcher, exact L2
+  };
+  Method method = Method::kBestBinFirst;
+  int max_checks = 64;        ///< BBF leaves examined per query, > 0
+  double ratio = 0.8;         ///< Lowe ratio test: best < ratio * second best, in (0, 1]
+  double max_distance = 1e30;  ///< matches farther than this are rejected, > 0
+  unsigned int seed = 42;     ///< seeds FLANN's tree construction (reproducible trees)
+  /// A model feature may be matched by at most one measured feature (the closest).
+  bool unique_model_features = true;
+
+  /// Throws std::invalid_argument naming the field and value.
+  void Validate() const;
+};
+
+/// Matches a Measurement's descriptors to each model's trained descriptors (the paper's
+/// Best-Bin-First matching, Sec. IV-A). Deterministic: the kd-trees are built once, with a
+/// fixed seed, and searched with a bounded number of checks.
+class ModelMatcher {
+ public:
+  ModelMatcher(const ModelDatabase& database, const ModelMatcherOptions& options);
+  ~ModelMatcher();
+  ModelMatcher(ModelMatcher&&) noexcept;
+  ModelMatcher& operator=(ModelMatcher&&) noexcept;
+
+  /// Matches against every model: result[i] are the matches to model M_i. Throws
+  /// std::invalid_argument if the descriptors are not CV_32F with the database's length or
+  /// their row count differs from the number of features.
+  std::vector<std::vector<FeatureMatch>> Match(const Measurement& measurement) const;
+  /// Matches against model `model` only.
+  std::vector<FeatureMatch> MatchModel(const Measurement& measurement, int model) const;
+  /// Matches raw descriptors (rows) against model `model`.
+  std::vector<FeatureMatch> MatchDescriptors(const cv::Mat& descriptors, int model) const;
+
+  int num_models() const;
+  const ModelMatcherOptions& options() const { return options_; }
+
+ private:
+  struct Impl;
+  ModelMatcherOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nbv

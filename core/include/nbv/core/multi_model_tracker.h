@@ -1,0 +1,85 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "nbv/core/measurement.h"
+#include "nbv/core/model_belief.h"
+#include "nbv/core/model_database.h"
+#include "nbv/core/model_matcher.h"
+#include "nbv/core/pose_filter.h"
+
+namespace nbv {
+
+struct MultiModelTrackerOptions {
+  PoseFilterOptions filter;
+  MeasurementModelOptions measurement;
+  ModelMatcherOptions matcher;
+  double probability_floor = 1e-9;  ///< ModelBelief floor, in [0, 1 / num_models)
+  std::uint64_t seed = 1;           ///< seeds every filter's engine
+  /// Common random numbers: every model's filter gets the same seed, so models that see
+  /// identical evidence (shared faces) draw identical particles and stay exactly equally
+  /// likely instead of drifting apart by particle noise. false: seed + model index.
+  bool common_random_numbers = true;
+
+  /// Throws std::invalid_argument naming the field and value (also validates the parts).
+  void Validate() const;
+};
+
+/// What Fig. 2 plots for one model at one time: its pose estimate and probability.
+struct ModelEstimate {
+  bool initialized = false;
+  Pose6 mean_X_WO;                                ///< weighted mean of the particles
+  Matrix6d covariance = Matrix6d::Zero();         ///< of (x, y, z, alpha, beta, gamma)
+  double probability = 0.0;                       ///< p_k,i
+  double log_likelihood = 0.0;                    ///< last log p(D_k | D_1:k-1, M_i)
+  int num_matches = 0;                            ///< matches in the last measurement
+};
+
+/// The recognition state the planner works on: one PoseFilter per model (Eq. 11-13) and
+/// the model probabilities (Eq. 7). Update() is the body of F1 (calcCurrentEntropy).
+class MultiModelTracker {
+ public:
+  /// Keeps a reference to `database` (must outlive the tracker). Throws
+  /// std::invalid_argument for an invalid database or options.
+  MultiModelTracker(const ModelDatabase& database, const MultiModelTrackerOptions& options);
+
+  /// F1 for measurement D_k taken with the camera at X_WC at time D_k.stamp_s: matches the
+  /// descriptors to every model, predicts each filter by the time since the last update
+  /// (line 3), updates it (line 4), takes its marginal likelihood (line 5) into the model
+  /// probabilities (line 6). Returns H_k (bits). Throws std::invalid_argument when the
+  /// stamp goes backwards or the measurement is malformed.
+  double Update(const Measurement& measurement, const Eigen::Isometry3d& X_WC);
+  /// The same with matches already computed (matches[i] for model i).
+  double Update(const Measurement& measurement,
+                const std::vector<std::vector<FeatureMatch>>& matches,
+                const Eigen::Isometry3d& X_WC);
+
+  int num_models() const { return database_->num_models(); }
+  const ModelDatabase& database() const { return *database_; }
+  const ModelBelief& belief() const { return belief_; }
+  double entropy_bits() const { return belief_.EntropyBits(); }
+  const PoseFilter& filter(int model) const;
+  PoseFilter& mutable_filter(int model);
+  ModelEstimate Estimate(int model) const;
+  const ModelMatcher& matcher() const { return matcher_; }
+  const MultiModelTrackerOptions& options() const { return options_; }
+  /// Time of the last update (s); negative before the first.
+  double last_stamp_s() const { return last_stamp_s_; }
+  int num_updates() const { return num_updates_; }
+
+ private:
+  const ModelDatabase* database_;
+  MultiModelTrackerOptions options_;
+  ModelMatcher matcher_;
+  ModelBelief belief_;
+  std::vector<PoseFilter> filters_;
+  std::vector<double> last_log_likelihoods_;
+  std::vector<int> last_num_matches_;
+  double last_stamp_s_ = -1.0;
+  int num_updates_ = 0;
+};
+
+}  // namespace nbv

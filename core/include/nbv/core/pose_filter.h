@@ -1,0 +1,115 @@
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "nbv/core/measurement.h"
+#include "nbv/core/measurement_model.h"
+#include "nbv/core/model_matcher.h"
+#include "nbv/core/pose6.h"
+
+namespace nbv {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct PoseFilterOptions {
+  int num_particles = 500;  ///< > 0
+  /// Random-walk motion model (Eq. 1 with A = identity, the paper's "simple random walk"):
+  /// per-axis standard deviation of X_WO per sqrt(second), (x, y, z m; alpha, beta, gamma
+  /// rad), >= 0.
+  Vector6d motion_sigma_per_sqrt_s = (Vector6d() << 0.02, 0.02, 0.005, 0.01, 0.01, 0.05).finished();
+  /// Additional per-step jitter (same units, not scaled by time) that keeps the particle
+  /// set from collapsing, >= 0.
+  Vector6d min_step_sigma = (Vector6d() << 0.002, 0.002, 0.001, 0.002, 0.002, 0.004).finished();
+  /// Spread (standard deviation per axis) of the particles around a pose hypothesis, >= 0.
+  Vector6d init_spread = (Vector6d() << 0.03, 0.03, 0.01, 0.03, 0.03, 0.08).finished();
+  /// Resample when the effective sample size drops below this fraction of the particles.
+  double resample_ess_fraction = 0.5;  ///< in (0, 1]
+  /// Re-initialise from the measurement when the filter has lost the object: the weighted
+  /// mean pose explains fewer than lost_inlier_fraction of the matches while a RANSAC
+  /// hypothesis explains at least min_hypothesis_inliers and twice as many.
+  bool reinitialize_when_lost = true;
+  double lost_inlier_fraction = 0.3;  ///< in [0, 1]
+  int min_hypothesis_inliers = 5;     ///< >= 3
+  int ransac_iterations = 100;        ///< > 0
+  double inlier_chi2 = 11.34;         ///< Mahalanobis^2 threshold of an inlier (3 dof, 99%)
+
+  /// Throws std::invalid_argument naming the field and value.
+  void Validate() const;
+};
+
+/// The per-model Bayes filter over the object pose X_WO (paper Eq. 11-13), a particle
+/// filter. The state is the object frame O in the world W; the robot's own known motion
+/// (Eq. 1's B(u)) enters through the camera pose X_WC given with each measurement, so the
+/// measurement model predicts p_C = X_WC^-1 * X_WO * p_O. Owns its random engine.
+class PoseFilter {
+ public:
+  /// Keeps a pointer to `model` (the database must outlive the filter).
+  PoseFilter(const ModelEntry& model, const PoseFilterOptions& options,
+             const MeasurementModelOptions& measurement_options, std::uint64_t seed);
+
+  /// Particles drawn around `X_WO` with per-axis standard deviation `spread`, equal weights.
+  void Initialize(const Pose6& X_WO, const Vector6d& spread);
+  void Initialize(const Pose6& X_WO) { Initialize(X_WO, options_.init_spread); }
+  /// Initialises from the measurement (RANSAC rigid alignment of the matched points);
+  /// returns false (and leaves the filter unchanged) when no hypothesis has
+  /// min_hypothesis_inliers inliers.
+  bool InitializeFromMeasurement(const Measurement& measurement,
+                                 const std::vector<FeatureMatch>& matches,
+                                 const Eigen::Isometry3d& X_WC);
+  bool initialized() const { return initialized_; }
+
+  /// Dynamic prediction, Eq. (11): random walk over dt_s seconds (>= 0).
+  void Predict(double dt_s);
+  /// Measurement update, Eq. (12), with the camera at X_WC. Returns the log marginal
+  /// likelihood log p(D_k | D_1:k-1, M_i) of Eq. (10), the weighted mean of the particle
+  /// likelihoods (from the unnormalised weights). An uninitialised filter first tries
+  /// InitializeFromMeasurement; if that fails it returns ClutterOnlyLogLikelihood (no pose,
+  /// every feature clutter) and stays uninitialised. Resamples when the ESS is low.
+  double Update(const Measurement& measurement, const std::vector<FeatureMatch>& matches,
+                const Eigen::Isometry3d& X_WC);
+
+  /// Weighted mean (angles by circular mean) and covariance (angle residuals wrapped) of
+  /// X_WO. Aborts if uninitialised.
+  Pose6 Mean() const;
+  Matrix6d Covariance() const;
+  double EffectiveSampleSize() const;
+
+  const std::vector<Pose6>& particles() const { return particles_; }
+  /// Normalised weights (sum 1).
+  const std::vector<double>& weights() const { return weights_; }
+  /// Replaces the particle set (weights are normalised). For planners and tests.
+  void SetParticles(std::vector<Pose6> particles, std::vector<double> weights);
+
+  /// Times the filter re-initialised after losing the object.
+  int num_reinitializations() const { return num_reinitializations_; }
+  const MeasurementModel& measurement_model() const { return measurement_model_; }
+  const PoseFilterOptions& options() const { return options_; }
+  std::mt19937_64& rng() { return rng_; }
+
+  /// One random-walk step of `dt_s` applied to `pose` (the motion model of Predict).
+  static Pose6 RandomWalk(const Pose6& pose, double dt_s, const PoseFilterOptions& options,
+                          std::mt19937_64& rng);
+
+ private:
+  void Resample();
+  bool CheckLostAndReinitialize(const Measurement& measurement,
+                                const std::vector<FeatureMatch>& matches,
+                                const PreparedMeasurement& prepared,
+                                const Eigen::Isometry3d& X_WC);
+  const ModelEntry* model_;
+  PoseFilterOptions options_;
+  MeasurementModel measurement_model_;
+  std::mt19937_64 rng_;
+  bool initialized_ = false;
+  int num_reinitializations_ = 0;
+  std::vector<Pose6> particles_;
+  std::vector<double> weights_;
+};
+
+}  // namespace nbv
