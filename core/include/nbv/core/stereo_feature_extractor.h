@@ -1,0 +1,112 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "nbv/core/measurement.h"
+#include "nbv/core/stereo_calibration.h"
+#include "nbv/core/stereo_frame.h"
+
+namespace nbv {
+
+/// How the disparity of a stereo match is refined below one pixel.
+enum class SubpixelMethod {
+  /// d = u_left - u_right of the two SIFT keypoints (each already interpolated in the
+  /// difference-of-Gaussians scale space). The reference: nothing but SIFT.
+  kKeypoint,
+  /// Normalised cross-correlation of a small patch around the left keypoint against the
+  /// right image along the same row, at whole-pixel shifts around the keypoint disparity,
+  /// with a parabola through the peak and its two neighbours. More precise on textured
+  /// surfaces; falls back to kKeypoint when the correlation peak is weak or on the border.
+  kCorrelation,
+};
+
+/// Options of the sparse stereo pipeline (paper Sec. IV-A: "SIFT features augmented with
+/// 3D sparse stereo data"). Defaults suit rectified 320x240 pairs (BumbleBee2, fx ~ 256 px,
+/// baseline 0.12 m: disparity 31 px at 1 m).
+struct StereoFeatureOptions {
+  // --- SIFT (cv::SIFT::create) ---
+  int sift_max_features = 0;              ///< keep the N strongest per image; 0 = all
+  int sift_octave_layers = 3;             ///< layers per octave, >= 1
+  double sift_contrast_threshold = 0.04;  ///< > 0
+  double sift_edge_threshold = 10.0;      ///< > 0
+  double sift_sigma = 1.6;                ///< > 0
+
+  // --- epipolar matching ---
+  double row_tolerance_px = 1.0;     ///< |v_left - v_right| allowed (px), >= 0
+  double min_disparity_px = 1.0;     ///< d = u_left - u_right >= this (px), > 0 (finite depth)
+  double max_disparity_px = 80.0;    ///< d <= this (px), > min_disparity_px
+  double ratio = 0.8;                ///< Lowe's ratio: best < ratio * second best, in (0, 1]
+  double max_descriptor_distance = 250.0;  ///< L2 on OpenCV's SIFT scale (norm ~512), > 0
+  double max_scale_ratio = 1.5;      ///< keypoint sizes agree within this factor, >= 1
+  bool left_right_check = true;      ///< the right keypoint's best left match must be it
+
+  // --- sub-pixel disparity ---
+  SubpixelMethod subpixel = SubpixelMethod::kCorrelation;
+  int correlation_half_window_px = 4;  ///< patch (2h+1)^2 for kCorrelation, >= 1
+  int correlation_search_px = 2;       ///< whole-pixel shifts either side, >= 1
+  double min_correlation = 0.8;        ///< NCC peak needed to accept the refinement, in [-1, 1]
+
+  // --- noise model for the covariance of p_C ---
+  double pixel_sigma_px = 0.3;      ///< std. dev. of u and v (px), > 0
+  double disparity_sigma_px = 0.2;  ///< std. dev. of the disparity (px), > 0
+
+  /// Throws std::invalid_argument naming the field, its value and what is allowed.
+  void Validate() const;
+};
+
+/// One match between a left and a right keypoint on the same epipolar line.
+struct StereoMatch {
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();  ///< left-image position (px)
+  double disparity_px = 0.0;                     ///< u_left - u_right after refinement (px)
+  int left_index = -1;                           ///< keypoint index in the left image
+  int right_index = -1;                          ///< keypoint index in the right image
+  float size_px = 0.0f;                          ///< left keypoint diameter (px)
+  float descriptor_distance = 0.0f;              ///< L2 between the two descriptors
+};
+
+/// All stereo matches of one pair; row i of `descriptors` (CV_32F, 128 columns) is the
+/// left descriptor of matches[i]. Ordered by left keypoint position (row-major).
+struct StereoMatches {
+  std::vector<StereoMatch> matches;
+  cv::Mat descriptors;
+  int left_keypoints = 0;   ///< SIFT keypoints found in the left image
+  int right_keypoints = 0;  ///< ... and in the right
+};
+
+/// The sparse stereo front end: SIFT on both rectified images, matching along epipolar
+/// lines (row tolerance, disparity range, ratio test, size check, left-right consistency),
+/// sub-pixel disparity, and triangulation to p_C in the left camera's optical frame with a
+/// first-order covariance from the pixel and disparity noise. The output is the paper's
+/// D_k (Sec. III-B): 3-D points tagged with their SIFT descriptors.
+///
+/// Deterministic: the same images give the same output, whatever cv::setNumThreads says
+/// (OpenCV sorts SIFT keypoints after its parallel detection; tested).
+class StereoFeatureExtractor {
+ public:
+  /// Throws std::invalid_argument (from options.Validate()) for bad options.
+  explicit StereoFeatureExtractor(const StereoFeatureOptions& options = {});
+
+  /// Matches without a calibration: works on any rectified pair of equal size, 8-bit grey
+  /// or BGR. Throws std::invalid_argument naming the sizes/types when the images differ in
+  /// size, are empty, or are not 8-bit with 1 or 3 channels.
+  StereoMatches Match(const cv::Mat& left, const cv::Mat& right) const;
+
+  /// The full pipeline on a frame whose images obey `calibration` (size checked; throws
+  /// std::invalid_argument naming both sizes otherwise). Measurement::stamp_s = frame.stamp_s.
+  Measurement Extract(const StereoFrame& frame, const StereoCalibration& calibration) const;
+
+  /// Triangulates one match: Z = fx b / d, X = (u - cx) Z / fx, Y = (v - cy) Z / fy, and
+  /// cov = J diag(s_u^2, s_v^2, s_d^2) J^T with J = d(X,Y,Z)/d(u,v,d).
+  StereoFeature Triangulate(const Eigen::Vector2d& uv, double disparity_px,
+                            const StereoCalibration& calibration) const;
+
+  const StereoFeatureOptions& options() const { return options_; }
+
+ private:
+  StereoFeatureOptions options_;
+};
+
+}  // namespace nbv
