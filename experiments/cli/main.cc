@@ -19,8 +19,7 @@ int main(int argc, char** argv) {
                                status);
   nbv::cli::AddNotBuiltCommand(app, "sweep", "Run seeded trials over models and planners",
                                "issue 6, experiments", status);
-  nbv::cli::AddNotBuiltCommand(app, "features", "Sparse stereo SIFT features of an image pair",
-                               "issue 5, perception and training", status);
+  nbv::cli::AddFeaturesCommand(app, status);
   nbv::cli::AddNotBuiltCommand(app, "calibrate", "Chessboard stereo calibration",
                                "issue 7, hardware", status);
   try {
