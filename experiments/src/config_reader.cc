@@ -222,6 +222,21 @@ std::vector<double> ConfigReader::Numbers(const std::string& key, double min, do
   return Record(key, out);
 }
 
+std::vector<double> ConfigReader::Numbers(const std::string& key,
+                                          const std::vector<double>& fallback, double min,
+                                          double max) {
+  if (!Has(key)) {
+    read_.insert(key);
+    return Record(key, fallback);
+  }
+  std::vector<double> v = Numbers(key, min, max);
+  if (v.size() != fallback.size()) {
+    Fail(key, "must list " + std::to_string(fallback.size()) + " numbers, got " +
+                  std::to_string(v.size()));
+  }
+  return v;
+}
+
 Eigen::Vector3d ConfigReader::Vector3(const std::string& key, const Eigen::Vector3d& fallback) {
   read_.insert(key);
   const Eigen::Vector3d v = Has(key) ? GetVector3(path_, node_, prefix_, key) : fallback;

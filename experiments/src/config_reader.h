@@ -45,6 +45,9 @@ class ConfigReader {
   std::string Path(const std::string& key);  ///< required
   /// A list of numbers each in [min, max] (empty when absent).
   std::vector<double> Numbers(const std::string& key, double min, double max);
+  /// A list of exactly `fallback.size()` numbers each in [min, max]; `fallback` when absent.
+  std::vector<double> Numbers(const std::string& key, const std::vector<double>& fallback,
+                              double min, double max);
   /// A list of exactly three numbers.
   Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback);
 

@@ -19,21 +19,43 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 
+Vector6d Vector6(ConfigReader& r, const std::string& key, const Vector6d& fallback, double min,
+                 double max) {
+  const std::vector<double> v =
+      r.Numbers(key, std::vector<double>(fallback.data(), fallback.data() + 6), min, max);
+  return Vector6d(v.data());
+}
+
 void ReadPlanner(ConfigReader r, PlannerConfig& p) {
   p.kind = r.Choice("kind", p.kind, {"information_gain", "random", "fixed_sweep", "greedy"});
   p.compare = r.Choices("compare", p.compare, {"information_gain", "random", "fixed_sweep", "greedy"});
-  p.candidates = r.Integer("candidates", p.candidates, 2, 3600);
-  p.speed_mps = r.Number("speed_mps", p.speed_mps, 0.01, 0.5);
-  p.action_cost_lambda = r.Number("action_cost_lambda", p.action_cost_lambda, 0.0, 1e6);
-  p.monte_carlo_samples = r.Integer("monte_carlo_samples", p.monte_carlo_samples, 1, 1000000);
-  p.particles = r.Integer("particles", p.particles, 1, 10000000);
   p.fixed_sweep_step_rad = r.Number("fixed_sweep_step_rad", p.fixed_sweep_step_rad, 1e-3, 2 * kPi);
   p.identify_threshold = r.Number("identify_threshold", p.identify_threshold, 0.5, 1.0);
-  p.reference_mode = r.Bool("reference_mode", p.reference_mode);
-  p.motion_position_sigma_mps = r.Number("motion_position_sigma_mps", p.motion_position_sigma_mps, 0.0, 10.0);
-  p.motion_angle_sigma_radps = r.Number("motion_angle_sigma_radps", p.motion_angle_sigma_radps, 0.0, 10.0);
-  p.measurement_sigma_m = r.Number("measurement_sigma_m", p.measurement_sigma_m, 1e-5, 1.0);
-  p.outlier_probability = r.Number("outlier_probability", p.outlier_probability, 0.0, 0.99);
+  p.settle_frames = r.Integer("settle_frames", p.settle_frames, 0, 1000);
+  // Action space (Sec. IV-A: a discrete set of positions along the ring).
+  p.ring.num_positions = r.Integer("candidates", 36, 1, 3600);
+  p.ring.speed_mps = r.Number("speed_mps", 0.25, 0.01, 0.5);
+  p.ring.cost_per_m = r.Number("action_cost_lambda", p.ring.cost_per_m, 0.0, 1e6);
+  p.ring.include_current = r.Bool("include_current", p.ring.include_current);
+  // F2 (Eq. 16-19).
+  p.nbv.num_samples = r.Integer("monte_carlo_samples", p.nbv.num_samples, 1, 1000000);
+  const std::string mode = r.Choice("mode", "fast", {"fast", "reference"});
+  p.nbv.mode = mode == "fast" ? NextBestViewPlannerOptions::Mode::kFast
+                              : NextBestViewPlannerOptions::Mode::kReference;
+  // Pose filters (Eq. 11-13) and measurement model.
+  PoseFilterOptions& f = p.tracker.filter;
+  f.num_particles = r.Integer("particles", f.num_particles, 1, 10000000);
+  f.motion_sigma_per_sqrt_s = Vector6(r, "motion_sigma_per_sqrt_s", f.motion_sigma_per_sqrt_s, 0.0, 10.0);
+  f.init_spread = Vector6(r, "init_spread", f.init_spread, 0.0, 10.0);
+  f.reinitialize_when_lost = r.Bool("reinitialize_when_lost", f.reinitialize_when_lost);
+  MeasurementModelOptions& m = p.tracker.measurement;
+  m.outlier_probability = r.Number("outlier_probability", m.outlier_probability, 0.0, 0.99);
+  m.model_point_sigma_m = r.Number("model_point_sigma_m", m.model_point_sigma_m, 0.0, 1.0);
+  const std::string matcher = r.Choice("matcher", "best_bin_first", {"best_bin_first", "brute_force"});
+  p.tracker.matcher.method = matcher == "best_bin_first" ? ModelMatcherOptions::Method::kBestBinFirst
+                                                        : ModelMatcherOptions::Method::kBruteForce;
+  p.tracker.matcher.max_checks = r.Integer("matcher_checks", p.tracker.matcher.max_checks, 1, 1000000);
+  p.tracker.probability_floor = r.Number("probability_floor", p.tracker.probability_floor, 0.0, 0.1);
   r.Finish();
 }
 
@@ -181,6 +203,17 @@ ExperimentConfig LoadExperimentConfig(const std::string& path,
   }
   r.Finish();
 
+  c.planner.nbv.seed = c.seed;
+  c.planner.tracker.seed = c.seed;
+  c.planner.ring.ring_radius_m = c.ring_radius_m;
+  c.planner.ring.X_BC = c.sim.X_BC();  // the backend's own mount replaces it at run time
+  try {
+    c.planner.ring.Validate();
+    c.planner.nbv.Validate();
+    c.planner.tracker.Validate();
+  } catch (const std::invalid_argument& e) {
+    r.Fail("planner", e.what());
+  }
   if (c.backend == BackendKind::kSim) {
     if (c.true_model < 0) r.Fail("true_model", "simulation needs the name of the model to show");
     try {

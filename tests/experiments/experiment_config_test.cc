@@ -48,7 +48,8 @@ TEST_F(ExperimentConfigTest, DefaultsAndValuesReachTheSimOptions) {
       "sim: {operator: {policy: random_walk}, object: {position: [0.1, 0.0, 0]}}\n"));
   EXPECT_EQ(c.true_model, 1);
   EXPECT_EQ(c.seed, 7u);
-  EXPECT_EQ(c.planner.particles, 50);
+  EXPECT_EQ(c.planner.tracker.filter.num_particles, 50);
+  EXPECT_EQ(c.planner.nbv.seed, 7u);
   EXPECT_EQ(c.planner.kind, "information_gain");
   EXPECT_EQ(c.sim.seed, 7u);
   EXPECT_EQ(c.sim.true_model_index, 1);

@@ -4,8 +4,11 @@
 #include <string>
 #include <vector>
 
+#include "nbv/core/action_space.h"
 #include "nbv/core/backend.h"
 #include "nbv/core/model_set.h"
+#include "nbv/core/multi_model_tracker.h"
+#include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/stereo_calibration.h"
 #include "nbv/sim/sim_options.h"
 
@@ -16,24 +19,18 @@ namespace nbv::experiments {
 inline constexpr const char* kPlannerKinds[] = {"information_gain", "random", "fixed_sweep",
                                                 "greedy"};
 
-/// planner: — how the agent decides where to look next.
+/// planner: — how the agent decides where to look next, and the recognition state it
+/// decides on. Fields map onto the option structs of core (see LoadExperimentConfig).
 struct PlannerConfig {
   std::string kind = "information_gain";
   /// Planners a sweep compares (each model true, each of these deciding).
   std::vector<std::string> compare = {"information_gain", "random", "fixed_sweep", "greedy"};
-  int candidates = 36;              ///< candidate positions evenly spaced around the ring
-  double speed_mps = 0.25;          ///< wheel speed along the ring while executing u*
-  double action_cost_lambda = 0.0;  ///< information gain minus lambda * metres travelled
-  int monte_carlo_samples = 100;    ///< N of Eq. 19
-  int particles = 500;              ///< per model pose filter
   double fixed_sweep_step_rad = 1.0471975511965976;  ///< fixed_sweep: pi/3 per decision
   double identify_threshold = 0.95;  ///< P(true) at which a model counts as identified
-  bool reference_mode = false;       ///< F2 exactly as written (slow; for checking)
-  // Filter noise (the paper's "simple random walk" motion model, Gaussian measurement).
-  double motion_position_sigma_mps = 0.05;   ///< random-walk position noise (m / sqrt(s))
-  double motion_angle_sigma_radps = 0.10;    ///< random-walk yaw noise (rad / sqrt(s))
-  double measurement_sigma_m = 0.01;         ///< per-axis 3-D point noise (m)
-  double outlier_probability = 0.1;          ///< probability a match is clutter
+  int settle_frames = 2;             ///< frames to take in after an action before planning
+  RingActionSpaceOptions ring;       ///< candidates, speed, action cost (X_BC from backend)
+  NextBestViewPlannerOptions nbv;    ///< Monte Carlo samples, reference/fast mode, seed
+  MultiModelTrackerOptions tracker;  ///< particles, noise, matcher, probability floor
 };
 
 /// training: — how the model database is built when missing or stale.

@@ -1,0 +1,71 @@
+#pragma once
+
+#include <atomic>
+
+#include "nbv/core/agent_records.h"
+#include "nbv/core/backend.h"
+#include "nbv/core/next_best_view_planner.h"
+#include "nbv/core/stereo_feature_extractor.h"
+
+namespace nbv {
+
+struct AgentOptions {
+  double duration_s = 300.0;  ///< stop when the backend's clock passes this (s), > 0
+  /// Frames observed after an action has finished before the next decision: the paper
+  /// plans "once the robot has completed the prior sensing action" (Sec. IV-B); the filters
+  /// first take in the new view. >= 0.
+  int settle_frames = 2;
+  /// Save the left image with each decision (Fig. 3 shows it).
+  bool keep_decision_images = true;
+
+  /// Throws std::invalid_argument naming the field and value.
+  void Validate() const;
+};
+
+/// Receives the agent's records as they happen (the run directory writes them).
+class AgentObserver {
+ public:
+  virtual ~AgentObserver() = default;
+  virtual void OnFrame(const FrameRecord& record) {}
+  /// `left` is the left image the decision was made on.
+  virtual void OnDecision(const DecisionRecord& record, const cv::Mat& left) {}
+};
+
+/// The loop of DESIGN's data flow, identical for every backend: every frame, grab a stereo
+/// pair, extract D_k, read odometry, run F1 (every model's filter and probability); when
+/// the robot is idle (and has settled), let the planner decide (Algorithm 1 for the
+/// information-gain planner) and execute u*. The robot's motors are stopped on every way
+/// out of Run(), an exception included.
+class Agent {
+ public:
+  /// `recognizer` owns the recognition state (F1); `planner` decides — it may be the same
+  /// object (the information-gain planner) or a baseline. All must outlive the agent.
+  Agent(Backend& backend, const StereoFeatureExtractor& extractor,
+        NextBestViewPlanner& recognizer, ActionPlanner& planner, const AgentOptions& options);
+
+  /// Runs until the clock passes duration_s or `stop` becomes true (checked every frame).
+  /// Returns the number of frames processed.
+  int Run(AgentObserver* observer, const std::atomic<bool>* stop = nullptr);
+
+  /// One frame of the loop (for tests and for callers that drive the loop themselves).
+  /// Returns false when the duration has passed.
+  bool Step(AgentObserver* observer);
+
+  int frames() const { return frames_; }
+  int decisions() const { return decisions_; }
+
+ private:
+  FrameRecord MakeFrameRecord(const Measurement& measurement, const Odometry& odometry) const;
+
+  Backend& backend_;
+  const StereoFeatureExtractor& extractor_;
+  NextBestViewPlanner& recognizer_;
+  ActionPlanner& planner_;
+  AgentOptions options_;
+  int frames_ = 0;
+  int decisions_ = 0;
+  int idle_frames_ = 0;
+  bool acting_ = false;
+};
+
+}  // namespace nbv

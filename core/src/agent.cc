@@ -1,0 +1,138 @@
+#include "nbv/core/agent.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "nbv/core/pose6.h"
+#include "nbv/core/ring_follower.h"
+
+namespace nbv {
+namespace {
+
+// Stops the motors on every way out of a scope.
+class StopOnExit {
+ public:
+  explicit StopOnExit(MobileBase& base) : base_(base) {}
+  ~StopOnExit() { base_.Stop(); }
+  StopOnExit(const StopOnExit&) = delete;
+  StopOnExit& operator=(const StopOnExit&) = delete;
+
+ private:
+  MobileBase& base_;
+};
+
+}  // namespace
+
+void AgentOptions::Validate() const {
+  if (!(duration_s > 0) || !std::isfinite(duration_s)) {
+    throw std::invalid_argument("AgentOptions.duration_s = " + std::to_string(duration_s) +
+                                " must be > 0");
+  }
+  if (settle_frames < 0) {
+    throw std::invalid_argument("AgentOptions.settle_frames = " +
+                                std::to_string(settle_frames) + " must be >= 0");
+  }
+}
+
+Agent::Agent(Backend& backend, const StereoFeatureExtractor& extractor,
+             NextBestViewPlanner& recognizer, ActionPlanner& planner,
+             const AgentOptions& options)
+    : backend_(backend),
+      extractor_(extractor),
+      recognizer_(recognizer),
+      planner_(planner),
+      options_(options) {
+  options_.Validate();
+}
+
+FrameRecord Agent::MakeFrameRecord(const Measurement& measurement,
+                                   const Odometry& odometry) const {
+  FrameRecord r;
+  r.frame = frames_;
+  r.stamp_s = measurement.stamp_s;
+  r.features = static_cast<int>(measurement.features.size());
+  r.ring_angle_rad = odometry.ring_angle_rad;
+  if (const auto X_WO = backend_.TrueX_WO()) r.true_X_WO = Pose6::FromIsometry(*X_WO).ToVector();
+  if (const auto X_WB = backend_.TrueX_WB()) {
+    r.true_X_WC = Pose6::FromIsometry(*X_WB * backend_.X_BC()).ToVector();
+    r.true_ring_angle_rad = RingFollower::RingAngle(*X_WB, odometry.ring_angle_rad);
+  }
+  const MultiModelTracker& tracker = recognizer_.tracker();
+  r.entropy_bits = tracker.entropy_bits();
+  for (int i = 0; i < tracker.num_models(); ++i) {
+    const ModelEstimate e = tracker.Estimate(i);
+    ModelEstimateRecord m;
+    m.probability = e.probability;
+    m.matches = e.num_matches;
+    if (e.initialized) {
+      m.mean_X_WO = e.mean_X_WO.ToVector();
+      m.stddev_X_WO = e.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+    } else {
+      m.mean_X_WO.setConstant(std::nan(""));
+      m.stddev_X_WO.setConstant(std::nan(""));
+    }
+    r.models.push_back(m);
+  }
+  return r;
+}
+
+bool Agent::Step(AgentObserver* observer) {
+  MobileBase& base = backend_.base();
+  const StereoFrame frame = backend_.camera().Grab();
+  if (frame.stamp_s > options_.duration_s) return false;
+  const Measurement measurement = extractor_.Extract(frame, backend_.camera().calibration());
+  const Odometry odometry = base.GetOdometry();
+  const Eigen::Isometry3d X_WC = odometry.X_WB * backend_.X_BC();
+  recognizer_.CalcCurrentEntropy(measurement, X_WC);  // F1
+
+  FrameRecord record = MakeFrameRecord(measurement, odometry);
+  const bool idle = base.IsIdle();
+  record.robot_idle = idle;
+  if (observer != nullptr) observer->OnFrame(record);
+  ++frames_;
+
+  if (!idle) {
+    idle_frames_ = 0;
+    return true;
+  }
+  if (acting_) {
+    acting_ = false;
+    idle_frames_ = 0;
+  }
+  if (idle_frames_++ < options_.settle_frames && decisions_ > 0) return true;
+
+  const Decision decision = planner_.Decide(recognizer_.tracker(), odometry);
+  DecisionRecord d;
+  d.decision = decisions_;
+  d.frame = record.frame;
+  d.stamp_s = record.stamp_s;
+  d.planner = decision.planner;
+  d.ring_angle_rad = odometry.ring_angle_rad;
+  d.entropy_bits = decision.current_entropy_bits;
+  for (const CandidateAction& c : decision.candidates) {
+    d.candidate_angles_rad.push_back(c.ring.target_angle_rad);
+    d.candidate_p_WC.push_back(c.X_WC.translation());
+  }
+  d.information_gain_bits = decision.information_gain_bits;
+  d.chosen = decision.chosen;
+  if (decision.has_action() && decision.action().travel_m > 1e-9) {
+    d.action = decision.action().ring;
+    base.Execute(d.action);
+    acting_ = true;
+  }
+  idle_frames_ = 0;
+  ++decisions_;
+  if (observer != nullptr) observer->OnDecision(d, frame.left);
+  return true;
+}
+
+int Agent::Run(AgentObserver* observer, const std::atomic<bool>* stop) {
+  StopOnExit guard(backend_.base());
+  while (stop == nullptr || !stop->load()) {
+    if (!Step(observer)) break;
+  }
+  return frames_;
+}
+
+}  // namespace nbv
