@@ -10,6 +10,8 @@ namespace nbv::cli {
 /// callback stores the process exit status in `status` (0 success, 1 failure, 2 not built).
 
 void AddDoctorCommand(CLI::App& app, int& status);
+void AddRunCommand(CLI::App& app, int& status);
+void AddSweepCommand(CLI::App& app, int& status);
 /// `nbv features --left L --right R [--calib C] --out F.csv` (features_command.cc).
 void AddFeaturesCommand(CLI::App& app, int& status);
 

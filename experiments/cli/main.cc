@@ -15,10 +15,8 @@ int main(int argc, char** argv) {
                                "issue 4, simulation", status);
   nbv::cli::AddNotBuiltCommand(app, "train", "Build the model database and view tables",
                                "issue 5, perception and training", status);
-  nbv::cli::AddNotBuiltCommand(app, "run", "Run one experiment", "issue 6, experiments",
-                               status);
-  nbv::cli::AddNotBuiltCommand(app, "sweep", "Run seeded trials over models and planners",
-                               "issue 6, experiments", status);
+  nbv::cli::AddRunCommand(app, status);
+  nbv::cli::AddSweepCommand(app, status);
   nbv::cli::AddFeaturesCommand(app, status);
   nbv::cli::AddNotBuiltCommand(app, "calibrate", "Chessboard stereo calibration",
                                "issue 7, hardware", status);

@@ -62,6 +62,12 @@ class ConfigReader {
   /// Every value read so far, defaults included, as a YAML tree of the same shape: the
   /// config "as resolved", written into each run directory.
   YAML::Node resolved() const { return resolved_; }
+  /// Records `value` as the resolved value of `key` (for defaults computed by the caller).
+  template <typename T>
+  T Record(const std::string& key, const T& value) {
+    resolved_[key] = value;
+    return value;
+  }
 
   /// "FILE:LINE: message" for the key (or the section when the key is absent).
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
@@ -70,11 +76,6 @@ class ConfigReader {
 
  private:
   YAML::Node Required(const std::string& key) const;
-  template <typename T>
-  T Record(const std::string& key, const T& value) {
-    resolved_[key] = value;
-    return value;
-  }
   std::string path_;
   YAML::Node resolved_;
   YAML::Node node_;

@@ -115,6 +115,29 @@ void ReadSim(ConfigReader r, sim::SimOptions& s) {
   r.Finish();
 }
 
+// Training views default to the ring: distances around the ring radius, the camera's
+// height above the object's bottom face (the object stands on the turntable).
+void ReadTraining(ConfigReader r, ExperimentConfig& c) {
+  TrainingOptions& t = c.training;
+  const double R = c.ring_radius_m;
+  t.distances_m = r.Numbers("distances_m", 0.2, 20.0);
+  if (t.distances_m.empty()) t.distances_m = r.Record("distances_m", std::vector<double>{R - 0.15, R, R + 0.15});
+  t.heights_m = r.Numbers("heights_m", -3.0, 3.0);
+  if (t.heights_m.empty()) {
+    t.heights_m = r.Record("heights_m", std::vector<double>{c.sim.camera_height_m - c.sim.base_height_m});
+  }
+  t.num_azimuths = r.Integer("views", t.num_azimuths, 1, 3600);
+  t.pitch_down_rad = r.Number("pitch_down_rad", c.sim.camera_pitch_down_rad, -1.5, 1.5);
+  t.min_views_per_feature = r.Integer("min_views_per_feature", t.min_views_per_feature, 1, 1000);
+  t.merge_distance_m = r.Number("merge_distance_m", t.merge_distance_m, 1e-4, 1.0);
+  r.Finish();
+  try {
+    t.Validate();
+  } catch (const std::invalid_argument& e) {
+    r.Fail("views", e.what());
+  }
+}
+
 void ReadHw(ConfigReader r, HwConfig& h) {
   h.er1_port = r.String("er1_port", h.er1_port);
   h.er1_baud = r.Integer("er1_baud", h.er1_baud, 1200, 4000000);
@@ -165,14 +188,6 @@ ExperimentConfig LoadExperimentConfig(const std::string& path,
     ring.Finish();
   }
   ReadPlanner(r.Sub("planner"), c.planner);
-  {
-    ConfigReader t = r.Sub("training");
-    c.training.views = t.Integer("views", c.training.views, 4, 3600);
-    c.training.radii_m = t.Numbers("radii_m", 0.2, 20.0);
-    c.training.camera_heights_m = t.Numbers("camera_heights_m", 0.05, 3.0);
-    t.Finish();
-  }
-
   // The model shown in simulation, by name.
   const std::string true_model = r.String("true_model", "");
   if (!true_model.empty()) {
@@ -195,6 +210,7 @@ ExperimentConfig LoadExperimentConfig(const std::string& path,
   c.sim.calibration_path = c.calibration_path;
   c.sim.camera_rate_hz = c.camera_rate_hz;
   ReadSim(r.Sub("sim"), c.sim);
+  ReadTraining(r.Sub("training"), c);
   ReadHw(r.Sub("hw"), c.hw);
   {
     ConfigReader rep = r.Sub("replay");

@@ -10,6 +10,7 @@
 #include "nbv/core/multi_model_tracker.h"
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/stereo_calibration.h"
+#include "nbv/core/training.h"
 #include "nbv/sim/sim_options.h"
 
 namespace nbv::experiments {
@@ -31,13 +32,6 @@ struct PlannerConfig {
   RingActionSpaceOptions ring;       ///< candidates, speed, action cost (X_BC from backend)
   NextBestViewPlannerOptions nbv;    ///< Monte Carlo samples, reference/fast mode, seed
   MultiModelTrackerOptions tracker;  ///< particles, noise, matcher, probability floor
-};
-
-/// training: — how the model database is built when missing or stale.
-struct TrainingConfig {
-  int views = 36;                                  ///< ring positions per radius and height
-  std::vector<double> radii_m;                     ///< empty = the ring radius
-  std::vector<double> camera_heights_m;            ///< empty = the robot's camera height
 };
 
 /// hw: — the hardware backend (read only when running on hardware).
@@ -67,7 +61,7 @@ struct ExperimentConfig {
   double camera_rate_hz = 5.0;
   double ring_radius_m = 1.0;
   PlannerConfig planner;
-  TrainingConfig training;
+  TrainingOptions training;   ///< the training phase (when the database must be built)
   sim::SimOptions sim;        ///< complete simulator options (model set, seed, ring, camera)
   HwConfig hw;
 };

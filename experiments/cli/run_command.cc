@@ -1,0 +1,62 @@
+#include <csignal>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "nbv/experiments/experiment_config.h"
+#include "nbv/experiments/experiment_runner.h"
+#include "stop_signal.h"
+
+namespace nbv::cli {
+namespace {
+
+std::string DefaultRunDir(const experiments::ExperimentConfig& c) {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", std::localtime(&now));
+  return "runs/" + std::filesystem::path(c.source_path).stem().string() + "-seed" +
+         std::to_string(c.seed) + "-" + stamp;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, int& status) {
+  CLI::App* sub = app.add_subcommand("run", "Run one experiment (Algorithm 1 in the loop)");
+  auto config = std::make_shared<std::string>();
+  auto backend = std::make_shared<std::string>();
+  auto overrides = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto no_figures = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  sub->add_option("config", *config, "experiment config (YAML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--backend", *backend, "override the config's backend")
+      ->check(CLI::IsMember({"sim", "hw", "replay"}));
+  sub->add_option("--set", *overrides, "override a config key: dotted.key=value (repeatable)");
+  sub->add_option("--out", *out, "run directory (default runs/<config>-seed<seed>-<time>)");
+  sub->add_flag("--no-figures", *no_figures, "do not draw the figures");
+  sub->add_flag("--quiet", *quiet, "no progress line");
+  sub->callback([=, &status] {
+    std::vector<std::string> sets = *overrides;
+    if (!backend->empty()) sets.push_back("backend=" + *backend);
+    const experiments::ExperimentConfig c = experiments::LoadExperimentConfig(*config, sets);
+    experiments::RunOptions options;
+    options.out_dir = out->empty() ? DefaultRunDir(c) : *out;
+    options.figures = !*no_figures;
+    options.progress = !*quiet;
+    StopSignal stop;
+    const experiments::RunOutcome o = experiments::RunExperiment(c, options, &stop.flag());
+    const auto& s = o.summary;
+    std::cout << "nbv run: " << (s.interrupted ? "interrupted" : "finished") << " after "
+              << s.simulated_duration_s << " s simulated (" << s.wall_time_s << " s wall), "
+              << s.decisions << " decisions\n"
+              << "  true model " << (s.true_model.empty() ? "(unknown)" : s.true_model)
+              << ", identified " << s.identified_model;
+    if (!s.true_model.empty()) std::cout << ", P(true) = " << s.p_true_final;
+    std::cout << "\n  results: " << o.out_dir << "/summary.json\n";
+    for (const std::string& f : o.figures) std::cout << "  figure:  " << f << "\n";
+    status = s.interrupted ? 130 : 0;
+  });
+}
+
+}  // namespace nbv::cli

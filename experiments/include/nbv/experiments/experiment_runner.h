@@ -1,0 +1,57 @@
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "nbv/core/backend.h"
+#include "nbv/core/model_database.h"
+#include "nbv/core/next_best_view_planner.h"
+#include "nbv/experiments/experiment_config.h"
+#include "nbv/experiments/run_summary.h"
+
+namespace nbv::experiments {
+
+/// How `nbv run` runs one experiment.
+struct RunOptions {
+  std::string out_dir;          ///< the run directory (created; must not hold a finished run)
+  bool figures = true;          ///< draw fig2.png and fig3.png with experiments/plot/nbv_figures.py
+  bool progress = true;         ///< a progress line on stderr
+};
+
+/// What a finished (or interrupted) run produced.
+struct RunOutcome {
+  RunSummary summary;
+  std::string out_dir;
+  std::vector<std::string> figures;  ///< paths of the figures drawn
+};
+
+/// The backend the config names: sim (SimBackend from config.sim), hw or replay.
+/// Throws std::runtime_error naming the backend when it cannot be created.
+std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config);
+
+/// The trained model database for the config's model set: loaded from
+/// config.database_path when it was built from this model set, otherwise trained on the
+/// config's backend (the simulator's training stage) and saved there first.
+ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose);
+
+/// The planner config.planner.kind names. The information-gain planner is `recognizer`
+/// itself (nullptr is returned: use it); baselines are new objects deciding over the same
+/// action space.
+std::unique_ptr<ActionPlanner> MakeBaselinePlanner(const ExperimentConfig& config,
+                                                   const ModelDatabase& database,
+                                                   const Eigen::Isometry3d& X_BC);
+
+/// Runs the experiment: database, backend, the Agent loop until duration_s or until `stop`
+/// turns true (Ctrl-C), writing the run directory as it goes, then summary.json and the
+/// figures. The robot is stopped on every way out.
+RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
+                         const std::atomic<bool>* stop = nullptr);
+
+/// Draws a run's (mode "run") or a sweep's (mode "sweep") figures with Debian's python3 and
+/// matplotlib; returns the PNG paths it printed. Throws std::runtime_error when the
+/// script fails or /usr/bin/python3 is missing.
+std::vector<std::string> DrawFigures(const std::string& mode, const std::string& dir);
+
+}  // namespace nbv::experiments

@@ -1,0 +1,196 @@
+#include "nbv/experiments/experiment_runner.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "nbv/core/agent.h"
+#include "nbv/core/baseline_planners.h"
+#include "nbv/core/stereo_feature_extractor.h"
+#include "nbv/core/training.h"
+#include "nbv/experiments/run_directory.h"
+#include "nbv/sim/sim_backend.h"
+
+namespace nbv::experiments {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Writes every record to the run directory and keeps them for the summary.
+class RunRecorder final : public AgentObserver {
+ public:
+  RunRecorder(RunDirectory& dir, const ExperimentConfig& config, bool progress)
+      : dir_(dir), config_(config), progress_(progress),
+        start_(std::chrono::steady_clock::now()) {}
+
+  void OnFrame(const FrameRecord& record) override {
+    dir_.WriteFrame(record);
+    frames_.push_back(record);
+    const double wall = WallSeconds();
+    if (progress_ && wall - last_print_ >= 1.0) {
+      last_print_ = wall;
+      PrintProgress(record);
+    }
+  }
+  void OnDecision(const DecisionRecord& record, const cv::Mat& left) override {
+    dir_.WriteDecision(record);
+    dir_.WriteDecisionImage(record.decision, left);
+    decisions_.push_back(record);
+  }
+  void PrintProgress(const FrameRecord& r) const {
+    std::ostringstream os;
+    os.precision(3);
+    os << "\rnbv run: t = " << r.stamp_s << " / " << config_.duration_s << " s, "
+       << decisions_.size() << " decisions, H = " << r.entropy_bits << " bits, P =";
+    for (size_t i = 0; i < r.models.size(); ++i) {
+      os << " " << config_.model_set.models[i].name << ":" << r.models[i].probability;
+    }
+    std::cerr << os.str() << "   " << std::flush;
+  }
+  double WallSeconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  const std::vector<FrameRecord>& frames() const { return frames_; }
+  const std::vector<DecisionRecord>& decisions() const { return decisions_; }
+
+ private:
+  RunDirectory& dir_;
+  const ExperimentConfig& config_;
+  bool progress_;
+  std::chrono::steady_clock::time_point start_;
+  double last_print_ = -1e9;
+  std::vector<FrameRecord> frames_;
+  std::vector<DecisionRecord> decisions_;
+};
+
+TrainingOptions TrainingOptionsFor(const ExperimentConfig& config) {
+  TrainingOptions t = config.training;
+  return t;
+}
+
+}  // namespace
+
+std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config) {
+  switch (config.backend) {
+    case BackendKind::kSim:
+      return sim::MakeSimBackend(config.sim);
+    case BackendKind::kHw:
+      throw std::runtime_error("backend 'hw' is not wired into nbv run yet (issue 7)");
+    case BackendKind::kReplay:
+      throw std::runtime_error("backend 'replay' is not wired into nbv run yet (issue 7)");
+  }
+  throw std::runtime_error("unknown backend");
+}
+
+ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose) {
+  const std::string stale = DatabaseStaleReason(config.database_path, config.model_set);
+  if (!stale.empty() && verbose) {
+    std::cerr << "nbv: training the model database (" << stale << ")\n";
+  }
+  if (!stale.empty() && config.backend != BackendKind::kSim) {
+    throw std::runtime_error("model database '" + config.database_path + "': " + stale +
+                             "; train it first (nbv train) — automatic training runs in "
+                             "simulation only");
+  }
+  fs::create_directories(fs::absolute(config.database_path).parent_path());
+  auto progress = [verbose](const TrainingProgress& p) {
+    if (!verbose) return;
+    if (p.model_done) {
+      std::cerr << "\rnbv train: " << p.model_name << " done, " << p.model_features
+                << " features                    \n";
+    } else {
+      std::cerr << "\rnbv train: model " << p.model + 1 << "/" << p.num_models << " ("
+                << p.model_name << "), view " << p.view << "/" << p.num_views << ", "
+                << p.view_features << " features" << std::flush;
+    }
+  };
+  return LoadOrTrainModelDatabase(
+      config.database_path, config.model_set,
+      [&config] { return sim::MakeSimTrainingStage(config.sim); }, TrainingOptionsFor(config),
+      progress);
+}
+
+std::unique_ptr<ActionPlanner> MakeBaselinePlanner(const ExperimentConfig& config,
+                                                   const ModelDatabase& database,
+                                                   const Eigen::Isometry3d& X_BC) {
+  RingActionSpaceOptions ring = config.planner.ring;
+  ring.X_BC = X_BC;
+  auto actions = std::make_unique<RingActionSpace>(ring);
+  const std::string& kind = config.planner.kind;
+  if (kind == "information_gain") return nullptr;
+  if (kind == "random") return std::make_unique<RandomPlanner>(std::move(actions), config.seed);
+  if (kind == "fixed_sweep") {
+    return std::make_unique<FixedSweepPlanner>(std::move(actions), config.planner.fixed_sweep_step_rad);
+  }
+  if (kind == "greedy") return std::make_unique<GreedyMostLikelyPlanner>(database, std::move(actions));
+  throw std::runtime_error("planner.kind '" + kind + "' is not one of: information_gain, "
+                           "random, fixed_sweep, greedy");
+}
+
+std::vector<std::string> DrawFigures(const std::string& mode, const std::string& dir) {
+  const std::string python = "/usr/bin/python3";
+  const std::string script = std::string(NBV_SOURCE_DIR) + "/experiments/plot/nbv_figures.py";
+  if (!fs::exists(python)) {
+    throw std::runtime_error("figures: " + python + " not found (install python3-matplotlib)");
+  }
+  const std::string command = python + " '" + script + "' " + mode + " '" + dir + "' 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) throw std::runtime_error("figures: cannot run " + command);
+  std::string output;
+  char buffer[512];
+  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  if (status != 0) throw std::runtime_error("figures: " + script + " failed:\n" + output);
+  std::vector<std::string> paths;
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.size() > 4 && line.substr(line.size() - 4) == ".png") paths.push_back(line);
+  }
+  return paths;
+}
+
+RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
+                         const std::atomic<bool>* stop) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const ModelDatabase database = PrepareDatabase(config, options.progress);
+
+  std::vector<std::string> names;
+  for (const ModelSpec& m : config.model_set.models) names.push_back(m.name);
+  RunDirectory dir(options.out_dir, names);
+  dir.WriteConfig(config.resolved_yaml);
+
+  std::unique_ptr<Backend> backend = MakeBackend(config);
+  RingActionSpaceOptions ring = config.planner.ring;
+  ring.X_BC = backend->X_BC();
+  NextBestViewPlanner recognizer(database, std::make_unique<RingActionSpace>(ring),
+                                 config.planner.nbv, config.planner.tracker);
+  std::unique_ptr<ActionPlanner> baseline = MakeBaselinePlanner(config, database, backend->X_BC());
+  ActionPlanner& planner = baseline ? *baseline : recognizer;
+  const StereoFeatureExtractor extractor(config.training.features);
+
+  AgentOptions agent_options;
+  agent_options.duration_s = config.duration_s;
+  agent_options.settle_frames = config.planner.settle_frames;
+  Agent agent(*backend, extractor, recognizer, planner, agent_options);
+  RunRecorder recorder(dir, config, options.progress);
+  agent.Run(&recorder, stop);
+  if (options.progress) std::cerr << "\n";
+
+  RunOutcome outcome;
+  outcome.out_dir = dir.dir();
+  outcome.summary = Summarize(config.model_set, config.true_model, recorder.frames(),
+                              recorder.decisions(), config.planner.identify_threshold);
+  outcome.summary.planner = planner.name();
+  outcome.summary.seed = config.seed;
+  outcome.summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  outcome.summary.interrupted = stop != nullptr && stop->load();
+  dir.WriteSummary(outcome.summary);
+  if (options.figures) outcome.figures = DrawFigures("run", dir.dir());
+  return outcome;
+}
+
+}  // namespace nbv::experiments
