@@ -1,0 +1,152 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "nbv/core/measurement.h"
+#include "nbv/core/model_database.h"
+#include "nbv/core/model_set.h"
+#include "nbv/core/stereo_feature_extractor.h"
+#include "nbv/core/training_stage.h"
+#include "nbv/core/view_table.h"
+
+namespace nbv {
+
+/// How the training phase looks at each model (paper Sec. IV-A: "the database of features
+/// for each model was generated during an off-line training phase in which the robot was
+/// allowed to learn each object from varying viewpoints").
+///
+/// Viewpoints: for every distance d and height h, `num_azimuths` camera positions evenly
+/// round the object at p_OC = (d cos a, d sin a, h) in the object frame O, azimuth a from
+/// `first_azimuth_rad`, each looking at the object's z axis, pitched down by
+/// `pitch_down_rad` from horizontal (0: optical axis horizontal, like the ER-1's head).
+struct TrainingOptions {
+  std::vector<double> distances_m = {0.85, 1.0, 1.15};  ///< camera to O's z axis (m), > 0
+  /// Height of the optical centre above O's origin (m). Default: the ER-1 camera (0.32 m)
+  /// over an object standing on the 0.10 m turntable.
+  std::vector<double> heights_m = {0.22};
+  int num_azimuths = 36;           ///< views per (distance, height), >= 1
+  double first_azimuth_rad = 0.0;  ///< azimuth of the first view (rad)
+  double pitch_down_rad = 0.0;     ///< downward pitch of the optical axis (rad), |.| < pi/2
+  /// Where the model is shown (O in W). Default: origin, z up.
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+
+  StereoFeatureOptions features;  ///< the stereo front end used for training
+
+  /// Only features inside the model's bounding box ([-sx/2, sx/2] x [-sy/2, sy/2] x
+  /// [0, sz] in O) grown by this margin are kept: background and the floor are not the
+  /// model (m), >= 0.
+  double bounding_box_margin_m = 0.01;
+  /// Two observations (from different views) are the same model feature when their points
+  /// in O are closer than this (m), > 0 ...
+  double merge_distance_m = 0.01;
+  /// ... and their descriptors closer than this (L2, OpenCV SIFT scale), > 0.
+  double merge_descriptor_distance = 250.0;
+  /// A model feature must be seen in at least this many views, >= 1: drops one-off
+  /// noise features.
+  int min_views_per_feature = 2;
+
+  ViewTableGrid view_table_grid;  ///< how the view tables catalogue relative poses
+  /// Noise given to a view-table entry whose feature was seen only once in a bin, per axis
+  /// of C (m), > 0. Otherwise the RMS training residual is used.
+  Eigen::Vector3d default_sigma_C = Eigen::Vector3d::Constant(0.005);
+
+  /// Throws std::invalid_argument naming the field and value.
+  void Validate() const;
+  int num_views() const {
+    return static_cast<int>(distances_m.size() * heights_m.size()) * num_azimuths;
+  }
+};
+
+/// The camera poses X_OC (left optical frame C in O) of the training views, in the order
+/// they are taken: distance-major, then height, then azimuth.
+std::vector<Eigen::Isometry3d> TrainingViewpoints(const TrainingOptions& options);
+
+/// A camera pose X_OC at p_OC looking towards the point `target_O`, optical y axis as close
+/// to -z_O (down) as the direction allows (image upright). Throws std::invalid_argument when
+/// the camera would look straight up or down.
+Eigen::Isometry3d LookAt(const Eigen::Vector3d& p_OC, const Eigen::Vector3d& target_O);
+
+/// One stereo feature of one training view, brought into the object frame.
+struct TrainingObservation {
+  int view = 0;                                   ///< training view index
+  Eigen::Vector3d p_O = Eigen::Vector3d::Zero();  ///< point in O (m)
+  Eigen::Vector3d p_C = Eigen::Vector3d::Zero();  ///< the measured point in C (m)
+  cv::Mat descriptor;                             ///< 1 x 128, CV_32F
+};
+
+/// A model feature merged from observations in several views.
+struct MergedFeature {
+  Eigen::Vector3d p_O = Eigen::Vector3d::Zero();  ///< mean of the observations' p_O (m)
+  cv::Mat descriptor;                             ///< mean descriptor, 1 x 128 CV_32F
+  std::vector<int> observations;                  ///< indices into the observations, by view
+};
+
+/// Merges observations across views by position and descriptor: in view order, each
+/// observation joins the existing feature whose mean point is within merge_distance_m and
+/// whose mean descriptor is closest (and within merge_descriptor_distance), never two
+/// observations of one view in one feature; otherwise it starts a new feature. Features
+/// seen in fewer than min_views_per_feature views are dropped. Deterministic.
+std::vector<MergedFeature> MergeObservations(const std::vector<TrainingObservation>& observations,
+                                             const TrainingOptions& options);
+
+/// Face label of a point of a box-shaped model: the side of the bounding box it is
+/// nearest, 0..5 = +x, -x, +y, -y, +z (top), -z (bottom). Stored with each database feature.
+int BoxFaceLabel(const Eigen::Vector3d& p_O, const Eigen::Vector3d& size_m);
+
+/// What the training phase reports while it works (shown on stderr by `nbv train`).
+struct TrainingProgress {
+  int model = 0;           ///< index of the model being trained
+  int num_models = 0;
+  std::string model_name;
+  int view = 0;            ///< views done for this model (1..num_views)
+  int num_views = 0;
+  int view_features = 0;   ///< stereo features on the model in the last view
+  bool model_done = false; ///< true once per model, after merging
+  int model_features = 0;  ///< merged features of the model (when model_done)
+};
+using TrainingProgressCallback = std::function<void(const TrainingProgress&)>;
+
+/// Per-model statistics of a training run.
+struct TrainingModelSummary {
+  std::string name;
+  int views = 0;
+  int observations = 0;     ///< stereo features inside the bounding box, over all views
+  int merged_features = 0;  ///< features written to the database
+  double median_views_per_feature = 0.0;
+};
+
+/// The training phase: for each model of `set`, shows it at options.X_WO on `stage`,
+/// moves the camera to every training viewpoint (X_WC = X_WO * X_OC, using the pose the
+/// stage reports it reached), extracts stereo features, brings them into O, merges them
+/// across views and builds the view table from the same views (relative pose X_CO of each
+/// view, which merged features were detected there, their residuals). The database records
+/// set.Fingerprint(). Deterministic: the same stage output gives the same database.
+/// Throws std::invalid_argument for bad options or a set that fails Validate(), and
+/// std::runtime_error when a model yields no features (naming it).
+ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
+                                 const TrainingOptions& options,
+                                 const TrainingProgressCallback& progress = {},
+                                 std::vector<TrainingModelSummary>* summary = nullptr);
+
+/// Why a database at `path` cannot be used for `set`, or "" when it can: missing file,
+/// unreadable / corrupt / truncated (ModelDatabase::Load's message), or built from another
+/// model set (CheckBuiltFrom's message). `nbv run` retrains when this is not empty.
+std::string DatabaseStaleReason(const std::string& path, const ModelSet& set);
+
+/// Loads the database at `path` when it is usable for `set`; otherwise trains one on the
+/// stage `make_stage()` creates, saves it to `path` and returns it. `retrained` (optional)
+/// tells which happened.
+ModelDatabase LoadOrTrainModelDatabase(
+    const std::string& path, const ModelSet& set,
+    const std::function<std::unique_ptr<TrainingStage>()>& make_stage,
+    const TrainingOptions& options, const TrainingProgressCallback& progress = {},
+    bool* retrained = nullptr);
+
+}  // namespace nbv
