@@ -1,0 +1,85 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "nbv/hw/er1_protocol.h"
+#include "nbv/hw/serial_port.h"
+
+namespace nbv::hw {
+
+/// Robot constants and link settings of an ER-1 (the config's `hw:` section). Defaults are
+/// Player's er1 driver values (shared/reference/hardware.md).
+struct Er1Options {
+  SerialPortOptions serial;            ///< port (/dev/ttyUSB0), 230400 baud, DTR toggle
+  double metres_per_tick = 5.8351e-6;  ///< wheel travel per encoder tick (older: 6.028e-6, 5.7e-6)
+  double axle_length_m = 0.38;         ///< wheel separation (m)
+  double wheel_radius_m = 0.055;       ///< (m), informational
+  double max_wheel_speed_mps = 0.5;    ///< commands are scaled down to this (m/s)
+  int left_sign = -1;                  ///< axis 0 direction (Player: -1, the left motor is mirrored)
+  int right_sign = 1;                  ///< axis 1 direction
+  double reply_timeout_s = 0.05;       ///< a reply not complete after this is a fault (s)
+  bool read_position_twice = true;     ///< Player discards the first position reply
+  bool use_actual_position = false;    ///< GETACTUALPOS instead of Player's GETCMDPOS
+  std::int32_t motor_command = 0x6590; ///< SETMOTORCMD when starting to drive (Player)
+  std::int32_t acceleration = 0x7E;    ///< SETACCEL when driving (Player)
+
+  /// Throws std::invalid_argument naming the field and value.
+  void Validate() const;
+};
+
+/// Signed encoder counts of both wheels, + forward (axis signs applied).
+struct Er1Ticks {
+  std::int32_t left = 0;
+  std::int32_t right = 0;
+};
+
+/// The Robot Control Module protocol over a serial port: one command, one reply, its
+/// checksum verified. Every public method is thread-safe (one mutex per driver) and
+/// throws Er1Error naming the port and command on a timeout, short reply, bad checksum
+/// or hang-up. Before each command stale input is discarded, so a late or partial reply
+/// never shifts later replies.
+class Er1Driver {
+ public:
+  /// Opens the port (std::runtime_error naming it when it cannot be opened).
+  explicit Er1Driver(const Er1Options& options);
+
+  /// Player's init: GETVERSION per axis, then per axis RESET, SETMOTORCMD 0,
+  /// SETLIMITSWITCHMODE 0, SETPROFILEMODE 1, SETVEL 0, SETACCEL 0, SETDECEL 0, then UPDATE
+  /// both. Returns the version word of axis 0.
+  std::int32_t Initialize();
+  /// Commands wheel speeds (m/s, + forward), scaled together so neither exceeds
+  /// max_wheel_speed_mps: per axis GETEVENTSTATUS, RESETEVENTSTATUS, (when starting from
+  /// rest SETMOTORCMD and SETPROFILEMODE 1), SETVEL speed/metres_per_tick*sign, SETACCEL,
+  /// then UPDATE both (Player's SetVelocity).
+  void SetWheelSpeeds(double left_mps, double right_mps);
+  /// Player's stop: per axis RESETEVENTSTATUS, SETVEL 0, UPDATE, RESET. Throws on failure.
+  void Stop();
+  /// Best-effort stop that never throws: sends SETVEL 0 and UPDATE to both axes first (so a
+  /// failure on one axis still stops the other), then RESET; returns "" on success or the
+  /// errors joined.
+  std::string StopNoThrow() noexcept;
+  /// Encoder positions (GETCMDPOS, or GETACTUALPOS), read twice as Player does.
+  Er1Ticks ReadTicks();
+  /// One raw exchange.
+  Er1Reply Transact(const Er1Command& command);
+  /// Reopens the port after a hang-up (a re-plugged USB adapter).
+  void Reconnect();
+
+  /// The SETVEL argument for a wheel speed on `axis_sign` (Player: speed / metres_per_tick).
+  std::int32_t VelocityUnits(double speed_mps, int axis_sign) const;
+  const Er1Options& options() const { return options_; }
+  int dtr_failures() const;
+
+ private:
+  Er1Reply TransactLocked(const Er1Command& command);
+
+  Er1Options options_;
+  mutable std::mutex mutex_;
+  std::unique_ptr<SerialPort> port_;
+  bool stopped_ = true;
+};
+
+}  // namespace nbv::hw

@@ -1,0 +1,190 @@
+#include "nbv/hw/er1_driver.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace nbv::hw {
+namespace {
+
+[[noreturn]] void Bad(const std::string& field, double value, const std::string& allowed) {
+  std::ostringstream os;
+  os << "hw.er1." << field << " = " << value << " is invalid: " << allowed;
+  throw std::invalid_argument(os.str());
+}
+
+}  // namespace
+
+void Er1Options::Validate() const {
+  serial.Validate();
+  if (!(metres_per_tick > 0) || !(metres_per_tick < 1e-3)) {
+    Bad("metres_per_tick", metres_per_tick, "must be in (0, 1e-3) m (Player: 5.8351e-6)");
+  }
+  if (!(axle_length_m > 0) || !std::isfinite(axle_length_m)) Bad("axle_length_m", axle_length_m, "must be > 0");
+  if (!(wheel_radius_m > 0) || !std::isfinite(wheel_radius_m)) Bad("wheel_radius_m", wheel_radius_m, "must be > 0");
+  if (!(max_wheel_speed_mps > 0) || !std::isfinite(max_wheel_speed_mps)) {
+    Bad("max_wheel_speed_mps", max_wheel_speed_mps, "must be > 0");
+  }
+  if (left_sign != 1 && left_sign != -1) Bad("left_sign", left_sign, "must be +1 or -1");
+  if (right_sign != 1 && right_sign != -1) Bad("right_sign", right_sign, "must be +1 or -1");
+  if (!(reply_timeout_s > 0) || !(reply_timeout_s <= 5)) {
+    Bad("reply_timeout_s", reply_timeout_s, "must be in (0, 5] s");
+  }
+  if (motor_command < 0 || motor_command > 0xFFFF) Bad("motor_command", motor_command, "must be in [0, 0xFFFF]");
+  if (acceleration < 0) Bad("acceleration", acceleration, "must be >= 0");
+  if (max_wheel_speed_mps / metres_per_tick > 2.0e9) {
+    Bad("max_wheel_speed_mps", max_wheel_speed_mps, "overflows SETVEL's 32-bit argument");
+  }
+}
+
+Er1Driver::Er1Driver(const Er1Options& options) : options_(options) {
+  options_.Validate();
+  port_ = std::make_unique<SerialPort>(options_.serial);
+}
+
+int Er1Driver::dtr_failures() const {
+  std::lock_guard lock(mutex_);
+  return port_->dtr_failures();
+}
+
+Er1Reply Er1Driver::Transact(const Er1Command& command) {
+  std::lock_guard lock(mutex_);
+  return TransactLocked(command);
+}
+
+Er1Reply Er1Driver::TransactLocked(const Er1Command& command) {
+  const std::vector<std::uint8_t> packet = EncodeEr1Command(command);
+  const std::string where = "ER-1 on '" + options_.serial.path + "', " + command.ToString();
+  try {
+    port_->DiscardInput();
+    port_->Write(packet);
+    const int expected = Er1ReplyBytes(command.opcode);
+    const std::vector<std::uint8_t> reply =
+        port_->Read(static_cast<std::size_t>(expected), options_.reply_timeout_s);
+    if (reply.empty()) {
+      std::ostringstream os;
+      os << where << ": no reply within " << options_.reply_timeout_s * 1e3 << " ms";
+      throw Er1Error(Er1Fault::kTimeout, os.str());
+    }
+    return DecodeEr1Reply(command.opcode, reply);
+  } catch (const Er1Error& e) {
+    if (std::string(e.what()).rfind("ER-1 on", 0) == 0) throw;
+    throw Er1Error(e.fault(), where + ": " + e.what());
+  }
+}
+
+std::int32_t Er1Driver::Initialize() {
+  std::lock_guard lock(mutex_);
+  const std::int32_t version =
+      TransactLocked({kEr1LeftAxis, Er1Opcode::kGetVersion, 0}).Value();
+  TransactLocked({kEr1RightAxis, Er1Opcode::kGetVersion, 0});
+  for (std::uint8_t axis : {kEr1LeftAxis, kEr1RightAxis}) {
+    TransactLocked({axis, Er1Opcode::kReset, 0});
+    TransactLocked({axis, Er1Opcode::kSetMotorCmd, 0});
+    TransactLocked({axis, Er1Opcode::kSetLimitSwitchMode, 0});
+    TransactLocked({axis, Er1Opcode::kSetProfileMode, 1});
+    TransactLocked({axis, Er1Opcode::kSetVel, 0});
+    TransactLocked({axis, Er1Opcode::kSetAccel, 0});
+    TransactLocked({axis, Er1Opcode::kSetDecel, 0});
+  }
+  TransactLocked({kEr1LeftAxis, Er1Opcode::kUpdate, 0});
+  TransactLocked({kEr1RightAxis, Er1Opcode::kUpdate, 0});
+  stopped_ = true;
+  return version;
+}
+
+std::int32_t Er1Driver::VelocityUnits(double speed_mps, int axis_sign) const {
+  return axis_sign * static_cast<std::int32_t>(speed_mps / options_.metres_per_tick);
+}
+
+void Er1Driver::SetWheelSpeeds(double left_mps, double right_mps) {
+  if (!std::isfinite(left_mps) || !std::isfinite(right_mps)) {
+    throw std::invalid_argument("ER-1: wheel speeds must be finite, got " +
+                                std::to_string(left_mps) + ", " + std::to_string(right_mps));
+  }
+  // Player's per-wheel sanity check: scale both so the faster wheel is at the limit.
+  const double limit = options_.max_wheel_speed_mps;
+  const double fastest = std::max(std::abs(left_mps), std::abs(right_mps));
+  if (fastest > limit) {
+    left_mps *= limit / fastest;
+    right_mps *= limit / fastest;
+  }
+  std::lock_guard lock(mutex_);
+  const struct {
+    std::uint8_t axis;
+    double speed;
+    int sign;
+  } wheels[2] = {{kEr1LeftAxis, left_mps, options_.left_sign},
+                 {kEr1RightAxis, right_mps, options_.right_sign}};
+  for (const auto& w : wheels) {
+    TransactLocked({w.axis, Er1Opcode::kGetEventStatus, 0});
+    if (stopped_) {
+      TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0300});
+      TransactLocked({w.axis, Er1Opcode::kSetMotorCmd, options_.motor_command});
+      TransactLocked({w.axis, Er1Opcode::kSetProfileMode, 1});
+    } else {
+      TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0700});
+    }
+    TransactLocked({w.axis, Er1Opcode::kSetVel, VelocityUnits(w.speed, w.sign)});
+    TransactLocked({w.axis, Er1Opcode::kSetAccel, options_.acceleration});
+  }
+  TransactLocked({kEr1LeftAxis, Er1Opcode::kUpdate, 0});
+  TransactLocked({kEr1RightAxis, Er1Opcode::kUpdate, 0});
+  stopped_ = false;
+}
+
+void Er1Driver::Stop() {
+  std::lock_guard lock(mutex_);
+  for (std::uint8_t axis : {kEr1LeftAxis, kEr1RightAxis}) {
+    TransactLocked({axis, Er1Opcode::kResetEventStatus, 0x0700});
+    TransactLocked({axis, Er1Opcode::kSetVel, 0});
+    TransactLocked({axis, Er1Opcode::kUpdate, 0});
+    TransactLocked({axis, Er1Opcode::kReset, 0});
+  }
+  stopped_ = true;
+}
+
+std::string Er1Driver::StopNoThrow() noexcept {
+  std::string errors;
+  try {
+    std::lock_guard lock(mutex_);
+    auto attempt = [&](const Er1Command& c) {
+      try {
+        TransactLocked(c);
+        return true;
+      } catch (const std::exception& e) {
+        if (!errors.empty()) errors += "; ";
+        errors += e.what();
+        return false;
+      }
+    };
+    // Zero velocity and latch it on both axes before anything else.
+    for (std::uint8_t axis : {kEr1LeftAxis, kEr1RightAxis}) {
+      attempt({axis, Er1Opcode::kSetVel, 0});
+      attempt({axis, Er1Opcode::kUpdate, 0});
+    }
+    for (std::uint8_t axis : {kEr1LeftAxis, kEr1RightAxis}) attempt({axis, Er1Opcode::kReset, 0});
+    stopped_ = true;
+  } catch (...) {
+    if (errors.empty()) errors = "ER-1 stop failed";
+  }
+  return errors;
+}
+
+Er1Ticks Er1Driver::ReadTicks() {
+  std::lock_guard lock(mutex_);
+  const Er1Opcode op = options_.use_actual_position ? Er1Opcode::kGetActualPos : Er1Opcode::kGetCmdPos;
+  Er1Ticks ticks;
+  const int reads = options_.read_position_twice ? 2 : 1;
+  for (int i = 0; i < reads; ++i) {
+    ticks.left = options_.left_sign * TransactLocked({kEr1LeftAxis, op, 0}).Value();
+    ticks.right = options_.right_sign * TransactLocked({kEr1RightAxis, op, 0}).Value();
+  }
+  return ticks;
+}
+
+void Er1Driver::Reconnect() {
+  std::lock_guard lock(mutex_);
+  port_->Reopen();
+}
+
+}  // namespace nbv::hw

@@ -1,0 +1,224 @@
+// The ER-1 driver against the emulated Robot Control Module on a pseudo-terminal.
+#include "nbv/hw/er1_driver.h"
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "nbv/hw/er1_emulator.h"
+
+namespace nbv::hw {
+namespace {
+
+using std::chrono::steady_clock;
+
+Er1Options TestOptions(const Er1Emulator& emulator) {
+  Er1Options o;
+  o.serial.path = emulator.port_path();
+  o.reply_timeout_s = 0.03;
+  return o;
+}
+
+bool WaitFor(const std::function<bool()>& condition, double timeout_s) {
+  const auto deadline = steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (steady_clock::now() < deadline) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return condition();
+}
+
+std::vector<Er1Command> Commands(const Er1Emulator& emulator, std::size_t from = 0) {
+  std::vector<Er1Command> out;
+  const auto log = emulator.log();
+  for (std::size_t i = from; i < log.size(); ++i) out.push_back(log[i].command);
+  return out;
+}
+
+TEST(Er1Options, DefaultsArePlayersAndValidateNamesTheBadField) {
+  const Er1Options o;
+  EXPECT_NO_THROW(o.Validate());
+  EXPECT_DOUBLE_EQ(o.metres_per_tick, 5.8351e-6);
+  EXPECT_DOUBLE_EQ(o.axle_length_m, 0.38);
+  EXPECT_EQ(o.serial.baud, 230400);
+  EXPECT_EQ(o.left_sign, -1);
+  EXPECT_EQ(o.right_sign, 1);
+  EXPECT_TRUE(o.serial.toggle_dtr);
+  Er1Options bad = o;
+  bad.left_sign = 0;
+  try {
+    bad.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("left_sign"), std::string::npos) << e.what();
+  }
+  bad = o;
+  bad.serial.baud = 12345;
+  try {
+    bad.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("12345"), std::string::npos) << e.what();
+  }
+  bad = o;
+  bad.metres_per_tick = -1;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+}
+
+TEST(Er1Driver, MissingPortIsAClearError) {
+  Er1Options o;
+  o.serial.path = "/tmp/nbv_no_such_dir/ttyUSB9";
+  try {
+    Er1Driver driver(o);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/tmp/nbv_no_such_dir/ttyUSB9"), std::string::npos);
+  }
+}
+
+TEST(Er1Driver, InitializeSendsPlayersSequenceAndToleratesDtrOnAPty) {
+  Er1Emulator emulator;
+  Er1Driver driver(TestOptions(emulator));
+  EXPECT_EQ(driver.Initialize(), Er1EmulatorOptions{}.version_word);
+  std::vector<Er1Command> expected = {{0, Er1Opcode::kGetVersion, 0},
+                                      {1, Er1Opcode::kGetVersion, 0}};
+  for (std::uint8_t axis : {0, 1}) {
+    expected.push_back({axis, Er1Opcode::kReset, 0});
+    expected.push_back({axis, Er1Opcode::kSetMotorCmd, 0});
+    expected.push_back({axis, Er1Opcode::kSetLimitSwitchMode, 0});
+    expected.push_back({axis, Er1Opcode::kSetProfileMode, 1});
+    expected.push_back({axis, Er1Opcode::kSetVel, 0});
+    expected.push_back({axis, Er1Opcode::kSetAccel, 0});
+    expected.push_back({axis, Er1Opcode::kSetDecel, 0});
+  }
+  expected.push_back({0, Er1Opcode::kUpdate, 0});
+  expected.push_back({1, Er1Opcode::kUpdate, 0});
+  EXPECT_EQ(Commands(emulator), expected);
+  EXPECT_EQ(emulator.rejected_packets(), 0);
+  EXPECT_TRUE(emulator.motors_stopped());
+  // Every write toggled DTR; on a pty the ioctl fails and that must not matter.
+  RecordProperty("dtr_failures", driver.dtr_failures());
+}
+
+TEST(Er1Driver, DriveLatchesSignedVelocitiesAndOdometryMatchesTheEmulatorsTicks) {
+  Er1Emulator emulator;
+  const Er1Options options = TestOptions(emulator);
+  Er1Driver driver(options);
+  driver.Initialize();
+  const std::size_t before = emulator.log().size();
+  driver.SetWheelSpeeds(0.2, 0.3);
+  // Velocities are latched only by UPDATE, the last two commands, one per axis.
+  const auto sent = Commands(emulator, before);
+  ASSERT_GE(sent.size(), 2u);
+  EXPECT_EQ(sent[sent.size() - 2], (Er1Command{0, Er1Opcode::kUpdate, 0}));
+  EXPECT_EQ(sent.back(), (Er1Command{1, Er1Opcode::kUpdate, 0}));
+  const std::int32_t left_units = -static_cast<std::int32_t>(0.2 / options.metres_per_tick);
+  const std::int32_t right_units = static_cast<std::int32_t>(0.3 / options.metres_per_tick);
+  EXPECT_EQ(emulator.axis(0).active_velocity, left_units);  // left axis inverted
+  EXPECT_EQ(emulator.axis(1).active_velocity, right_units);
+  EXPECT_EQ(emulator.axis(0).motor_command, 0x6590);
+  EXPECT_EQ(emulator.axis(0).acceleration, 0x7E);
+
+  const auto t0 = steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(120));
+  driver.SetWheelSpeeds(0.0, 0.0);  // zero velocity, no RESET: positions stay
+  const double elapsed = std::chrono::duration<double>(steady_clock::now() - t0).count();
+  ASSERT_TRUE(emulator.motors_stopped());
+
+  const Er1Ticks ticks = driver.ReadTicks();
+  EXPECT_EQ(ticks.left, -emulator.position(0));
+  EXPECT_EQ(ticks.right, emulator.position(1));
+  // Distance travelled is speed x time (loose: the exact time between UPDATEs is unknown).
+  EXPECT_NEAR(ticks.left * options.metres_per_tick, 0.2 * elapsed, 0.2 * 0.03);
+  EXPECT_NEAR(ticks.right * options.metres_per_tick, 0.3 * elapsed, 0.3 * 0.03);
+  EXPECT_GT(ticks.right, ticks.left);
+
+  driver.Stop();
+  EXPECT_TRUE(emulator.motors_stopped());
+  EXPECT_EQ(emulator.axis(0).resets, 2);  // init + stop
+  const auto tail = Commands(emulator, emulator.log().size() - 8);
+  EXPECT_EQ(tail[1], (Er1Command{0, Er1Opcode::kSetVel, 0}));
+  EXPECT_EQ(tail[2], (Er1Command{0, Er1Opcode::kUpdate, 0}));
+  EXPECT_EQ(tail[3], (Er1Command{0, Er1Opcode::kReset, 0}));
+  EXPECT_EQ(tail[7], (Er1Command{1, Er1Opcode::kReset, 0}));
+}
+
+TEST(Er1Driver, WheelSpeedsAreScaledTogetherToTheLimit) {
+  Er1Emulator emulator;
+  const Er1Options options = TestOptions(emulator);
+  Er1Driver driver(options);
+  driver.Initialize();
+  driver.SetWheelSpeeds(1.0, -0.5);  // limit 0.5 m/s: becomes 0.5, -0.25
+  EXPECT_EQ(emulator.axis(0).active_velocity, driver.VelocityUnits(0.5, -1));
+  EXPECT_EQ(emulator.axis(1).active_velocity, driver.VelocityUnits(-0.25, 1));
+  driver.Stop();
+}
+
+// Each fault: detected (the right Er1Fault), reported (text names the port and command),
+// and the motors end stopped.
+struct FaultCase {
+  const char* name;
+  Er1Fault fault;
+  std::function<void(Er1Emulator&)> inject;
+};
+
+class Er1DriverFault : public ::testing::TestWithParam<FaultCase> {};
+
+TEST_P(Er1DriverFault, IsDetectedReportedAndEndsWithMotorsStopped) {
+  Er1Emulator emulator;
+  const Er1Options options = TestOptions(emulator);
+  Er1Driver driver(options);
+  driver.Initialize();
+  driver.SetWheelSpeeds(0.1, 0.1);
+  ASSERT_FALSE(emulator.motors_stopped());
+
+  GetParam().inject(emulator);
+  const auto t0 = steady_clock::now();
+  try {
+    driver.ReadTicks();
+    FAIL() << "fault not detected";
+  } catch (const Er1Error& e) {
+    EXPECT_EQ(e.fault(), GetParam().fault) << e.what();
+    EXPECT_NE(std::string(e.what()).find(emulator.port_path()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("GETCMDPOS"), std::string::npos) << e.what();
+  }
+  const double detect_s = std::chrono::duration<double>(steady_clock::now() - t0).count();
+  EXPECT_LT(detect_s, 3 * options.reply_timeout_s + 0.05);
+
+  if (GetParam().fault == Er1Fault::kDisconnected) {
+    EXPECT_NE(driver.StopNoThrow(), "");  // cannot reach the device: says so
+    // The adapter comes back at the same path; the stop goes through then.
+    ASSERT_TRUE(WaitFor([&] {
+      try {
+        driver.Reconnect();
+        return driver.StopNoThrow().empty();
+      } catch (const std::exception&) {
+        return false;
+      }
+    }, 2.0));
+  } else {
+    driver.StopNoThrow();
+  }
+  EXPECT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 1.0));
+  // The link is usable again afterwards.
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  EXPECT_NO_THROW(driver.ReadTicks());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Faults, Er1DriverFault,
+    ::testing::Values(
+        FaultCase{"CorruptChecksum", Er1Fault::kChecksum, [](Er1Emulator& e) { e.CorruptReplies(1); }},
+        FaultCase{"DroppedBytes", Er1Fault::kShortReply, [](Er1Emulator& e) { e.DropReplyBytes(3); }},
+        FaultCase{"Stall", Er1Fault::kTimeout, [](Er1Emulator& e) { e.Stall(0.1); }},
+        FaultCase{"Disconnect", Er1Fault::kDisconnected,
+                  [](Er1Emulator& e) {
+                    e.Disconnect(0.1);
+                    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+                  }}),
+    [](const ::testing::TestParamInfo<FaultCase>& p) { return p.param.name; });
+
+}  // namespace
+}  // namespace nbv::hw
