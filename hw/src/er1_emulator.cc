@@ -133,7 +133,9 @@ void Er1Emulator::Integrate(Clock::time_point now) const {
   const double dt = std::chrono::duration<double>(now - last_integration_).count();
   last_integration_ = now;
   for (Axis& a : axes_) {
-    a.position_ticks += a.active_velocity * options_.ticks_per_s_per_velocity_unit * dt;
+    const double delta = a.active_velocity * options_.ticks_per_s_per_velocity_unit * dt;
+    a.position_ticks += delta;
+    a.odometer_ticks += delta;
   }
 }
 
@@ -152,6 +154,7 @@ std::vector<std::uint8_t> Er1Emulator::Handle(const Er1Command& command) {
       Axis fresh;
       fresh.position_ticks = options_.reset_clears_position ? 0.0 : a.position_ticks;
       fresh.resets = a.resets + 1;
+      fresh.odometer_ticks = a.odometer_ticks;
       a = fresh;
     }
       break;

@@ -36,7 +36,8 @@ class Er1Emulator {
   struct Axis {
     std::int32_t pending_velocity = 0;  ///< last SETVEL (not yet UPDATEd)
     std::int32_t active_velocity = 0;   ///< velocity being executed (SETVEL units)
-    double position_ticks = 0.0;        ///< integrated commanded position
+    double position_ticks = 0.0;        ///< integrated commanded position (RESET may zero it)
+    double odometer_ticks = 0.0;        ///< the same integral, never reset (ground truth)
     std::int32_t motor_command = 0;
     std::int32_t profile_mode = 0;
     std::int32_t acceleration = 0;

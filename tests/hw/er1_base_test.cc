@@ -1,0 +1,205 @@
+// Er1Base (MobileBase on the ER-1) and its safety watchdog, against the pty emulator.
+#include "nbv/hw/er1_base.h"
+
+#include <csignal>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "nbv/hw/er1_emulator.h"
+
+namespace nbv::hw {
+namespace {
+
+using std::chrono::steady_clock;
+constexpr double kStopDeadlineS = 0.1;  // the bound
+
+Er1BaseOptions TestOptions(const Er1Emulator& emulator) {
+  Er1BaseOptions o;
+  o.er1.serial.path = emulator.port_path();
+  o.er1.reply_timeout_s = 0.03;
+  o.follower.ring_radius_m = 1.0;
+  o.handle_sigint = false;
+  return o;
+}
+
+bool WaitFor(const std::function<bool()>& condition, double timeout_s) {
+  const auto deadline = steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (steady_clock::now() < deadline) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return condition();
+}
+
+double Seconds(steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// A long counter-clockwise action: keeps the motors running while a fault is injected.
+RingAction LongAction() { return MakeRingAction(0.0, 1.5, 0.1, 1.0); }
+
+TEST(Er1BaseOptions, ValidateNamesTheBadField) {
+  Er1BaseOptions o;
+  EXPECT_NO_THROW(o.Validate());
+  o.follower.axle_length_m = 0.4;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("axle_length_m"), std::string::npos) << e.what();
+  }
+  o = Er1BaseOptions{};
+  o.control_period_s = 0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+TEST(Er1Base, RingPoseFacesTheCounterClockwiseTangent) {
+  const Eigen::Isometry3d X_WB = RingPose(2.0, M_PI / 2);
+  EXPECT_NEAR(X_WB.translation().x(), 0.0, 1e-12);
+  EXPECT_NEAR(X_WB.translation().y(), 2.0, 1e-12);
+  // x_B points along -x_W at the top of the ring (counter-clockwise).
+  EXPECT_NEAR((X_WB.linear() * Eigen::Vector3d::UnitX()).x(), -1.0, 1e-12);
+}
+
+TEST(Er1Base, ExecutesARingActionToItsTargetWithEncoderOdometry) {
+  Er1Emulator emulator;
+  const Er1BaseOptions options = TestOptions(emulator);
+  Er1Base base(options);
+  EXPECT_TRUE(base.IsIdle());
+  const double target = 0.12;
+  base.Execute(MakeRingAction(0.0, target, 0.25, 1.0));
+  EXPECT_FALSE(base.IsIdle());
+  ASSERT_TRUE(WaitFor([&] { return base.IsIdle(); }, 3.0)) << "action never finished";
+  EXPECT_FALSE(base.fault().has_value());
+  EXPECT_TRUE(emulator.motors_stopped());
+
+  const Odometry odom = base.GetOdometry();
+  EXPECT_NEAR(odom.ring_angle_rad, target, 0.02);
+  EXPECT_NEAR(odom.X_WB.translation().head<2>().norm(), 1.0, 0.02);  // stayed on the ring
+  // Wheel travel equals the emulator's true integrated ticks (left axis inverted).
+  const double m = options.er1.metres_per_tick;
+  EXPECT_NEAR(odom.left_wheel_m, -emulator.axis(0).odometer_ticks * m, 20 * m);
+  EXPECT_NEAR(odom.right_wheel_m, emulator.axis(1).odometer_ticks * m, 20 * m);
+  // Turning left along the ring: the outer (right) wheel travels (R + a/2)/(R - a/2) as far.
+  EXPECT_GT(odom.right_wheel_m, odom.left_wheel_m);
+  EXPECT_NEAR(odom.right_wheel_m / odom.left_wheel_m, (1.0 + 0.19) / (1.0 - 0.19), 0.15);
+}
+
+TEST(Er1Base, StayActionAndStopLeaveTheMotorsStopped) {
+  Er1Emulator emulator;
+  Er1Base base(TestOptions(emulator));
+  base.Execute(MakeRingAction(0.0, 0.0, 0.2, 1.0));
+  ASSERT_TRUE(WaitFor([&] { return base.IsIdle(); }, 1.0));
+  EXPECT_NEAR(base.GetOdometry().ring_angle_rad, 0.0, 1e-9);
+
+  base.Execute(LongAction());
+  ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 1.0));
+  base.Stop();
+  EXPECT_TRUE(base.IsIdle());
+  EXPECT_TRUE(emulator.motors_stopped());
+  EXPECT_FALSE(base.fault().has_value());
+  base.Execute(LongAction());  // a stop is not a fault: the base drives again
+  EXPECT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 1.0));
+}
+
+struct WatchdogCase {
+  const char* name;
+  std::function<void(Er1Emulator&)> inject;
+  double device_away_s;  // how long the device cannot hear the stop (stall / unplugged)
+};
+
+class Er1Watchdog : public ::testing::TestWithParam<WatchdogCase> {};
+
+TEST_P(Er1Watchdog, FaultIsReportedAndMotorsStopInTime) {
+  Er1Emulator emulator;
+  Er1Base base(TestOptions(emulator));
+  base.Execute(LongAction());
+  ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 1.0));
+  const auto injected = steady_clock::now();
+  GetParam().inject(emulator);
+  ASSERT_TRUE(WaitFor([&] { return base.fault().has_value(); }, 1.0)) << "fault not detected";
+  const Er1FaultRecord fault = *base.fault();
+  EXPECT_NE(fault.message.find(emulator.port_path()), std::string::npos) << fault.message;
+  EXPECT_TRUE(base.IsIdle());
+  EXPECT_THROW(base.Execute(LongAction()), std::runtime_error);
+
+  ASSERT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 2.0)) << "motors still running";
+  const auto stopped = *emulator.stopped_at();
+  const double detect_s = Seconds(fault.detected - injected);
+  const double latency_s = Seconds(stopped - fault.detected);
+  std::cout << "[ latency ] " << GetParam().name << ": detected after " << detect_s * 1e3
+            << " ms, motors stopped " << latency_s * 1e3 << " ms after detection ("
+            << fault.message << ")\n";
+  RecordProperty("stop_latency_ms", std::to_string(latency_s * 1e3));
+  if (GetParam().device_away_s == 0.0) {
+    EXPECT_LT(latency_s, kStopDeadlineS);
+  } else {
+    // The device could not hear anything meanwhile: stopped within the deadline of its return.
+    EXPECT_LT(Seconds(stopped - injected), GetParam().device_away_s + kStopDeadlineS + 0.06);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Faults, Er1Watchdog,
+    ::testing::Values(
+        WatchdogCase{"CorruptChecksum", [](Er1Emulator& e) { e.CorruptReplies(1); }, 0.0},
+        WatchdogCase{"DroppedBytes", [](Er1Emulator& e) { e.DropReplyBytes(1); }, 0.0},
+        WatchdogCase{"Stall", [](Er1Emulator& e) { e.Stall(0.15); }, 0.15},
+        WatchdogCase{"DisconnectAndReplug", [](Er1Emulator& e) { e.Disconnect(0.15); }, 0.15}),
+    [](const ::testing::TestParamInfo<WatchdogCase>& p) { return p.param.name; });
+
+TEST(Er1Watchdog, SigintStopsTheMotorsWithinTheDeadline) {
+  Er1Emulator emulator;
+  Er1BaseOptions options = TestOptions(emulator);
+  options.handle_sigint = true;
+  options.reraise_sigint = false;  // the test process must survive
+  Er1Base base(options);
+  base.Execute(LongAction());
+  ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 1.0));
+  const auto raised = steady_clock::now();
+  std::raise(SIGINT);
+  ASSERT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 1.0));
+  const double latency_s = Seconds(*emulator.stopped_at() - raised);
+  std::cout << "[ latency ] SIGINT: motors stopped " << latency_s * 1e3 << " ms after raise()\n";
+  RecordProperty("stop_latency_ms", std::to_string(latency_s * 1e3));
+  EXPECT_LT(latency_s, kStopDeadlineS);
+  ASSERT_TRUE(base.fault().has_value());
+  EXPECT_NE(base.fault()->message.find("SIGINT"), std::string::npos);
+  EXPECT_THROW(base.Execute(LongAction()), std::runtime_error);
+}
+
+TEST(Er1Watchdog, ExceptionInTheCallerStopsTheMotorsOnUnwind) {
+  Er1Emulator emulator;
+  steady_clock::time_point thrown;
+  try {
+    Er1Base base(TestOptions(emulator));
+    base.Execute(LongAction());
+    ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 1.0));
+    thrown = steady_clock::now();
+    throw std::runtime_error("planner failed");
+  } catch (const std::runtime_error&) {
+  }
+  ASSERT_TRUE(emulator.motors_stopped());
+  const double latency_s = Seconds(*emulator.stopped_at() - thrown);
+  std::cout << "[ latency ] exception: motors stopped " << latency_s * 1e3 << " ms after throw\n";
+  EXPECT_LT(latency_s, kStopDeadlineS);
+}
+
+TEST(Er1Watchdog, ReportedFaultStopsTheMotorsAndIsSticky) {
+  Er1Emulator emulator;
+  Er1Base base(TestOptions(emulator));
+  base.Execute(LongAction());
+  ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 1.0));
+  const auto reported = steady_clock::now();
+  base.ReportFault("agent: exception in perception");
+  EXPECT_TRUE(emulator.motors_stopped());
+  EXPECT_LT(Seconds(*emulator.stopped_at() - reported), kStopDeadlineS);
+  EXPECT_TRUE(base.IsIdle());
+  EXPECT_EQ(base.fault()->message, "agent: exception in perception");
+  EXPECT_THROW(base.Execute(LongAction()), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace nbv::hw
