@@ -9,3 +9,4 @@ nbv_add_test(NAME run_summary_test SOURCES run_summary_test.cc
              LIBS nbv::experiments nbv_test_common LABELS unit)
 nbv_add_test(NAME experiment_config_test SOURCES experiment_config_test.cc
              LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME sweep_test SOURCES sweep_test.cc LIBS nbv::experiments LABELS unit)

@@ -1,0 +1,141 @@
+#include "nbv/experiments/sweep.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace nbv::experiments {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(PlanTrials, CoversEveryPlannerModelAndSeedOnce) {
+  const auto trials = PlanTrials({"a", "b", "c"}, {"information_gain", "random"}, 4, 10);
+  ASSERT_EQ(trials.size(), 3u * 2u * 4u);
+  std::set<std::string> ids;
+  for (size_t i = 0; i < trials.size(); ++i) {
+    EXPECT_EQ(trials[i].index, static_cast<int>(i));
+    ids.insert(trials[i].id());
+  }
+  EXPECT_EQ(ids.size(), trials.size());
+  EXPECT_EQ(trials.front().id(), "a__information_gain__s10");
+  EXPECT_EQ(trials.back().id(), "c__random__s13");
+}
+
+TEST(Shard, ShardsPartitionTheTrialsWithoutOverlap) {
+  const auto trials = PlanTrials({"a", "b"}, {"x", "y", "z"}, 5, 1);
+  const int n = 4;
+  std::vector<int> owner(trials.size(), 0);
+  for (int k = 1; k <= n; ++k) {
+    const Shard s = ParseShard(std::to_string(k) + "/" + std::to_string(n));
+    for (const auto& t : trials) owner[t.index] += s.Contains(t.index) ? 1 : 0;
+  }
+  for (int c : owner) EXPECT_EQ(c, 1);
+}
+
+TEST(Shard, BadShardTextIsRejectedWithIt) {
+  for (const char* bad : {"0/3", "4/3", "3", "a/b", "1/0"}) {
+    try {
+      ParseShard(bad);
+      FAIL() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(PlanTrials, BadInputIsRejected) {
+  EXPECT_THROW(PlanTrials({}, {"x"}, 1, 0), std::invalid_argument);
+  EXPECT_THROW(PlanTrials({"a"}, {}, 1, 0), std::invalid_argument);
+  EXPECT_THROW(PlanTrials({"a"}, {"x"}, 0, 0), std::invalid_argument);
+}
+
+// RunSweep drives `nbv run` processes; here a stand-in executable that writes what a
+// finished run writes (summary.json) and appends its trial folder to a launch log, so the
+// test sees exactly which trials were launched.
+class RunSweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("nbv_sweep_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    runner_ = dir_ / "fake_nbv";
+    std::ofstream(runner_) << "#!/bin/sh\n"
+                              "# args: run CONFIG --out DIR --set true_model=M --set planner.kind=P ...\n"
+                              "out=\"$4\"; model=\"${6#true_model=}\"; planner=\"${8#planner.kind=}\"\n"
+                              "mkdir -p \"$out\"\n"
+                              "echo \"$out\" >> \"" + (dir_ / "launched.log").string() + "\"\n"
+                              "printf '{\\n  \"true_model\": \"%s\",\\n  \"identified_model\": \"%s\",\\n"
+                              "  \"planner\": \"%s\",\\n  \"decisions_to_identify\": 2,\\n"
+                              "  \"time_to_identify_s\": 10\\n}\\n' \"$model\" \"$model\" \"$planner\""
+                              " > \"$out/summary.json\"\n";
+    fs::permissions(runner_, fs::perms::owner_all);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  int Launched() const {
+    std::ifstream in(dir_ / "launched.log");
+    int n = 0;
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  }
+  SweepOptions Options() const {
+    SweepOptions o;
+    o.config_path = "unused.yaml";
+    o.out_dir = (dir_ / "sweep").string();
+    o.nbv_executable = runner_.string();
+    o.jobs = 2;
+    return o;
+  }
+  fs::path dir_;
+  fs::path runner_;
+};
+
+TEST_F(RunSweepTest, ResumedSweepSkipsFinishedTrials) {
+  const auto trials = PlanTrials({"a", "b"}, {"information_gain", "random"}, 2, 1);
+  SweepOptions o = Options();
+  o.shard = ParseShard("1/2");
+  SweepResult first = RunSweep(o, trials);
+  EXPECT_EQ(first.planned, 4);
+  EXPECT_EQ(first.launched, 4);
+  EXPECT_EQ(first.failed, 0);
+  EXPECT_EQ(Launched(), 4);
+
+  o.shard = ParseShard("1/1");
+  SweepResult resumed = RunSweep(o, trials);
+  EXPECT_EQ(resumed.planned, 8);
+  EXPECT_EQ(resumed.skipped, 4);
+  EXPECT_EQ(resumed.launched, 4);
+  EXPECT_EQ(Launched(), 8);  // nothing ran twice
+
+  SweepResult again = RunSweep(o, trials);
+  EXPECT_EQ(again.launched, 0);
+  EXPECT_EQ(again.skipped, 8);
+}
+
+TEST_F(RunSweepTest, SummaryTableCountsIdentificationsPerPlanner) {
+  const auto trials = PlanTrials({"a", "b"}, {"information_gain"}, 3, 1);
+  RunSweep(Options(), trials);
+  const std::string md = WriteSweepSummary(Options().out_dir);
+  EXPECT_NE(md.find("| information_gain | 6 | 6/6 (100%) | 2.00 |"), std::string::npos) << md;
+  std::ifstream csv(fs::path(Options().out_dir) / "summary.csv");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 7);  // header + 6 trials
+}
+
+TEST_F(RunSweepTest, FailingTrialIsCountedAndNotMarkedFinished) {
+  std::ofstream(runner_) << "#!/bin/sh\nexit 3\n";
+  const auto trials = PlanTrials({"a"}, {"random"}, 2, 1);
+  const SweepResult r = RunSweep(Options(), trials);
+  EXPECT_EQ(r.failed, 2);
+  EXPECT_FALSE(fs::exists(fs::path(Options().out_dir) / "trials" / trials[0].id() / "summary.json"));
+}
+
+}  // namespace
+}  // namespace nbv::experiments
