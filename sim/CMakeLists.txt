@@ -10,3 +10,9 @@ target_link_libraries(nbv_sim PUBLIC nbv::core
                                       opencv_imgcodecs)
 target_compile_definitions(nbv_sim PRIVATE NBV_SOURCE_DIR="${NBV_SOURCE_DIR}")
 nbv_target_warnings(nbv_sim)
+
+# The generator of assets/models/box4 (textures, OBJ/MTL, models.yaml); its output is
+# committed, so it is only rebuilt and run by hand: build/sim/nbv_make_box4_assets DIR.
+add_executable(nbv_make_box4_assets tools/make_box4_assets.cc)
+target_link_libraries(nbv_make_box4_assets PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+nbv_target_warnings(nbv_make_box4_assets)

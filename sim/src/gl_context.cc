@@ -89,6 +89,22 @@ cv::Mat GlContext::ReadDepth01() {
   return depth;
 }
 
+const unsigned char* GlContext::FinishAndGetRgba() {
+  glFinish();
+  return impl_->buffer.data();
+}
+
+const void* GlContext::GetRawDepth(int* bytes_per_value, int* row_values) {
+  GLint w = 0, h = 0, bytes = 0;
+  void* raw = nullptr;
+  if (!OSMesaGetDepthBuffer(impl_->context, &w, &h, &bytes, &raw) || raw == nullptr) {
+    throw std::runtime_error("GlContext: OSMesaGetDepthBuffer failed");
+  }
+  *bytes_per_value = bytes;
+  *row_values = w;
+  return raw;
+}
+
 namespace {
 std::string GlString(GLenum name) {
   const GLubyte* s = glGetString(name);

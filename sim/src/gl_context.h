@@ -30,6 +30,13 @@ class GlContext {
   /// glFinish(), then the window-space depth buffer in [0, 1], top row first (CV_32F).
   cv::Mat ReadDepth01();
 
+  /// glFinish(), then the raw RGBA colour buffer, width() * height() * 4 bytes, bottom row
+  /// first (valid until the context is destroyed).
+  const unsigned char* FinishAndGetRgba();
+  /// The raw depth buffer after FinishAndGetRgba(): `bytes_per_value` is 4 (24-bit depth in
+  /// the low bits) or 2; rows bottom first, `row_values` values per row.
+  const void* GetRawDepth(int* bytes_per_value, int* row_values);
+
   /// GL_VERSION, GL_RENDERER and GL_VENDOR of the current context.
   std::string version() const;
   std::string renderer() const;
