@@ -10,3 +10,5 @@ if(NOT EXISTS ${NBV_SOURCE_DIR}/core/src/ring_follower.cc)
 endif()
 nbv_add_test(NAME er1_base_test SOURCES er1_base_test.cc ${NBV_HW_RING_FOLLOWER_STUB}
              LIBS nbv::hw LABELS hw TIMEOUT 60)
+nbv_add_test(NAME bumblebee2_frame_test SOURCES bumblebee2_frame_test.cc LIBS nbv::hw LABELS hw
+             TIMEOUT 60)
