@@ -14,6 +14,9 @@
 #include "nbv/core/odometry.h"
 
 namespace nbv {
+namespace internal {
+struct FeatureIdentities;
+}  // namespace internal
 
 /// One planning decision (Algorithm 1). Fig. 3 plots information_gain_bits around the ring.
 struct Decision {
@@ -87,6 +90,7 @@ class NextBestViewPlanner : public ActionPlanner {
   NextBestViewPlanner(const ModelDatabase& database, std::unique_ptr<ActionSpace> actions,
                       const NextBestViewPlannerOptions& options,
                       const MultiModelTrackerOptions& tracker_options);
+  ~NextBestViewPlanner() override;
 
   /// F1 (calcCurrentEntropy): updates every model's filter and probability with D_k taken
   /// at X_WC (time = D_k.stamp_s); returns H_k (bits).
@@ -117,7 +121,13 @@ class NextBestViewPlanner : public ActionPlanner {
   std::unique_ptr<ActionSpace> actions_;
   NextBestViewPlannerOptions options_;
   MultiModelTracker tracker_;
+  // Cross-model feature correspondences (fast path), computed once at construction.
+  std::unique_ptr<internal::FeatureIdentities> identities_;
   int num_decisions_ = 0;
+
+  const internal::FeatureIdentities& IdentitiesFor(const MultiModelTracker& state,
+                                                   std::unique_ptr<internal::FeatureIdentities>*
+                                                       scratch) const;
 };
 
 /// Algorithm 1's selection rule: the first index with the largest score > 0, or -1.

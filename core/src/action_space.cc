@@ -1,0 +1,101 @@
+#include "nbv/core/action_space.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "nbv/core/pose6.h"
+
+namespace nbv {
+
+std::vector<CandidateAction> ActionSpace::Candidates(const Odometry& odometry) const {
+  std::vector<CandidateAction> c = DoCandidates(odometry);
+  if (c.empty()) {
+    throw std::logic_error("action space '" + name() + "' produced no candidate actions");
+  }
+  return c;
+}
+
+Eigen::Isometry3d DefaultRingCameraMount(double height_m) {
+  Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R;
+  // Columns: camera x (right) = base x, camera y (down) = -base z, camera z (forward) = base y.
+  R << 1, 0, 0,
+       0, 0, 1,
+       0, -1, 0;
+  X_BC.linear() = R;
+  X_BC.translation() = Eigen::Vector3d(0, 0, height_m);
+  return X_BC;
+}
+
+Eigen::Isometry3d RingBasePose(double angle_rad, double radius_m) {
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
+  Eigen::Matrix3d R;
+  // Columns: x = counter-clockwise tangent, y = towards the centre, z = up.
+  R << -s, -c, 0,
+        c, -s, 0,
+        0, 0, 1;
+  X_WB.linear() = R;
+  X_WB.translation() = Eigen::Vector3d(radius_m * c, radius_m * s, 0.0);
+  return X_WB;
+}
+
+void RingActionSpaceOptions::Validate() const {
+  auto fail = [](const char* field, double value, const char* allowed) {
+    std::ostringstream os;
+    os << "RingActionSpaceOptions." << field << " = " << value << ": " << allowed;
+    throw std::invalid_argument(os.str());
+  };
+  if (!(ring_radius_m > 0.0) || !std::isfinite(ring_radius_m))
+    fail("ring_radius_m", ring_radius_m, "must be finite and > 0");
+  if (num_positions < 1) fail("num_positions", num_positions, "must be >= 1");
+  if (!include_current && num_positions < 2)
+    fail("num_positions", num_positions, "must be >= 2 when include_current is false");
+  if (!(speed_mps > 0.0) || !std::isfinite(speed_mps))
+    fail("speed_mps", speed_mps, "must be finite and > 0");
+  if (!(cost_per_m >= 0.0) || !std::isfinite(cost_per_m))
+    fail("cost_per_m", cost_per_m, "must be finite and >= 0");
+  const Eigen::Matrix3d R = X_BC.linear();
+  if (!X_BC.matrix().allFinite() ||
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
+    throw std::invalid_argument("RingActionSpaceOptions.X_BC: not a rigid transform");
+  }
+}
+
+RingActionSpace::RingActionSpace(const RingActionSpaceOptions& options) : options_(options) {
+  options_.Validate();
+}
+
+std::vector<CandidateAction> RingActionSpace::DoCandidates(const Odometry& odometry) const {
+  if (!std::isfinite(odometry.ring_angle_rad)) {
+    throw std::invalid_argument("RingActionSpace: odometry ring angle is not finite");
+  }
+  const double R = options_.ring_radius_m;
+  const double theta = odometry.ring_angle_rad;
+  std::vector<CandidateAction> out;
+  for (int m = options_.include_current ? 0 : 1; m < options_.num_positions; ++m) {
+    // Offset in (-pi, pi]: the shorter way round.
+    const double offset = WrapAngle(2.0 * M_PI * m / options_.num_positions);
+    CandidateAction a;
+    a.ring.target_angle_rad = theta + offset;
+    const double travel = std::abs(offset) * R;
+    if (travel > 0.0) {
+      a.ring.linear_speed_mps = offset > 0 ? options_.speed_mps : -options_.speed_mps;
+      a.ring.turn_rate_radps = a.ring.linear_speed_mps / R;
+    }
+    a.travel_m = travel;
+    a.duration_s = travel / options_.speed_mps;
+    a.cost = options_.cost_per_m * travel;
+    a.X_WB = RingBasePose(a.ring.target_angle_rad, R);
+    a.X_WC = a.X_WB * options_.X_BC;
+    char label[64];
+    std::snprintf(label, sizeof(label), "ring %+.1fdeg", offset * 180.0 / M_PI);
+    a.label = label;
+    out.push_back(a);
+  }
+  return out;
+}
+
+}  // namespace nbv

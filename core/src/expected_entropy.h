@@ -1,0 +1,63 @@
+#pragma once
+
+#include <random>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "nbv/core/action_space.h"
+#include "nbv/core/model_database.h"
+#include "nbv/core/model_matcher.h"
+#include "nbv/core/multi_model_tracker.h"
+#include "nbv/core/next_best_view_planner.h"
+
+namespace nbv::internal {
+
+/// Cross-model feature correspondences: features of different models that the matcher
+/// would confuse (identical descriptors on shared faces) get one global identity.
+struct FeatureIdentities {
+  std::vector<std::vector<int>> identity;              ///< [model][feature] -> identity
+  std::vector<std::vector<std::pair<int, int>>> owners;  ///< [identity] -> (model, feature)
+  int num_identities() const { return static_cast<int>(owners.size()); }
+};
+
+/// From the labels when every feature has one (label = identity), otherwise by matching
+/// every model's descriptors against every other model's with `matcher` (union-find over
+/// the matches; O(models^2) matchings, once per planner).
+FeatureIdentities ComputeFeatureIdentities(const ModelDatabase& database,
+                                           const ModelMatcher& matcher);
+
+/// The predicted-belief horizon of a candidate (s).
+double PredictionHorizon(const CandidateAction& u, const NextBestViewPlannerOptions& options);
+
+/// F2 exactly as written (reference mode).
+double ExpectedEntropyReference(const MultiModelTracker& state, const CandidateAction& u,
+                                const NextBestViewPlannerOptions& options, std::mt19937_64& rng);
+
+/// F2's fast path for one recognition state; Evaluate() per candidate.
+class FastExpectedEntropy {
+ public:
+  /// Draws the source pose samples (shared by every candidate: common random numbers).
+  FastExpectedEntropy(const MultiModelTracker& state, const FeatureIdentities& identities,
+                      const NextBestViewPlannerOptions& options, std::mt19937_64& rng);
+  /// E[H+] (bits) for candidate u.
+  double Evaluate(const CandidateAction& u, std::mt19937_64& rng) const;
+
+ private:
+  const MultiModelTracker* state_;
+  const FeatureIdentities* identities_;
+  NextBestViewPlannerOptions options_;
+  std::vector<double> log_p_;
+  std::vector<double> p_;
+  std::vector<bool> initialized_;
+  std::vector<Pose6> mean_;             // [model]
+  std::vector<double> var_position_;    // [model] isotropic position variance (m^2)
+  std::vector<double> var_rotation_;    // [model] isotropic rotation variance (rad^2)
+  std::vector<std::vector<Pose6>> pose_samples_;    // [model][s]
+  std::vector<std::vector<Vector6d>> unit_noise_;   // [model][s]
+  std::vector<int> sources_;            // models simulated as the source of D~
+  double source_weight_sum_ = 0.0;
+};
+
+}  // namespace nbv::internal

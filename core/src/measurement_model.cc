@@ -1,0 +1,145 @@
+#include "nbv/core/measurement_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "nbv/core/check.h"
+
+namespace nbv {
+namespace {
+
+double LogAddExp(double a, double b) {
+  if (a < b) std::swap(a, b);
+  if (b == -std::numeric_limits<double>::infinity()) return a;
+  return a + std::log1p(std::exp(b - a));
+}
+
+}  // namespace
+
+void MeasurementModelOptions::Validate() const {
+  auto fail = [](const char* field, double value, const char* allowed) {
+    std::ostringstream os;
+    os << "MeasurementModelOptions." << field << " = " << value << ": " << allowed;
+    throw std::invalid_argument(os.str());
+  };
+  if (!(model_point_sigma_m >= 0.0) || !std::isfinite(model_point_sigma_m))
+    fail("model_point_sigma_m", model_point_sigma_m, "must be finite and >= 0");
+  if (!(outlier_probability >= 0.0 && outlier_probability < 1.0))
+    fail("outlier_probability", outlier_probability, "must be in [0, 1)");
+  if (!(clutter_density_per_m3 > 0.0) || !std::isfinite(clutter_density_per_m3))
+    fail("clutter_density_per_m3", clutter_density_per_m3, "must be finite and > 0");
+  if (!(min_detect_probability > 0.0 && min_detect_probability < 0.5))
+    fail("min_detect_probability", min_detect_probability, "must be in (0, 0.5)");
+}
+
+MeasurementModel::MeasurementModel(const ModelEntry& model, const MeasurementModelOptions& options)
+    : model_(&model), options_(options), num_features_(model.num_features()) {
+  options_.Validate();
+  log_clutter_ = std::log(options_.clutter_density_per_m3);
+  log_inlier_ = std::log1p(-options_.outlier_probability);
+  log_outlier_ = options_.outlier_probability > 0.0
+                     ? std::log(options_.outlier_probability) + log_clutter_
+                     : -std::numeric_limits<double>::infinity();
+  const ViewTable& table = model.view_table;
+  const int num_bins = table.empty() ? 1 : table.grid().num_bins();
+  log_miss_sum_.assign(num_bins, 0.0);
+  hit_bonus_.assign(static_cast<size_t>(num_bins) * num_features_, 0.0f);
+  if (!options_.negative_information || table.empty()) return;
+  const double pmin = options_.min_detect_probability;
+  const float log_pmin = static_cast<float>(std::log(pmin));
+  std::fill(hit_bonus_.begin(), hit_bonus_.end(), log_pmin);
+  for (int b = 0; b < num_bins; ++b) {
+    double miss = 0.0;
+    for (const ViewEntry& e : table.Entries(b)) {
+      const double p = std::clamp(static_cast<double>(e.detect_probability), pmin, 1.0 - pmin);
+      miss += std::log1p(-p);
+      hit_bonus_[static_cast<size_t>(b) * num_features_ + e.feature] =
+          static_cast<float>(std::log(p) - std::log1p(-p));
+    }
+    log_miss_sum_[b] = miss;
+  }
+}
+
+PreparedMeasurement MeasurementModel::Prepare(const Measurement& measurement,
+                                              const std::vector<FeatureMatch>& matches) const {
+  PreparedMeasurement out;
+  out.num_measured = static_cast<int>(measurement.features.size());
+  std::vector<char> used(measurement.features.size(), 0);
+  const double s2 = options_.model_point_sigma_m * options_.model_point_sigma_m;
+  out.matched.reserve(matches.size());
+  for (const FeatureMatch& m : matches) {
+    if (m.measured < 0 || m.measured >= out.num_measured || m.model_feature < 0 ||
+        m.model_feature >= num_features_) {
+      throw std::invalid_argument("MeasurementModel::Prepare: match (" +
+                                  std::to_string(m.measured) + " -> " +
+                                  std::to_string(m.model_feature) + ") out of range for " +
+                                  std::to_string(out.num_measured) + " measured and " +
+                                  std::to_string(num_features_) + " model features of '" +
+                                  model_->name + "'");
+    }
+    if (used[m.measured]) continue;  // one model feature per measured feature
+    const StereoFeature& f = measurement.features[m.measured];
+    if (!f.p_C.allFinite() || !f.cov_C.allFinite()) {
+      throw std::invalid_argument("MeasurementModel::Prepare: measured feature " +
+                                  std::to_string(m.measured) + " has a non-finite p_C or cov_C");
+    }
+    const Eigen::Matrix3d sigma = 0.5 * (f.cov_C + f.cov_C.transpose()) +
+                                  s2 * Eigen::Matrix3d::Identity();
+    Eigen::LLT<Eigen::Matrix3d> llt(sigma);
+    if (llt.info() != Eigen::Success) {
+      throw std::invalid_argument("MeasurementModel::Prepare: measured feature " +
+                                  std::to_string(m.measured) +
+                                  " has a covariance that is not positive definite");
+    }
+    used[m.measured] = 1;
+    PreparedMeasurement::Term t;
+    t.p_C = f.p_C;
+    t.model_feature = m.model_feature;
+    t.information = llt.solve(Eigen::Matrix3d::Identity());
+    const Eigen::Matrix3d L = llt.matrixL();
+    const double log_det = 2.0 * (std::log(L(0, 0)) + std::log(L(1, 1)) + std::log(L(2, 2)));
+    t.log_normalizer = -0.5 * (3.0 * std::log(2.0 * M_PI) + log_det);
+    out.matched.push_back(t);
+  }
+  out.num_unmatched = out.num_measured - static_cast<int>(out.matched.size());
+  return out;
+}
+
+double MeasurementModel::LogMatchDensity(double mahalanobis_sq, double log_normalizer) const {
+  return LogAddExp(log_inlier_ + log_normalizer - 0.5 * mahalanobis_sq, log_outlier_);
+}
+
+double MeasurementModel::LogLikelihood(const PreparedMeasurement& prepared,
+                                       const Eigen::Isometry3d& X_CO) const {
+  const ViewTable& table = model_->view_table;
+  const int bin = table.empty() ? 0 : table.grid().BinOfRelativePose(X_CO);
+  double ll = log_miss_sum_[bin] + prepared.num_unmatched * log_clutter_;
+  const float* bonus = hit_bonus_.data() + static_cast<size_t>(bin) * num_features_;
+  const Eigen::Matrix3d R = X_CO.linear();
+  const Eigen::Vector3d t = X_CO.translation();
+  for (const PreparedMeasurement::Term& term : prepared.matched) {
+    const Eigen::Vector3d d = term.p_C - (R * model_->points_O[term.model_feature] + t);
+    const double m2 = d.dot(term.information * d);
+    ll += bonus[term.model_feature] + LogMatchDensity(m2, term.log_normalizer);
+  }
+  return ll;
+}
+
+int MeasurementModel::CountInliers(const PreparedMeasurement& prepared,
+                                   const Eigen::Isometry3d& X_CO, double chi2_threshold) const {
+  int n = 0;
+  for (const PreparedMeasurement::Term& term : prepared.matched) {
+    const Eigen::Vector3d d = term.p_C - X_CO * model_->points_O[term.model_feature];
+    if (d.dot(term.information * d) < chi2_threshold) ++n;
+  }
+  return n;
+}
+
+double MeasurementModel::ClutterOnlyLogLikelihood(const PreparedMeasurement& prepared) const {
+  return prepared.num_measured * log_clutter_;
+}
+
+}  // namespace nbv

@@ -1,0 +1,157 @@
+#include "nbv/core/next_best_view_planner.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "expected_entropy.h"
+#include "nbv/core/check.h"
+
+namespace nbv {
+namespace {
+
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+std::mt19937_64 StreamFor(std::uint64_t seed, std::uint64_t decision, std::uint64_t candidate) {
+  return std::mt19937_64(Mix(Mix(Mix(seed) ^ decision) ^ (candidate + 0x51ed27)));
+}
+
+}  // namespace
+
+const CandidateAction& Decision::action() const {
+  NBV_DEMAND(has_action(), "Decision::action: u* is NULL (no candidate has a positive score)");
+  return candidates[chosen];
+}
+
+int SelectBestScore(const std::vector<double>& scores) {
+  // Algorithm 1 lines 2-13: I_max = 0, u* = NULL; keep a candidate only if it beats I_max.
+  double best = 0.0;
+  int chosen = -1;
+  for (size_t m = 0; m < scores.size(); ++m) {
+    if (scores[m] > best) {
+      best = scores[m];
+      chosen = static_cast<int>(m);
+    }
+  }
+  return chosen;
+}
+
+Decision ActionPlanner::Decide(const MultiModelTracker& state, const Odometry& odometry) {
+  Decision d = DoDecide(state, odometry);
+  NBV_DEMAND(!d.candidates.empty(), "planner '" + name() + "' returned no candidates");
+  NBV_DEMAND(d.score.size() == d.candidates.size(),
+             "planner '" + name() + "' returned a score count different from its candidates");
+  NBV_DEMAND(d.information_gain_bits.size() == d.candidates.size(),
+             "planner '" + name() + "' returned a gain count different from its candidates");
+  NBV_DEMAND(d.chosen >= -1 && d.chosen < static_cast<int>(d.candidates.size()),
+             "planner '" + name() + "' chose an index out of range");
+  if (d.expected_entropy_bits.size() != d.candidates.size()) {
+    d.expected_entropy_bits.assign(d.candidates.size(), std::numeric_limits<double>::quiet_NaN());
+  }
+  if (d.planner.empty()) d.planner = name();
+  return d;
+}
+
+void NextBestViewPlannerOptions::Validate() const {
+  auto fail = [](const char* field, double value, const char* allowed) {
+    std::ostringstream os;
+    os << "NextBestViewPlannerOptions." << field << " = " << value << ": " << allowed;
+    throw std::invalid_argument(os.str());
+  };
+  if (num_samples < 1) fail("num_samples", num_samples, "must be >= 1 (N Monte Carlo samples)");
+  if (!(min_prediction_horizon_s >= 0.0) || !std::isfinite(min_prediction_horizon_s))
+    fail("min_prediction_horizon_s", min_prediction_horizon_s, "must be finite and >= 0");
+  if (fast_pose_samples < 1) fail("fast_pose_samples", fast_pose_samples, "must be >= 1");
+  if (!(fast_uninformative_tolerance_nats >= 0.0))
+    fail("fast_uninformative_tolerance_nats", fast_uninformative_tolerance_nats, "must be >= 0");
+  if (!(fast_prune_probability >= 0.0 && fast_prune_probability < 1.0))
+    fail("fast_prune_probability", fast_prune_probability, "must be in [0, 1)");
+}
+
+NextBestViewPlanner::NextBestViewPlanner(const ModelDatabase& database,
+                                         std::unique_ptr<ActionSpace> actions,
+                                         const NextBestViewPlannerOptions& options,
+                                         const MultiModelTrackerOptions& tracker_options)
+    : database_(&database),
+      actions_(std::move(actions)),
+      options_(options),
+      tracker_(database, tracker_options) {
+  options_.Validate();
+  if (!actions_) throw std::invalid_argument("NextBestViewPlanner: action space is null");
+  identities_ = std::make_unique<internal::FeatureIdentities>(
+      internal::ComputeFeatureIdentities(database, tracker_.matcher()));
+}
+
+NextBestViewPlanner::~NextBestViewPlanner() = default;
+
+const internal::FeatureIdentities& NextBestViewPlanner::IdentitiesFor(
+    const MultiModelTracker& state,
+    std::unique_ptr<internal::FeatureIdentities>* scratch) const {
+  if (&state.database() == database_) return *identities_;
+  *scratch = std::make_unique<internal::FeatureIdentities>(
+      internal::ComputeFeatureIdentities(state.database(), state.matcher()));
+  return **scratch;
+}
+
+double NextBestViewPlanner::CalcCurrentEntropy(const Measurement& D_k,
+                                               const Eigen::Isometry3d& X_WC) {
+  return tracker_.Update(D_k, X_WC);
+}
+
+std::vector<CandidateAction> NextBestViewPlanner::CalcPossibleControlActions(
+    const Odometry& odometry) const {
+  return actions_->Candidates(odometry);
+}
+
+double NextBestViewPlanner::CalcExpectedEntropy(const MultiModelTracker& state,
+                                                const CandidateAction& u,
+                                                std::mt19937_64& rng) const {
+  if (options_.mode == NextBestViewPlannerOptions::Mode::kReference) {
+    return internal::ExpectedEntropyReference(state, u, options_, rng);
+  }
+  std::unique_ptr<internal::FeatureIdentities> scratch;
+  internal::FastExpectedEntropy fast(state, IdentitiesFor(state, &scratch), options_, rng);
+  return fast.Evaluate(u, rng);
+}
+
+Decision NextBestViewPlanner::SelectAction(const Odometry& odometry) {
+  return Decide(tracker_, odometry);
+}
+
+Decision NextBestViewPlanner::DoDecide(const MultiModelTracker& state, const Odometry& odometry) {
+  Decision d;
+  d.planner = name();
+  d.current_entropy_bits = state.entropy_bits();              // H_k (from F1)
+  d.candidates = CalcPossibleControlActions(odometry);        // line 5
+  const size_t n = d.candidates.size();
+  d.expected_entropy_bits.resize(n);
+  d.information_gain_bits.resize(n);
+  d.score.resize(n);
+  const std::uint64_t decision = static_cast<std::uint64_t>(num_decisions_++);
+  std::unique_ptr<internal::FastExpectedEntropy> fast;
+  std::unique_ptr<internal::FeatureIdentities> scratch;
+  if (options_.mode == NextBestViewPlannerOptions::Mode::kFast) {
+    std::mt19937_64 rng = StreamFor(options_.seed, decision, ~0ull);
+    fast = std::make_unique<internal::FastExpectedEntropy>(
+        state, IdentitiesFor(state, &scratch), options_, rng);
+  }
+  for (size_t m = 0; m < n; ++m) {  // lines 6-13
+    std::mt19937_64 rng = StreamFor(options_.seed, decision, m);
+    const double H_plus = fast ? fast->Evaluate(d.candidates[m], rng)
+                               : internal::ExpectedEntropyReference(state, d.candidates[m],
+                                                                    options_, rng);
+    d.expected_entropy_bits[m] = H_plus;
+    d.information_gain_bits[m] = d.current_entropy_bits - H_plus;  // line 8
+    d.score[m] = d.information_gain_bits[m] - d.candidates[m].cost;
+  }
+  d.chosen = SelectBestScore(d.score);  // lines 9-12
+  return d;
+}
+
+}  // namespace nbv

@@ -1,0 +1,246 @@
+#include "nbv/core/pose_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "nbv/core/check.h"
+#include "rigid_alignment.h"
+
+namespace nbv {
+namespace {
+
+void CheckVector(const char* field, const Vector6d& v) {
+  for (int k = 0; k < 6; ++k) {
+    if (!(v[k] >= 0.0) || !std::isfinite(v[k])) {
+      std::ostringstream os;
+      os << "PoseFilterOptions." << field << "[" << k << "] = " << v[k]
+         << ": must be finite and >= 0";
+      throw std::invalid_argument(os.str());
+    }
+  }
+}
+
+Pose6 AddNoise(const Pose6& p, const Vector6d& sigma, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Vector6d v = p.ToVector();
+  for (int k = 0; k < 6; ++k) v[k] += sigma[k] * n(rng);
+  Pose6 out = Pose6::FromVector(v);
+  out.alpha = WrapAngle(out.alpha);
+  out.beta = WrapAngle(out.beta);
+  out.gamma = WrapAngle(out.gamma);
+  return out;
+}
+
+}  // namespace
+
+void PoseFilterOptions::Validate() const {
+  auto fail = [](const char* field, double value, const char* allowed) {
+    std::ostringstream os;
+    os << "PoseFilterOptions." << field << " = " << value << ": " << allowed;
+    throw std::invalid_argument(os.str());
+  };
+  if (num_particles < 1) fail("num_particles", num_particles, "must be >= 1");
+  CheckVector("motion_sigma_per_sqrt_s", motion_sigma_per_sqrt_s);
+  CheckVector("min_step_sigma", min_step_sigma);
+  CheckVector("init_spread", init_spread);
+  if (!(resample_ess_fraction > 0.0 && resample_ess_fraction <= 1.0))
+    fail("resample_ess_fraction", resample_ess_fraction, "must be in (0, 1]");
+  if (!(lost_inlier_fraction >= 0.0 && lost_inlier_fraction <= 1.0))
+    fail("lost_inlier_fraction", lost_inlier_fraction, "must be in [0, 1]");
+  if (min_hypothesis_inliers < 3) fail("min_hypothesis_inliers", min_hypothesis_inliers, "must be >= 3");
+  if (ransac_iterations < 1) fail("ransac_iterations", ransac_iterations, "must be >= 1");
+  if (!(inlier_chi2 > 0.0)) fail("inlier_chi2", inlier_chi2, "must be > 0");
+}
+
+PoseFilter::PoseFilter(const ModelEntry& model, const PoseFilterOptions& options,
+                       const MeasurementModelOptions& measurement_options, std::uint64_t seed)
+    : model_(&model),
+      options_(options),
+      measurement_model_(model, measurement_options),
+      rng_(seed) {
+  options_.Validate();
+}
+
+void PoseFilter::Initialize(const Pose6& X_WO, const Vector6d& spread) {
+  if (!X_WO.ToVector().allFinite()) {
+    throw std::invalid_argument("PoseFilter::Initialize: pose is not finite: " + X_WO.ToString());
+  }
+  CheckVector("(Initialize) spread", spread);
+  particles_.resize(options_.num_particles);
+  weights_.assign(options_.num_particles, 1.0 / options_.num_particles);
+  for (Pose6& p : particles_) p = AddNoise(X_WO, spread, rng_);
+  initialized_ = true;
+}
+
+bool PoseFilter::InitializeFromMeasurement(const Measurement& measurement,
+                                           const std::vector<FeatureMatch>& matches,
+                                           const Eigen::Isometry3d& X_WC) {
+  const PreparedMeasurement prepared = measurement_model_.Prepare(measurement, matches);
+  const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
+                                         options_.ransac_iterations, options_.inlier_chi2, rng_);
+  if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers) return false;
+  Initialize(Pose6::FromIsometry(hyp->X_WO), options_.init_spread);
+  return true;
+}
+
+Pose6 PoseFilter::RandomWalk(const Pose6& pose, double dt_s, const PoseFilterOptions& options,
+                             std::mt19937_64& rng) {
+  const Vector6d sigma = (options.motion_sigma_per_sqrt_s.cwiseAbs2() * dt_s +
+                          options.min_step_sigma.cwiseAbs2())
+                             .cwiseSqrt();
+  return AddNoise(pose, sigma, rng);
+}
+
+void PoseFilter::Predict(double dt_s) {
+  if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) {
+    throw std::invalid_argument("PoseFilter::Predict: dt_s = " + std::to_string(dt_s) +
+                                ", must be finite and >= 0");
+  }
+  if (!initialized_) return;
+  const Vector6d sigma = (options_.motion_sigma_per_sqrt_s.cwiseAbs2() * dt_s +
+                          options_.min_step_sigma.cwiseAbs2())
+                             .cwiseSqrt();
+  for (Pose6& p : particles_) p = AddNoise(p, sigma, rng_);
+}
+
+double PoseFilter::Update(const Measurement& measurement,
+                          const std::vector<FeatureMatch>& matches,
+                          const Eigen::Isometry3d& X_WC) {
+  if (!X_WC.matrix().allFinite()) {
+    throw std::invalid_argument("PoseFilter::Update: X_WC is not finite");
+  }
+  const PreparedMeasurement prepared = measurement_model_.Prepare(measurement, matches);
+  if (!initialized_) {
+    const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
+                                           options_.ransac_iterations, options_.inlier_chi2,
+                                           rng_);
+    if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers) {
+      return measurement_model_.ClutterOnlyLogLikelihood(prepared);
+    }
+    Initialize(Pose6::FromIsometry(hyp->X_WO), options_.init_spread);
+  }
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  const int n = static_cast<int>(particles_.size());
+  std::vector<double> log_w(n);
+  double max_log_w = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const double ll = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
+    log_w[i] = std::log(weights_[i]) + ll;
+    max_log_w = std::max(max_log_w, log_w[i]);
+  }
+  NBV_DEMAND(std::isfinite(max_log_w), "PoseFilter::Update: all particle likelihoods vanished");
+  // Eq. (10): p(D_k | D_1:k-1, M_i) = sum_i w_i p(D_k | X_i) with normalised prior weights.
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += std::exp(log_w[i] - max_log_w);
+  double log_marginal = max_log_w + std::log(sum);
+  for (int i = 0; i < n; ++i) weights_[i] = std::exp(log_w[i] - max_log_w) / sum;
+
+  if (options_.reinitialize_when_lost &&
+      CheckLostAndReinitialize(measurement, matches, prepared, X_WC)) {
+    // Re-initialised: the evidence of this frame under the new particle set.
+    double m = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      log_w[i] = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
+      m = std::max(m, log_w[i]);
+    }
+    double s = 0.0;
+    for (int i = 0; i < n; ++i) s += std::exp(log_w[i] - m);
+    log_marginal = m + std::log(s / n);
+    for (int i = 0; i < n; ++i) weights_[i] = std::exp(log_w[i] - m) / s;
+  }
+  if (EffectiveSampleSize() < options_.resample_ess_fraction * n) Resample();
+  return log_marginal;
+}
+
+bool PoseFilter::CheckLostAndReinitialize(const Measurement& measurement,
+                                          const std::vector<FeatureMatch>& matches,
+                                          const PreparedMeasurement& prepared,
+                                          const Eigen::Isometry3d& X_WC) {
+  const int num_matched = static_cast<int>(prepared.matched.size());
+  if (num_matched < options_.min_hypothesis_inliers) return false;
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  const int mean_inliers =
+      measurement_model_.CountInliers(prepared, X_CW * Mean().ToIsometry(), options_.inlier_chi2);
+  if (mean_inliers >= options_.lost_inlier_fraction * num_matched) return false;
+  const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
+                                         options_.ransac_iterations, options_.inlier_chi2, rng_);
+  if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers ||
+      hyp->num_inliers < 2 * mean_inliers) {
+    return false;
+  }
+  Initialize(Pose6::FromIsometry(hyp->X_WO), options_.init_spread);
+  ++num_reinitializations_;
+  return true;
+}
+
+void PoseFilter::Resample() {
+  // Systematic resampling: one uniform draw, n evenly spaced pointers.
+  const int n = static_cast<int>(particles_.size());
+  std::uniform_real_distribution<double> u(0.0, 1.0 / n);
+  double pointer = u(rng_);
+  double cumulative = weights_[0];
+  int j = 0;
+  std::vector<Pose6> out(n);
+  for (int i = 0; i < n; ++i) {
+    while (pointer > cumulative && j < n - 1) cumulative += weights_[++j];
+    out[i] = particles_[j];
+    pointer += 1.0 / n;
+  }
+  particles_ = std::move(out);
+  weights_.assign(n, 1.0 / n);
+}
+
+double PoseFilter::EffectiveSampleSize() const {
+  double s = 0.0;
+  for (double w : weights_) s += w * w;
+  return s > 0.0 ? 1.0 / s : 0.0;
+}
+
+Pose6 PoseFilter::Mean() const {
+  NBV_DEMAND(initialized_, "PoseFilter::Mean on an uninitialised filter");
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Vector3d s = Eigen::Vector3d::Zero(), c = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    const Pose6& p = particles_[i];
+    const double w = weights_[i];
+    t += w * Eigen::Vector3d(p.x, p.y, p.z);
+    s += w * Eigen::Vector3d(std::sin(p.alpha), std::sin(p.beta), std::sin(p.gamma));
+    c += w * Eigen::Vector3d(std::cos(p.alpha), std::cos(p.beta), std::cos(p.gamma));
+  }
+  return Pose6{t.x(), t.y(), t.z(), std::atan2(s.x(), c.x()), std::atan2(s.y(), c.y()),
+               std::atan2(s.z(), c.z())};
+}
+
+Matrix6d PoseFilter::Covariance() const {
+  const Pose6 mean = Mean();
+  Matrix6d cov = Matrix6d::Zero();
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    const Vector6d d = PoseDifference(particles_[i], mean);
+    cov += weights_[i] * d * d.transpose();
+  }
+  return cov;
+}
+
+void PoseFilter::SetParticles(std::vector<Pose6> particles, std::vector<double> weights) {
+  if (particles.empty() || particles.size() != weights.size()) {
+    throw std::invalid_argument("PoseFilter::SetParticles: " + std::to_string(particles.size()) +
+                                " particles with " + std::to_string(weights.size()) +
+                                " weights (need the same, non-zero number)");
+  }
+  double sum = 0.0;
+  for (double w : weights) {
+    if (!(w >= 0.0) || !std::isfinite(w))
+      throw std::invalid_argument("PoseFilter::SetParticles: negative or non-finite weight");
+    sum += w;
+  }
+  if (!(sum > 0.0)) throw std::invalid_argument("PoseFilter::SetParticles: weights sum to 0");
+  for (double& w : weights) w /= sum;
+  particles_ = std::move(particles);
+  weights_ = std::move(weights);
+  initialized_ = true;
+}
+
+}  // namespace nbv
