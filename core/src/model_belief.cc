@@ -109,14 +109,19 @@ double ModelBelief::EntropyBits(const std::vector<double>& p) {
 }
 
 double ModelBelief::EntropyBitsFromLog(const std::vector<double>& log_weights) {
-  const double norm = LogSumExp(log_weights);
-  NBV_DEMAND(std::isfinite(norm), "EntropyBitsFromLog: no finite weight");
-  double h = 0.0;
+  // With m = max l, w = exp(l - m), Z = sum w:  H = log Z - sum w (l - m) / Z  (nats).
+  double m = -std::numeric_limits<double>::infinity();
+  for (double l : log_weights) m = std::max(m, l);
+  NBV_DEMAND(std::isfinite(m), "EntropyBitsFromLog: no finite weight");
+  double z = 0.0, s = 0.0;
   for (double l : log_weights) {
-    const double lp = l - norm;
-    if (std::isfinite(lp)) h -= std::exp(lp) * lp;
+    if (!std::isfinite(l)) continue;
+    const double d = l - m;
+    const double w = std::exp(d);
+    z += w;
+    s += w * d;
   }
-  return std::max(0.0, h / std::log(2.0));
+  return std::max(0.0, (std::log(z) - s / z) / std::log(2.0));
 }
 
 }  // namespace nbv

@@ -72,6 +72,12 @@ void PoseFilter::Initialize(const Pose6& X_WO, const Vector6d& spread) {
   particles_.resize(options_.num_particles);
   weights_.assign(options_.num_particles, 1.0 / options_.num_particles);
   for (Pose6& p : particles_) p = AddNoise(X_WO, spread, rng_);
+  // The hypothesis itself is kept as one particle: in 6-D a few hundred particles rarely
+  // land as close to it as a good hypothesis already is.
+  particles_[0] = X_WO;
+  particles_[0].alpha = WrapAngle(X_WO.alpha);
+  particles_[0].beta = WrapAngle(X_WO.beta);
+  particles_[0].gamma = WrapAngle(X_WO.gamma);
   initialized_ = true;
 }
 

@@ -53,7 +53,8 @@ class PoseFilter {
   PoseFilter(const ModelEntry& model, const PoseFilterOptions& options,
              const MeasurementModelOptions& measurement_options, std::uint64_t seed);
 
-  /// Particles drawn around `X_WO` with per-axis standard deviation `spread`, equal weights.
+  /// Particles drawn around `X_WO` with per-axis standard deviation `spread` (particle 0 is
+  /// X_WO itself), equal weights.
   void Initialize(const Pose6& X_WO, const Vector6d& spread);
   void Initialize(const Pose6& X_WO) { Initialize(X_WO, options_.init_spread); }
   /// Initialises from the measurement (RANSAC rigid alignment of the matched points);

@@ -1,0 +1,162 @@
+// Benchmarks of the core (issue 3): one planning decision in the paper's configuration
+// (4 models, 36 ring candidates, N = 100, 500 particles, about 60 features in view), its
+// growth with the number of models, the fast path against the literal reference, and the
+// per-frame filter update.
+#include <cmath>
+#include <map>
+#include <memory>
+#include <random>
+
+#include <benchmark/benchmark.h>
+
+#include "nbv/core/action_space.h"
+#include "nbv/core/next_best_view_planner.h"
+#include "nbv/core/synthetic_world.h"
+
+namespace nbv {
+namespace {
+
+constexpr double kRingRadius = 1.0;
+constexpr int kFeaturesPerFace = 30;
+
+ViewTableGrid BenchGrid() {
+  ViewTableGrid grid;
+  grid.num_azimuth = 36;
+  grid.num_elevation = 5;
+  grid.min_elevation_rad = -0.7;
+  grid.max_elevation_rad = 0.7;
+  grid.num_distance = 2;
+  grid.min_distance_m = 0.5;
+  grid.max_distance_m = 2.0;
+  return grid;
+}
+
+// A world of `num_models` shared-face boxes and its database, built once per size.
+struct World {
+  explicit World(int num_models)
+      : world(SyntheticWorld::SharedFaceBoxes(num_models, SyntheticWorldOptions{},
+                                              kFeaturesPerFace)),
+        db(world.BuildDatabase(BenchGrid(), 2)) {}
+  SyntheticWorld world;
+  ModelDatabase db;
+};
+
+const World& GetWorld(int num_models) {
+  static std::map<int, std::unique_ptr<World>> worlds;
+  auto& w = worlds[num_models];
+  if (!w) w = std::make_unique<World>(num_models);
+  return *w;
+}
+
+Odometry AtRingAngle(double angle) {
+  Odometry o;
+  o.ring_angle_rad = angle;
+  o.X_WB = RingBasePose(angle, kRingRadius);
+  return o;
+}
+
+// The robot at 45 deg sees two shared faces (about 2 x 30 x 0.9 features plus outliers).
+const Eigen::Isometry3d kX_WO = Pose6{0.02, -0.01, 0.0, 0.0, 0.0, 0.0}.ToIsometry();
+constexpr double kStartAngle = M_PI / 4;
+
+std::unique_ptr<NextBestViewPlanner> MakePlanner(const World& w, NextBestViewPlannerOptions::Mode mode,
+                                                 int num_particles, int num_samples,
+                                                 int num_positions) {
+  RingActionSpaceOptions ring;
+  ring.ring_radius_m = kRingRadius;
+  ring.num_positions = num_positions;
+  NextBestViewPlannerOptions po;
+  po.mode = mode;
+  po.num_samples = num_samples;
+  MultiModelTrackerOptions to;
+  to.filter.num_particles = num_particles;
+  auto planner = std::make_unique<NextBestViewPlanner>(w.db, std::make_unique<RingActionSpace>(ring),
+                                                       po, to);
+  const Eigen::Isometry3d X_WC = AtRingAngle(kStartAngle).X_WB * ring.X_BC;
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 3; ++k) {
+    planner->CalcCurrentEntropy(w.world.Observe(0, kX_WO, X_WC, 0.5 * k, rng), X_WC);
+  }
+  return planner;
+}
+
+// One decision (Algorithm 1), fast path, 500 particles, N = 100, 36 candidates.
+void BM_DecisionFast(benchmark::State& state) {
+  const int num_models = static_cast<int>(state.range(0));
+  const World& w = GetWorld(num_models);
+  auto planner = MakePlanner(w, NextBestViewPlannerOptions::Mode::kFast, 500, 100, 36);
+  const Odometry odo = AtRingAngle(kStartAngle);
+  for (auto _ : state) {
+    Decision d = planner->SelectAction(odo);
+    benchmark::DoNotOptimize(d.chosen);
+  }
+  state.counters["models"] = num_models;
+}
+BENCHMARK(BM_DecisionFast)->Arg(4)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond);
+
+// F2 for one candidate (the distinguishing face comes into view), paper configuration,
+// in both modes: the ratio of the two is the fast path's speed-up.
+void ExpectedEntropyOneCandidate(benchmark::State& state, NextBestViewPlannerOptions::Mode mode) {
+  const World& w = GetWorld(4);
+  auto planner = MakePlanner(w, mode, 500, 100, 36);
+  const auto candidates = planner->CalcPossibleControlActions(AtRingAngle(kStartAngle));
+  const CandidateAction& u = candidates[18];  // +180 deg
+  std::mt19937_64 rng(9);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(planner->CalcExpectedEntropy(planner->tracker(), u, rng));
+  }
+}
+void BM_ExpectedEntropyFast(benchmark::State& state) {
+  ExpectedEntropyOneCandidate(state, NextBestViewPlannerOptions::Mode::kFast);
+}
+void BM_ExpectedEntropyReference(benchmark::State& state) {
+  ExpectedEntropyOneCandidate(state, NextBestViewPlannerOptions::Mode::kReference);
+}
+BENCHMARK(BM_ExpectedEntropyFast)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExpectedEntropyReference)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// F1 per frame: descriptor matching to 4 models and 4 particle-filter updates.
+void BM_CalcCurrentEntropy(benchmark::State& state) {
+  const World& w = GetWorld(4);
+  auto planner = MakePlanner(w, NextBestViewPlannerOptions::Mode::kFast, 500, 100, 36);
+  RingActionSpaceOptions ring;
+  const Eigen::Isometry3d X_WC = AtRingAngle(kStartAngle).X_WB * ring.X_BC;
+  std::mt19937_64 rng(4);
+  std::vector<Measurement> frames;
+  for (int k = 0; k < 16; ++k) frames.push_back(w.world.Observe(0, kX_WO, X_WC, 0, rng));
+  double t = 10.0;
+  size_t k = 0;
+  for (auto _ : state) {
+    Measurement m = frames[k++ % frames.size()];
+    m.stamp_s = (t += 0.1);
+    benchmark::DoNotOptimize(planner->CalcCurrentEntropy(m, X_WC));
+  }
+  state.counters["features"] = static_cast<double>(frames[0].features.size());
+}
+BENCHMARK(BM_CalcCurrentEntropy)->Unit(benchmark::kMillisecond);
+
+// One PoseFilter: predict + update with precomputed matches (500 particles).
+void BM_PoseFilterUpdate(benchmark::State& state) {
+  const World& w = GetWorld(4);
+  MultiModelTrackerOptions to;
+  to.filter.num_particles = static_cast<int>(state.range(0));
+  ModelMatcher matcher(w.db, to.matcher);
+  PoseFilter filter(w.db.model(0), to.filter, to.measurement, 1);
+  filter.Initialize(Pose6::FromIsometry(kX_WO));
+  RingActionSpaceOptions ring;
+  const Eigen::Isometry3d X_WC = AtRingAngle(kStartAngle).X_WB * ring.X_BC;
+  std::mt19937_64 rng(4);
+  const Measurement m = w.world.Observe(0, kX_WO, X_WC, 0, rng);
+  const auto matches = matcher.MatchModel(m, 0);
+  for (auto _ : state) {
+    filter.Predict(0.1);
+    benchmark::DoNotOptimize(filter.Update(m, matches, X_WC));
+  }
+  state.counters["matches"] = static_cast<double>(matches.size());
+}
+BENCHMARK(BM_PoseFilterUpdate)->Arg(500)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace nbv
+
+BENCHMARK_MAIN();

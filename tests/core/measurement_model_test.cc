@@ -1,0 +1,119 @@
+#include "nbv/core/measurement_model.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+namespace nbv {
+namespace {
+
+// A 2-feature model with a one-bin view table: P_d = 0.8 and 0.5.
+ModelDatabase TwoFeatureModel() {
+  ModelDatabase db;
+  const int m = db.AddModel("m", 1.0);
+  db.AddFeature(m, Eigen::Vector3d(0, 0, 0.1), cv::Mat::zeros(1, 4, CV_32F));
+  db.AddFeature(m, Eigen::Vector3d(0.1, 0, 0.1), cv::Mat::ones(1, 4, CV_32F));
+  ViewTableGrid g;
+  g.num_azimuth = g.num_elevation = g.num_distance = 1;
+  ViewTableBuilder b(g, 2);
+  b.AddExpectedObservation(Eigen::Isometry3d::Identity(),
+                           {{0, 0.8, Eigen::Vector3d::Constant(0.01)},
+                            {1, 0.5, Eigen::Vector3d::Constant(0.01)}});
+  db.SetViewTable(m, b.Build());
+  return db;
+}
+
+// View tables store P_d as float: 1e-6 covers that rounding in the log-likelihoods.
+constexpr double kFloatTol = 1e-6;
+
+MeasurementModelOptions Options() {
+  MeasurementModelOptions o;
+  o.model_point_sigma_m = 0.01;
+  o.outlier_probability = 0.1;
+  o.clutter_density_per_m3 = 2.0;
+  o.min_detect_probability = 0.02;
+  return o;
+}
+
+struct Case {
+  ModelDatabase db = TwoFeatureModel();
+  Eigen::Isometry3d X_CO = Eigen::Isometry3d::Identity();
+  Measurement m;
+  Case() {
+    X_CO.translation() = Eigen::Vector3d(0.05, -0.02, 1.0);
+    X_CO.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    StereoFeature a;  // feature 0 with a known residual
+    a.p_C = X_CO * db.model(0).points_O[0] + Eigen::Vector3d(0.01, 0.0, -0.02);
+    a.cov_C = Eigen::Vector3d(1e-4, 4e-4, 9e-4).asDiagonal();
+    StereoFeature b;  // clutter
+    b.p_C = Eigen::Vector3d(0.3, 0.2, 2.0);
+    m.features = {a, b};
+    m.descriptors = cv::Mat::zeros(2, 4, CV_32F);
+  }
+};
+
+TEST(MeasurementModel, LogLikelihoodMatchesHandComputation) {
+  const Case c;
+  const MeasurementModel mm(c.db.model(0), Options());
+  const PreparedMeasurement p = mm.Prepare(c.m, {{0, 0, 0.0f}});
+  // Sigma = cov_C + 0.01^2 I = diag(2e-4, 5e-4, 1e-3); Mahalanobis^2 = 0.5 + 0 + 0.4.
+  const double det = 2e-4 * 5e-4 * 1e-3;
+  const double gauss = std::exp(-0.45) / std::sqrt(std::pow(2 * M_PI, 3) * det);
+  const double expected = std::log(0.8) + std::log(0.9 * gauss + 0.1 * 2.0)  // matched
+                          + std::log(1.0 - 0.5)                              // missed f1
+                          + std::log(2.0);                                   // clutter
+  EXPECT_NEAR(mm.LogLikelihood(p, c.X_CO), expected, kFloatTol);
+  EXPECT_EQ(p.num_unmatched, 1);
+  EXPECT_EQ(mm.CountInliers(p, c.X_CO, 1.0), 1);   // 0.9 < 1
+  EXPECT_EQ(mm.CountInliers(p, c.X_CO, 0.8), 0);
+  EXPECT_NEAR(mm.ClutterOnlyLogLikelihood(p), 2 * std::log(2.0), 1e-12);
+
+  MeasurementModelOptions no_negative = Options();
+  no_negative.negative_information = false;
+  const MeasurementModel plain(c.db.model(0), no_negative);
+  EXPECT_NEAR(plain.LogLikelihood(plain.Prepare(c.m, {{0, 0, 0.0f}}), c.X_CO),
+              std::log(0.9 * gauss + 0.2) + std::log(2.0), kFloatTol);
+}
+
+TEST(MeasurementModel, NegativeInformationPenalisesPredictedButUnseenFeatures) {
+  const Case c;
+  const MeasurementModel mm(c.db.model(0), Options());
+  Measurement empty;
+  const PreparedMeasurement p = mm.Prepare(empty, {});
+  EXPECT_NEAR(mm.LogLikelihood(p, c.X_CO), std::log(0.2) + std::log(0.5), kFloatTol);
+}
+
+TEST(MeasurementModel, WrongMatchesAreBoundedByTheOutlierTerm) {
+  Case c;
+  c.m.features[0].p_C += Eigen::Vector3d(5.0, 0, 0);  // a wrong match, 5 m off
+  const MeasurementModel mm(c.db.model(0), Options());
+  const double ll = mm.LogLikelihood(mm.Prepare(c.m, {{0, 0, 0.0f}}), c.X_CO);
+  EXPECT_TRUE(std::isfinite(ll));
+  EXPECT_NEAR(ll, std::log(0.8) + std::log(0.1 * 2.0) + std::log(0.5) + std::log(2.0), kFloatTol);
+  MeasurementModelOptions no_outliers = Options();
+  no_outliers.outlier_probability = 0.0;
+  const MeasurementModel strict(c.db.model(0), no_outliers);
+  const double ll_strict = strict.LogLikelihood(strict.Prepare(c.m, {{0, 0, 0.0f}}), c.X_CO);
+  EXPECT_TRUE(std::isfinite(ll_strict));
+  EXPECT_LT(ll_strict, -1e4);
+}
+
+TEST(MeasurementModel, BadInputThrows) {
+  const Case c;
+  const MeasurementModel mm(c.db.model(0), Options());
+  EXPECT_THROW(mm.Prepare(c.m, {{2, 0, 0.0f}}), std::invalid_argument);
+  EXPECT_THROW(mm.Prepare(c.m, {{0, 2, 0.0f}}), std::invalid_argument);
+  Measurement bad = c.m;
+  bad.features[0].cov_C = -Eigen::Matrix3d::Identity();
+  EXPECT_THROW(mm.Prepare(bad, {{0, 0, 0.0f}}), std::invalid_argument);
+  MeasurementModelOptions o = Options();
+  o.outlier_probability = 1.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o = Options();
+  o.clutter_density_per_m3 = 0.0;
+  EXPECT_THROW(MeasurementModel(c.db.model(0), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nbv

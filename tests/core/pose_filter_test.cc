@@ -1,0 +1,230 @@
+#include "nbv/core/pose_filter.h"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "compare_matrices.h"
+#include "nbv/core/action_space.h"
+#include "nbv/core/model_belief.h"
+#include "nbv/core/synthetic_world.h"
+
+namespace nbv {
+namespace {
+
+using test::CompareMatrices;
+
+ViewTableGrid Grid() {
+  ViewTableGrid g;
+  g.num_azimuth = 36;
+  g.num_elevation = 5;
+  g.min_elevation_rad = -0.7;
+  g.max_elevation_rad = 0.7;
+  g.num_distance = 2;
+  g.min_distance_m = 0.5;
+  g.max_distance_m = 2.0;
+  return g;
+}
+
+struct World {
+  SyntheticWorld world = SyntheticWorld::PaperBoxes(SyntheticWorldOptions{}, 20);
+  ModelDatabase db = world.BuildDatabase(Grid(), 2);
+  ModelMatcher matcher{db, ModelMatcherOptions{}};
+};
+
+const World& GetWorld() {
+  static const World w;
+  return w;
+}
+
+// The camera on the ring at 45 deg: two lateral faces in view.
+Eigen::Isometry3d Camera(double angle = M_PI / 4) {
+  return RingBasePose(angle, 1.0) * DefaultRingCameraMount();
+}
+
+TEST(PoseFilter, MarginalLikelihoodIsTheWeightedMeanOfParticleLikelihoods) {  // Eq. (10), (12)
+  const World& w = GetWorld();
+  PoseFilterOptions o;
+  o.resample_ess_fraction = 1e-9;  // keep the weights to inspect them
+  o.reinitialize_when_lost = false;
+  PoseFilter f(w.db.model(0), o, MeasurementModelOptions{}, 1);
+  const std::vector<Pose6> particles{{0, 0, 0, 0, 0, 0}, {0.01, 0, 0, 0, 0, 0.02},
+                                     {-0.02, 0.01, 0, 0, 0, -0.03}};
+  const std::vector<double> prior{0.5, 0.3, 0.2};
+  f.SetParticles(particles, prior);
+  std::mt19937_64 rng(2);
+  const Measurement m = w.world.Observe(0, Eigen::Isometry3d::Identity(), Camera(), 0, rng);
+  const auto matches = w.matcher.MatchModel(m, 0);
+  const MeasurementModel mm(w.db.model(0), MeasurementModelOptions{});
+  const PreparedMeasurement p = mm.Prepare(m, matches);
+  std::vector<double> log_terms;
+  for (int i = 0; i < 3; ++i) {
+    log_terms.push_back(std::log(prior[i]) +
+                        mm.LogLikelihood(p, Camera().inverse() * particles[i].ToIsometry()));
+  }
+  const double expected = LogSumExp(log_terms);
+  EXPECT_NEAR(f.Update(m, matches, Camera()), expected, 1e-9 * std::abs(expected));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(f.weights()[i], std::exp(log_terms[i] - expected), 1e-9);
+  }
+}
+
+TEST(PoseFilter, MeanAndCovarianceWrapAngles) {
+  const World& w = GetWorld();
+  PoseFilter f(w.db.model(0), PoseFilterOptions{}, MeasurementModelOptions{}, 1);
+  // Two particles either side of +-pi in yaw, equal weights: mean yaw pi, spread 0.1.
+  f.SetParticles({{1, 0, 0, 0, 0, M_PI - 0.1}, {3, 0, 0, 0, 0, -M_PI + 0.1}}, {1.0, 1.0});
+  const Pose6 mean = f.Mean();
+  EXPECT_NEAR(mean.x, 2.0, 1e-12);
+  EXPECT_NEAR(std::abs(mean.gamma), M_PI, 1e-9);
+  const Matrix6d cov = f.Covariance();
+  EXPECT_NEAR(cov(0, 0), 1.0, 1e-12);
+  EXPECT_NEAR(cov(5, 5), 0.01, 1e-9);
+  EXPECT_NEAR(cov(0, 5), 0.1, 1e-9);  // (-1)(-0.1) and (+1)(+0.1), halved
+}
+
+TEST(PoseFilter, PredictIsARandomWalkWithTheConfiguredSpread) {  // Eq. (11)
+  const World& w = GetWorld();
+  PoseFilterOptions o;
+  o.num_particles = 20000;
+  PoseFilter f(w.db.model(0), o, MeasurementModelOptions{}, 3);
+  f.Initialize(Pose6{}, Vector6d::Zero());
+  f.Predict(4.0);
+  const Vector6d expected_var =
+      o.motion_sigma_per_sqrt_s.cwiseAbs2() * 4.0 + o.min_step_sigma.cwiseAbs2();
+  const Vector6d var = f.Covariance().diagonal();
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(var[k] / expected_var[k], 1.0, 0.05) << "axis " << k;
+  EXPECT_THROW(f.Predict(-1.0), std::invalid_argument);
+}
+
+TEST(PoseFilter, InitialisesItselfFromTheFirstMeasurement) {
+  const World& w = GetWorld();
+  PoseFilter f(w.db.model(1), PoseFilterOptions{}, MeasurementModelOptions{}, 4);
+  const Pose6 truth{0.03, -0.02, 0.0, 0.0, 0.0, 0.4};
+  std::mt19937_64 rng(5);
+  const Measurement m = w.world.Observe(1, truth.ToIsometry(), Camera(), 0, rng);
+  ASSERT_FALSE(f.initialized());
+  f.Update(m, w.matcher.MatchModel(m, 1), Camera());
+  ASSERT_TRUE(f.initialized());
+  const Vector6d err = PoseDifference(f.Mean(), truth);
+  EXPECT_LT(err.head<3>().norm(), 0.02);
+  EXPECT_LT(err.tail<3>().cwiseAbs().maxCoeff(), 0.05);
+  // With nothing matched it stays uninitialised and reports the clutter-only likelihood.
+  PoseFilter g(w.db.model(1), PoseFilterOptions{}, MeasurementModelOptions{}, 4);
+  Measurement nothing = m;
+  const double ll = g.Update(nothing, {}, Camera());
+  EXPECT_FALSE(g.initialized());
+  EXPECT_NEAR(ll, m.features.size() * std::log(MeasurementModelOptions{}.clutter_density_per_m3),
+              1e-9);
+}
+
+// Tracks an object doing a planar random walk, seen from a camera driving slowly around
+// the ring; returns (position RMSE, max-axis orientation RMSE) over frames >= skip.
+struct TrackResult {
+  double position_rmse = 0.0;
+  double orientation_rmse = 0.0;
+  double final_position_error = 0.0;
+  double final_orientation_error = 0.0;
+  int reinitializations = 0;
+};
+
+TrackResult Track(int frames, int kidnap_frame, bool reinitialize, std::uint64_t seed) {
+  const World& w = GetWorld();
+  PoseFilterOptions o;
+  o.num_particles = 300;
+  o.reinitialize_when_lost = reinitialize;
+  PoseFilter f(w.db.model(0), o, MeasurementModelOptions{}, seed);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double dt = 0.2;
+  Pose6 truth{0.0, 0.0, 0.0, 0.0, 0.0, 0.3};
+  f.Initialize(truth);
+  double se_pos = 0.0, se_rot = 0.0;
+  int count = 0;
+  TrackResult r;
+  for (int k = 0; k < frames; ++k) {
+    // True motion: planar random walk, 2 cm and 0.05 rad per sqrt(s).
+    truth.x += 0.02 * std::sqrt(dt) * n(rng);
+    truth.y += 0.02 * std::sqrt(dt) * n(rng);
+    truth.gamma = WrapAngle(truth.gamma + 0.05 * std::sqrt(dt) * n(rng));
+    if (k == kidnap_frame) {
+      truth.x += 0.12;
+      truth.y -= 0.10;
+      truth.gamma = WrapAngle(truth.gamma + 0.9);
+    }
+    const Eigen::Isometry3d X_WC = Camera(M_PI / 4 + 0.01 * k);
+    const Measurement m = w.world.Observe(0, truth.ToIsometry(), X_WC, k * dt, rng);
+    f.Predict(dt);
+    f.Update(m, w.matcher.MatchModel(m, 0), X_WC);
+    const Vector6d err = PoseDifference(f.Mean(), truth);
+    if (k >= 5 && (kidnap_frame < 0 || k < kidnap_frame)) {
+      se_pos += err.head<3>().squaredNorm();
+      se_rot += err.tail<3>().squaredNorm() / 3.0;
+      ++count;
+    }
+    r.final_position_error = err.head<3>().norm();
+    r.final_orientation_error = err.tail<3>().cwiseAbs().maxCoeff();
+  }
+  r.position_rmse = std::sqrt(se_pos / std::max(count, 1));
+  r.orientation_rmse = std::sqrt(se_rot / std::max(count, 1));
+  r.reinitializations = f.num_reinitializations();
+  return r;
+}
+
+TEST(PoseFilter, TracksARandomWalkWithinStatedErrorBounds) {
+  const TrackResult r = Track(60, -1, true, 7);
+  RecordProperty("position_rmse_m", std::to_string(r.position_rmse));
+  RecordProperty("orientation_rmse_rad", std::to_string(r.orientation_rmse));
+  // Over seeds 1-12 the RMSEs were 3.7-7.1 mm and 0.011-0.022 rad.
+  EXPECT_LT(r.position_rmse, 0.01) << "position RMSE (m)";
+  EXPECT_LT(r.orientation_rmse, 0.03) << "orientation RMSE (rad, per axis)";
+  EXPECT_EQ(r.reinitializations, 0) << "a tracked object must not be reported lost";
+}
+
+TEST(PoseFilter, RecoversAfterAKidnap) {
+  const TrackResult r = Track(40, 30, true, 8);
+  EXPECT_GE(r.reinitializations, 1);
+  // Ten frames after the kidnap (over seeds 1-12: <= 1.3 cm, <= 0.06 rad).
+  EXPECT_LT(r.final_position_error, 0.02);
+  EXPECT_LT(r.final_orientation_error, 0.08);
+  // Without re-initialisation the same kidnap is not recovered: the check above matters.
+  const TrackResult stuck = Track(40, 30, false, 8);
+  EXPECT_GT(stuck.final_position_error, 0.05);
+}
+
+TEST(PoseFilter, SameSeedSameParticles) {
+  const World& w = GetWorld();
+  std::mt19937_64 rng(9);
+  const Measurement m = w.world.Observe(0, Eigen::Isometry3d::Identity(), Camera(), 0, rng);
+  const auto matches = w.matcher.MatchModel(m, 0);
+  PoseFilter a(w.db.model(0), PoseFilterOptions{}, MeasurementModelOptions{}, 42);
+  PoseFilter b(w.db.model(0), PoseFilterOptions{}, MeasurementModelOptions{}, 42);
+  for (int k = 0; k < 3; ++k) {
+    a.Predict(0.1);
+    b.Predict(0.1);
+    EXPECT_EQ(a.Update(m, matches, Camera()), b.Update(m, matches, Camera()));
+  }
+  EXPECT_EQ(a.Mean().ToVector(), b.Mean().ToVector());
+}
+
+TEST(PoseFilterOptions, InvalidValuesThrowNamingTheField) {
+  PoseFilterOptions o;
+  o.num_particles = 0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o = PoseFilterOptions{};
+  o.motion_sigma_per_sqrt_s[2] = -1.0;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("motion_sigma_per_sqrt_s[2]"), std::string::npos);
+  }
+  o = PoseFilterOptions{};
+  o.resample_ess_fraction = 0.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nbv
