@@ -380,6 +380,12 @@ RenderedStereo StereoRenderer::Render(const Eigen::Isometry3d& X_WC,
   if (!X_WC.matrix().allFinite()) {
     throw std::invalid_argument("StereoRenderer::Render: X_WC is not finite");
   }
+  const Eigen::Matrix3d R = X_WC.linear();
+  if (!(R.transpose() * R).isIdentity(1e-6) || R.determinant() < 0) {
+    throw std::invalid_argument(
+        "StereoRenderer::Render: X_WC's rotation is not a proper rotation (orthonormal, "
+        "determinant +1)");
+  }
   return impl_->Render(X_WC, request);
 }
 
