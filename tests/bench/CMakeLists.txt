@@ -2,3 +2,5 @@
 # runs them all and writes JSON to build/bench/. Each folder's benchmarks link what they need.
 nbv_add_benchmark(NAME gl_readback SOURCES gl_readback_bench.cc LIBS nbv::sim PkgConfig::OSMESA)
 target_include_directories(nbv_bench_gl_readback PRIVATE ${NBV_SOURCE_DIR}/sim/src)
+nbv_add_benchmark(NAME sim_render SOURCES sim_render_bench.cc LIBS nbv::sim nbv::experiments)
+nbv_add_benchmark(NAME sim_physics SOURCES sim_physics_bench.cc LIBS nbv::sim nbv::experiments)
