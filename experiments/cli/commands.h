@@ -10,6 +10,8 @@ namespace nbv::cli {
 /// callback stores the process exit status in `status` (0 success, 1 failure, 2 not built).
 
 void AddDoctorCommand(CLI::App& app, int& status);
+/// `nbv render CONFIG --out DIR [--frames N]` (render_command.cc).
+void AddRenderCommand(CLI::App& app, int& status);
 
 /// A subcommand whose implementation has not landed yet: it accepts any arguments,
 /// says so on stderr, and exits with status 2. It never reports success.

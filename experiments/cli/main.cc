@@ -11,8 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int status = 0;
   nbv::cli::AddDoctorCommand(app, status);
-  nbv::cli::AddNotBuiltCommand(app, "render", "Render a scene's stereo frames to PNG",
-                               "issue 4, simulation", status);
+  nbv::cli::AddRenderCommand(app, status);
   nbv::cli::AddNotBuiltCommand(app, "train", "Build the model database and view tables",
                                "issue 5, perception and training", status);
   nbv::cli::AddNotBuiltCommand(app, "run", "Run one experiment", "issue 6, experiments",

@@ -84,15 +84,17 @@ struct Instance {
 
 // Clip coordinates from the optical frame C (z forward, x right, y down) with OpenCV's pixel
 // convention (integer pixel coordinates at pixel centres, row 0 at the top): pixel (u, v)
-// lands on GL window (u + 0.5, H - v - 0.5).
+// lands on GL window (u + 0.5, v + 0.5). GL's window rows count from the bottom of the
+// framebuffer, which OSMesa stores first in memory: drawing the image upside down in GL
+// terms leaves it top row first in memory, so no flip is needed on readback.
 Eigen::Matrix4d ClipFromCamera(const StereoCalibration& c, double n, double f) {
   const double W = c.size.width, H = c.size.height;
   Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
   P(0, 0) = 2.0 * c.fx() / W;
   P(0, 1) = 2.0 * c.K(0, 1) / W;
   P(0, 2) = 2.0 * (c.cx() + 0.5) / W - 1.0;
-  P(1, 1) = -2.0 * c.fy() / H;
-  P(1, 2) = 1.0 - 2.0 * (c.cy() + 0.5) / H;
+  P(1, 1) = 2.0 * c.fy() / H;
+  P(1, 2) = 2.0 * (c.cy() + 0.5) / H - 1.0;
   P(2, 2) = (f + n) / (f - n);
   P(2, 3) = -2.0 * f * n / (f - n);
   P(3, 2) = 1.0;
@@ -178,9 +180,9 @@ struct StereoRenderer::Impl {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glEnable(GL_CULL_FACE);
-    // Optical frame -> NDC is a rotation (x right, y down, z forward maps to GL's x right,
-    // y up, z back), so outward counter-clockwise triangles stay counter-clockwise.
-    glFrontFace(GL_CCW);
+    // The projection maps image rows (y down) to GL rows counted from the bottom of memory:
+    // a reflection, so outward counter-clockwise triangles come out clockwise.
+    glFrontFace(GL_CW);
     glCullFace(GL_BACK);
     clip_from_C = ClipFromCamera(calibration, options.near_m, options.far_m);
   }
@@ -278,16 +280,14 @@ struct StereoRenderer::Impl {
 
     const unsigned char* rgba = context->FinishAndGetRgba();
     RenderedStereo out;
-    // The buffer is 2W wide, bottom row first: flip rows and split into left | right.
+    // The buffer is 2W wide, image top row first (see ClipFromCamera): left | right.
     const cv::Mat buffer(H, 2 * W, CV_8UC4, const_cast<unsigned char*>(rgba));
-    cv::Mat flipped;
-    cv::flip(buffer, flipped, 0);
-    cv::cvtColor(flipped(cv::Rect(0, 0, W, H)), out.left, cv::COLOR_RGBA2BGR);
-    cv::cvtColor(flipped(cv::Rect(W, 0, W, H)), out.right, cv::COLOR_RGBA2BGR);
+    cv::cvtColor(buffer(cv::Rect(0, 0, W, H)), out.left, cv::COLOR_RGBA2BGR);
+    cv::cvtColor(buffer(cv::Rect(W, 0, W, H)), out.right, cv::COLOR_RGBA2BGR);
     if (request.labels) {
       out.labels.create(H, W, CV_8U);
       const int from_to[] = {3, 0};
-      const cv::Mat left_rgba = flipped(cv::Rect(0, 0, W, H));
+      const cv::Mat left_rgba = buffer(cv::Rect(0, 0, W, H));
       cv::mixChannels(&left_rgba, 1, &out.labels, 1, from_to, 1);
     }
     if (request.depth) {
@@ -298,7 +298,7 @@ struct StereoRenderer::Impl {
       const double max_value = bytes == 4 ? 16777215.0 : 65535.0;
       for (int v = 0; v < H; ++v) {
         float* dst = out.depth.ptr<float>(v);
-        const size_t row = static_cast<size_t>(H - 1 - v) * row_values;
+        const size_t row = static_cast<size_t>(v) * row_values;
         for (int u = 0; u < W; ++u) {
           const double value =
               bytes == 4 ? static_cast<double>(static_cast<const unsigned int*>(raw)[row + u] &

@@ -1,6 +1,9 @@
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "run_command.h"
 
@@ -17,6 +20,57 @@ TEST(NbvCli, DoctorSucceedsAndReportsOffscreenGl) {
   EXPECT_NE(r.output.find("renderer"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("llvmpipe"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("libdc1394"), std::string::npos) << r.output;
+}
+
+// nbv render: a box4 scene with the robot driving; every frame's files and true poses.
+TEST(NbvCli, RenderWritesStereoDepthLabelsAndPosesPerFrame) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "nbv_cli_render";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.yaml")
+      << "sim:\n  model_set: " << NBV_SOURCE_DIR << "/assets/models/box4/models.yaml\n"
+      << "  true_model: box3\n  operator: {policy: random_walk}\n"
+      << "render:\n  action: {target_angle: 0.5, speed: 0.3}\n";
+  const auto r = RunCommand(std::string(NBV_EXE) + " render " + (dir / "scene.yaml").string() +
+                            " --out " + (dir / "out").string() + " --frames 3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (int i = 0; i < 3; ++i) {
+    const std::string n = "000" + std::to_string(i);
+    const cv::Mat left = cv::imread((dir / "out" / ("left_" + n + ".png")).string());
+    const cv::Mat right = cv::imread((dir / "out" / ("right_" + n + ".png")).string());
+    const cv::Mat depth =
+        cv::imread((dir / "out" / ("depth_mm_" + n + ".png")).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat labels =
+        cv::imread((dir / "out" / ("labels_" + n + ".png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(left.size(), cv::Size(320, 240)) << n;
+    ASSERT_EQ(right.size(), cv::Size(320, 240)) << n;
+    ASSERT_EQ(depth.type(), CV_16U) << n;
+    ASSERT_EQ(labels.type(), CV_8U) << n;
+    // The object (label 1) is in view at about 1 m (the ring radius) minus its half depth.
+    const int u = 160, v = 120;
+    EXPECT_EQ(labels.at<uchar>(v, u), 1) << n;
+    EXPECT_NEAR(depth.at<unsigned short>(v, u), 850, 80) << n;
+  }
+  std::ifstream poses(dir / "out" / "poses.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(poses, line)) ++lines;
+  EXPECT_EQ(lines, 4);  // header + 3 frames
+}
+
+TEST(NbvCli, RenderWithABadConfigNamesFileAndLine) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "nbv_cli_render_bad";
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad.yaml")
+      << "sim:\n  model_set: " << NBV_SOURCE_DIR << "/assets/models/box4/models.yaml\n"
+      << "  ring_radius: wide\n";
+  const auto r = RunCommand(std::string(NBV_EXE) + " render " + (dir / "bad.yaml").string() +
+                            " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find((dir / "bad.yaml").string() + ":3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ring_radius"), std::string::npos) << r.output;
 }
 
 TEST(NbvCli, NoSubcommandIsAnError) {
@@ -46,7 +100,7 @@ TEST_P(NotBuiltSubcommand, ExitsTwoAndNeverClaimsSuccess) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cli, NotBuiltSubcommand,
-                         ::testing::Values("render", "train", "run", "sweep", "features",
+                         ::testing::Values("train", "run", "sweep", "features",
                                            "calibrate"));
 
 }  // namespace
