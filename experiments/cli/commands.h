@@ -12,6 +12,8 @@ namespace nbv::cli {
 void AddDoctorCommand(CLI::App& app, int& status);
 /// `nbv render CONFIG --out DIR [--frames N]` (render_command.cc).
 void AddRenderCommand(CLI::App& app, int& status);
+/// `nbv features --left L --right R [--calib C] --out F.csv` (features_command.cc).
+void AddFeaturesCommand(CLI::App& app, int& status);
 
 /// A subcommand whose implementation has not landed yet: it accepts any arguments,
 /// says so on stderr, and exits with status 2. It never reports success.

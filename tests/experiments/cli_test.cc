@@ -100,8 +100,7 @@ TEST_P(NotBuiltSubcommand, ExitsTwoAndNeverClaimsSuccess) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cli, NotBuiltSubcommand,
-                         ::testing::Values("train", "run", "sweep", "features",
-                                           "calibrate"));
+                         ::testing::Values("train", "run", "sweep", "calibrate"));
 
 }  // namespace
 }  // namespace nbv
