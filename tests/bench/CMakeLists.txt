@@ -3,3 +3,5 @@
 nbv_add_benchmark(NAME gl_readback SOURCES gl_readback_bench.cc LIBS nbv::sim PkgConfig::OSMESA)
 target_include_directories(nbv_bench_gl_readback PRIVATE ${NBV_SOURCE_DIR}/sim/src)
 nbv_add_benchmark(NAME core_planner SOURCES core_planner_bench.cc LIBS nbv::core)
+nbv_add_benchmark(NAME sim_render SOURCES sim_render_bench.cc LIBS nbv::sim nbv::experiments)
+nbv_add_benchmark(NAME sim_physics SOURCES sim_physics_bench.cc LIBS nbv::sim nbv::experiments)
