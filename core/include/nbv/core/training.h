@@ -45,7 +45,7 @@ struct TrainingOptions {
   double bounding_box_margin_m = 0.01;
   /// Two observations (from different views) are the same model feature when their points
   /// in O are closer than this (m), > 0 ...
-  double merge_distance_m = 0.01;
+  double merge_distance_m = 0.015;
   /// ... and their descriptors closer than this (L2, OpenCV SIFT scale), > 0.
   double merge_descriptor_distance = 250.0;
   /// A model feature must be seen in at least this many views, >= 1: drops one-off
