@@ -1,7 +1,13 @@
-# Google Benchmarks: one executable per *_bench.cc, named nbv_bench_<name>; `make bench`
-# runs them all and writes JSON to build/bench/. Each folder's benchmarks link what they need.
-nbv_add_benchmark(NAME gl_readback SOURCES gl_readback_bench.cc LIBS nbv::sim PkgConfig::OSMESA)
-target_include_directories(nbv_bench_gl_readback PRIVATE ${NBV_SOURCE_DIR}/sim/src)
-nbv_add_benchmark(NAME core_planner SOURCES core_planner_bench.cc LIBS nbv::core)
-nbv_add_benchmark(NAME sim_render SOURCES sim_render_bench.cc LIBS nbv::sim nbv::experiments)
-nbv_add_benchmark(NAME sim_physics SOURCES sim_physics_bench.cc LIBS nbv::sim nbv::experiments)
+# Google Benchmarks: every tests/bench/<name>_bench.cc becomes nbv_bench_<name>, linked with
+# all project libraries (so adding a benchmark needs no edit here); `make bench` runs them
+# all and writes JSON to build/bench/.
+file(GLOB NBV_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(source IN LISTS NBV_BENCH_SOURCES)
+  get_filename_component(name ${source} NAME_WE)
+  string(REGEX REPLACE "_bench$" "" name ${name})
+  nbv_add_benchmark(NAME ${name} SOURCES ${source}
+                    LIBS nbv::experiments nbv::sim nbv::hw nbv::core PkgConfig::OSMESA)
+  # Internal headers (the GL context) for benchmarks of implementation pieces.
+  target_include_directories(nbv_bench_${name} PRIVATE ${NBV_SOURCE_DIR}/sim/src
+                                                       ${NBV_SOURCE_DIR}/hw/src)
+endforeach()
