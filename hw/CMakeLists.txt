@@ -5,5 +5,5 @@ add_library(nbv_hw ${NBV_HW_SOURCES})
 add_library(nbv::hw ALIAS nbv_hw)
 target_include_directories(nbv_hw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(nbv_hw PUBLIC nbv::core PRIVATE PkgConfig::DC1394 Threads::Threads)
+target_link_libraries(nbv_hw PUBLIC nbv::core PRIVATE PkgConfig::DC1394 opencv_imgcodecs Threads::Threads)
 nbv_target_warnings(nbv_hw)

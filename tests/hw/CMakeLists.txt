@@ -12,3 +12,5 @@ nbv_add_test(NAME er1_base_test SOURCES er1_base_test.cc ${NBV_HW_RING_FOLLOWER_
              LIBS nbv::hw LABELS hw TIMEOUT 60)
 nbv_add_test(NAME bumblebee2_frame_test SOURCES bumblebee2_frame_test.cc LIBS nbv::hw LABELS hw
              TIMEOUT 60)
+nbv_add_test(NAME stereo_calibrate_test SOURCES stereo_calibrate_test.cc
+             LIBS nbv::hw nbv_test_common LABELS hw TIMEOUT 120)
