@@ -20,8 +20,7 @@ int main(int argc, char** argv) {
   nbv::cli::AddNotBuiltCommand(app, "sweep", "Run seeded trials over models and planners",
                                "issue 6, experiments", status);
   nbv::cli::AddFeaturesCommand(app, status);
-  nbv::cli::AddNotBuiltCommand(app, "calibrate", "Chessboard stereo calibration",
-                               "issue 7, hardware", status);
+  nbv::cli::AddCalibrateCommand(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

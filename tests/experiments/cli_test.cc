@@ -46,7 +46,7 @@ TEST_P(NotBuiltSubcommand, ExitsTwoAndNeverClaimsSuccess) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cli, NotBuiltSubcommand,
-                         ::testing::Values("render", "train", "run", "sweep", "calibrate"));
+                         ::testing::Values("render", "train", "run", "sweep"));
 
 }  // namespace
 }  // namespace nbv

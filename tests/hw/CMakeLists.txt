@@ -6,3 +6,7 @@ nbv_add_test(NAME bumblebee2_frame_test SOURCES bumblebee2_frame_test.cc LIBS nb
              TIMEOUT 60)
 nbv_add_test(NAME stereo_calibrate_test SOURCES stereo_calibrate_test.cc
              LIBS nbv::hw nbv_test_common LABELS hw TIMEOUT 120)
+# `nbv calibrate` end to end on views the simulator renders (needs the nbv executable).
+nbv_add_test(NAME calibrate_command_test SOURCES calibrate_command_test.cc
+             LIBS nbv::sim nbv::hw nbv_test_common LABELS hw render TIMEOUT 120)
+add_dependencies(calibrate_command_test nbv)
