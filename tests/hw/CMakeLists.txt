@@ -10,3 +10,5 @@ nbv_add_test(NAME stereo_calibrate_test SOURCES stereo_calibrate_test.cc
 nbv_add_test(NAME calibrate_command_test SOURCES calibrate_command_test.cc
              LIBS nbv::sim nbv::hw nbv_test_common LABELS hw render TIMEOUT 120)
 add_dependencies(calibrate_command_test nbv)
+nbv_add_test(NAME hw_backend_test SOURCES hw_backend_test.cc LIBS nbv::hw nbv_test_common
+             LABELS hw TIMEOUT 60)
