@@ -165,7 +165,8 @@ TEST(Er1Watchdog, SigintStopsTheMotorsWithinTheDeadline) {
   std::cout << "[ latency ] SIGINT: motors stopped " << latency_s * 1e3 << " ms after raise()\n";
   RecordProperty("stop_latency_ms", std::to_string(latency_s * 1e3));
   EXPECT_LT(latency_s, kStopDeadlineS);
-  ASSERT_TRUE(base.fault().has_value());
+  // The watchdog stops first and records the fault right after.
+  ASSERT_TRUE(WaitFor([&] { return base.fault().has_value(); }, 1.0));
   EXPECT_NE(base.fault()->message.find("SIGINT"), std::string::npos);
   EXPECT_THROW(base.Execute(LongAction()), std::runtime_error);
 }

@@ -98,8 +98,46 @@ TEST(Er1Driver, InitializeSendsPlayersSequenceAndToleratesDtrOnAPty) {
   EXPECT_EQ(Commands(emulator), expected);
   EXPECT_EQ(emulator.rejected_packets(), 0);
   EXPECT_TRUE(emulator.motors_stopped());
-  // Every write toggled DTR; on a pty the ioctl fails and that must not matter.
-  RecordProperty("dtr_failures", driver.dtr_failures());
+  // Every write toggled DTR (TIOCMSET); on a pty the ioctl fails (ENOTTY), which Player
+  // ignores and so do we: every one of the 18 writes failed to toggle and init still worked.
+  EXPECT_EQ(driver.dtr_failures(), static_cast<int>(expected.size()));
+}
+
+TEST(Er1Driver, SetVelocityAndOdometryFollowPlayersSequences) {
+  Er1Emulator emulator;
+  const Er1Options options = TestOptions(emulator);
+  Er1Driver driver(options);
+  driver.Initialize();
+  std::size_t from = emulator.log().size();
+  driver.SetWheelSpeeds(0.1, 0.2);
+  std::vector<Er1Command> expected;
+  const std::int32_t units[2] = {driver.VelocityUnits(0.1, -1), driver.VelocityUnits(0.2, 1)};
+  for (std::uint8_t axis : {0, 1}) {  // first command after a stop (Player's SetVelocity)
+    expected.push_back({axis, Er1Opcode::kGetEventStatus, 0});
+    expected.push_back({axis, Er1Opcode::kResetEventStatus, 0x0300});
+    expected.push_back({axis, Er1Opcode::kSetMotorCmd, 0x6590});
+    expected.push_back({axis, Er1Opcode::kSetProfileMode, 1});
+    expected.push_back({axis, Er1Opcode::kSetVel, units[axis]});
+    expected.push_back({axis, Er1Opcode::kSetAccel, 0x7E});
+  }
+  expected.push_back({0, Er1Opcode::kUpdate, 0});
+  expected.push_back({1, Er1Opcode::kUpdate, 0});
+  EXPECT_EQ(Commands(emulator, from), expected);
+  EXPECT_EQ(units[0], -static_cast<std::int32_t>(0.1 / 5.8351e-6));
+
+  from = emulator.log().size();
+  driver.SetWheelSpeeds(0.15, 0.2);  // while moving: no motor re-initialisation
+  const auto moving = Commands(emulator, from);
+  ASSERT_EQ(moving.size(), 10u);
+  EXPECT_EQ(moving[1], (Er1Command{0, Er1Opcode::kResetEventStatus, 0x0700}));
+  EXPECT_EQ(moving[2].opcode, Er1Opcode::kSetVel);
+
+  from = emulator.log().size();
+  driver.ReadTicks();  // Player reads both axes twice and keeps the second reading
+  EXPECT_EQ(Commands(emulator, from),
+            (std::vector<Er1Command>{{0, Er1Opcode::kGetCmdPos, 0}, {1, Er1Opcode::kGetCmdPos, 0},
+                                     {0, Er1Opcode::kGetCmdPos, 0}, {1, Er1Opcode::kGetCmdPos, 0}}));
+  driver.Stop();
 }
 
 TEST(Er1Driver, DriveLatchesSignedVelocitiesAndOdometryMatchesTheEmulatorsTicks) {
