@@ -51,7 +51,8 @@ Er1Reply Er1Driver::Transact(const Er1Command& command) {
   return TransactLocked(command);
 }
 
-Er1Reply Er1Driver::TransactLocked(const Er1Command& command) {
+Er1Reply Er1Driver::TransactLocked(const Er1Command& command, double timeout_s) {
+  if (timeout_s < 0) timeout_s = options_.reply_timeout_s;
   const std::vector<std::uint8_t> packet = EncodeEr1Command(command);
   const std::string where = "ER-1 on '" + options_.serial.path + "', " + command.ToString();
   try {
@@ -59,10 +60,10 @@ Er1Reply Er1Driver::TransactLocked(const Er1Command& command) {
     port_->Write(packet);
     const int expected = Er1ReplyBytes(command.opcode);
     const std::vector<std::uint8_t> reply =
-        port_->Read(static_cast<std::size_t>(expected), options_.reply_timeout_s);
+        port_->Read(static_cast<std::size_t>(expected), timeout_s);
     if (reply.empty()) {
       std::ostringstream os;
-      os << where << ": no reply within " << options_.reply_timeout_s * 1e3 << " ms";
+      os << where << ": no reply within " << timeout_s * 1e3 << " ms";
       throw Er1Error(Er1Fault::kTimeout, os.str());
     }
     return DecodeEr1Reply(command.opcode, reply);
@@ -147,10 +148,16 @@ std::string Er1Driver::StopNoThrow() noexcept {
   std::string errors;
   try {
     std::lock_guard lock(mutex_);
+    bool hurry = false;
     auto attempt = [&](const Er1Command& c) {
       try {
-        TransactLocked(c);
+        TransactLocked(c, hurry ? 0.002 : -1.0);
         return true;
+      } catch (const Er1Error& e) {
+        if (e.fault() == Er1Fault::kTimeout) hurry = true;
+        if (!errors.empty()) errors += "; ";
+        errors += e.what();
+        return false;
       } catch (const std::exception& e) {
         if (!errors.empty()) errors += "; ";
         errors += e.what();

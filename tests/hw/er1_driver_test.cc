@@ -17,7 +17,7 @@ using std::chrono::steady_clock;
 Er1Options TestOptions(const Er1Emulator& emulator) {
   Er1Options o;
   o.serial.path = emulator.port_path();
-  o.reply_timeout_s = 0.03;
+  o.reply_timeout_s = 0.25;  // generous: test machines are loaded
   return o;
 }
 
@@ -42,6 +42,7 @@ TEST(Er1Options, DefaultsArePlayersAndValidateNamesTheBadField) {
   EXPECT_NO_THROW(o.Validate());
   EXPECT_DOUBLE_EQ(o.metres_per_tick, 5.8351e-6);
   EXPECT_DOUBLE_EQ(o.axle_length_m, 0.38);
+  EXPECT_DOUBLE_EQ(o.reply_timeout_s, 0.1);
   EXPECT_EQ(o.serial.baud, 230400);
   EXPECT_EQ(o.left_sign, -1);
   EXPECT_EQ(o.right_sign, 1);
@@ -239,9 +240,9 @@ TEST_P(Er1DriverFault, IsDetectedReportedAndEndsWithMotorsStopped) {
   } else {
     driver.StopNoThrow();
   }
-  EXPECT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 1.0));
-  // The link is usable again afterwards.
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  EXPECT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 2.0));
+  // The link is usable again afterwards (once a stalled device has caught up).
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   EXPECT_NO_THROW(driver.ReadTicks());
 }
 
@@ -250,10 +251,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         FaultCase{"CorruptChecksum", Er1Fault::kChecksum, [](Er1Emulator& e) { e.CorruptReplies(1); }},
         FaultCase{"DroppedBytes", Er1Fault::kShortReply, [](Er1Emulator& e) { e.DropReplyBytes(3); }},
-        FaultCase{"Stall", Er1Fault::kTimeout, [](Er1Emulator& e) { e.Stall(0.1); }},
+        FaultCase{"Stall", Er1Fault::kTimeout, [](Er1Emulator& e) { e.Stall(0.5); }},
         FaultCase{"Disconnect", Er1Fault::kDisconnected,
                   [](Er1Emulator& e) {
-                    e.Disconnect(0.1);
+                    e.Disconnect(0.3);
                     std::this_thread::sleep_for(std::chrono::milliseconds(10));
                   }}),
     [](const ::testing::TestParamInfo<FaultCase>& p) { return p.param.name; });

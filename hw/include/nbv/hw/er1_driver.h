@@ -20,7 +20,7 @@ struct Er1Options {
   double max_wheel_speed_mps = 0.5;    ///< commands are scaled down to this (m/s)
   int left_sign = -1;                  ///< axis 0 direction (Player: -1, the left motor is mirrored)
   int right_sign = 1;                  ///< axis 1 direction
-  double reply_timeout_s = 0.05;       ///< a reply not complete after this is a fault (s)
+  double reply_timeout_s = 0.1;        ///< a reply not complete after this is a fault (s)
   bool read_position_twice = true;     ///< Player discards the first position reply
   bool use_actual_position = false;    ///< GETACTUALPOS instead of Player's GETCMDPOS
   std::int32_t motor_command = 0x6590; ///< SETMOTORCMD when starting to drive (Player)
@@ -59,7 +59,8 @@ class Er1Driver {
   void Stop();
   /// Best-effort stop that never throws: sends SETVEL 0 and UPDATE to both axes first (so a
   /// failure on one axis still stops the other), then RESET; returns "" on success or the
-  /// errors joined.
+  /// errors joined. After the first timeout the remaining commands are sent without
+  /// waiting out the reply timeout, so a hung controller receives the whole stop at once.
   std::string StopNoThrow() noexcept;
   /// Encoder positions (GETCMDPOS, or GETACTUALPOS), read twice as Player does.
   Er1Ticks ReadTicks();
@@ -74,7 +75,7 @@ class Er1Driver {
   int dtr_failures() const;
 
  private:
-  Er1Reply TransactLocked(const Er1Command& command);
+  Er1Reply TransactLocked(const Er1Command& command, double timeout_s = -1.0);
 
   Er1Options options_;
   mutable std::mutex mutex_;
