@@ -31,6 +31,9 @@ Er1Emulator::Er1Emulator(const Er1EmulatorOptions& options) : options_(options) 
   link_path_ = dir_ + "/ttyER1";
   OpenPty();
   last_integration_ = Clock::now();
+  const Eigen::Isometry3d& X = options_.initial_X_WB;
+  pose_xy_yaw_ = Eigen::Vector3d(X.translation().x(), X.translation().y(),
+                                 std::atan2(X.linear()(1, 0), X.linear()(0, 0)));
   thread_ = std::thread([this] { Run(); });
 }
 
@@ -88,6 +91,16 @@ std::int32_t Er1Emulator::position(int index) const {
   return static_cast<std::int32_t>(std::llround(axis(index).position_ticks));
 }
 
+Eigen::Isometry3d Er1Emulator::true_X_WB() const {
+  std::lock_guard lock(mutex_);
+  Integrate(Clock::now());
+  Eigen::Isometry3d X_WB = options_.initial_X_WB;
+  X_WB.translation().x() = pose_xy_yaw_[0];
+  X_WB.translation().y() = pose_xy_yaw_[1];
+  X_WB.linear() = Eigen::AngleAxisd(pose_xy_yaw_[2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return X_WB;
+}
+
 bool Er1Emulator::motors_stopped() const {
   std::lock_guard lock(mutex_);
   return axes_[0].active_velocity == 0 && axes_[1].active_velocity == 0;
@@ -137,6 +150,22 @@ void Er1Emulator::Integrate(Clock::time_point now) const {
     a.position_ticks += delta;
     a.odometer_ticks += delta;
   }
+  // Exact differential-drive motion at constant wheel speeds over dt.
+  const double k = options_.ticks_per_s_per_velocity_unit * options_.metres_per_tick;
+  const double vl = options_.left_sign * axes_[0].active_velocity * k;
+  const double vr = options_.right_sign * axes_[1].active_velocity * k;
+  const double v = (vl + vr) / 2.0, w = (vr - vl) / options_.axle_length_m;
+  double& x = pose_xy_yaw_[0];
+  double& y = pose_xy_yaw_[1];
+  double& yaw = pose_xy_yaw_[2];
+  if (std::abs(w * dt) < 1e-9) {
+    x += v * dt * std::cos(yaw);
+    y += v * dt * std::sin(yaw);
+  } else {
+    x += v / w * (std::sin(yaw + w * dt) - std::sin(yaw));
+    y -= v / w * (std::cos(yaw + w * dt) - std::cos(yaw));
+  }
+  yaw += w * dt;
 }
 
 std::vector<std::uint8_t> Er1Emulator::Handle(const Er1Command& command) {

@@ -64,7 +64,9 @@ TEST(Er1Base, RingPoseFacesTheCounterClockwiseTangent) {
 }
 
 TEST(Er1Base, ExecutesARingActionToItsTargetWithEncoderOdometry) {
-  Er1Emulator emulator;
+  Er1EmulatorOptions emulated;
+  emulated.initial_X_WB = RingPose(1.0, 0.0);
+  Er1Emulator emulator(emulated);
   const Er1BaseOptions options = TestOptions(emulator);
   Er1Base base(options);
   EXPECT_TRUE(base.IsIdle());
@@ -77,6 +79,12 @@ TEST(Er1Base, ExecutesARingActionToItsTargetWithEncoderOdometry) {
 
   const Odometry odom = base.GetOdometry();
   EXPECT_NEAR(odom.ring_angle_rad, target, 0.02);
+  // Odometry (Player's mid-point integration of 50 ms encoder polls) against the emulated
+  // robot's exactly integrated pose.
+  const Eigen::Isometry3d truth = emulator.true_X_WB();
+  EXPECT_LT((odom.X_WB.translation() - truth.translation()).norm(), 0.002);
+  EXPECT_LT(Eigen::AngleAxisd(odom.X_WB.linear().transpose() * truth.linear()).angle(), 0.002);
+  EXPECT_NEAR(RingFollower::RingAngle(truth, target), target, 0.02);
   EXPECT_NEAR(odom.X_WB.translation().head<2>().norm(), 1.0, 0.02);  // stayed on the ring
   // Wheel travel equals the emulator's true integrated ticks (left axis inverted).
   const double m = options.er1.metres_per_tick;

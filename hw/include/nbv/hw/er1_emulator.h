@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "nbv/hw/er1_protocol.h"
 
 namespace nbv::hw {
@@ -23,6 +25,14 @@ struct Er1EmulatorOptions {
   double inter_byte_timeout_s = 0.02;
   /// RESET zeroes the positions (PMD power-up state), as a real Navigator does.
   bool reset_clears_position = true;
+  /// The emulated robot's geometry, for its true planar pose (the ground truth a test
+  /// compares odometry with, or renders the camera from): wheel travel per tick, axle,
+  /// axis signs (as Er1Options), and where the base starts.
+  double metres_per_tick = 5.8351e-6;
+  double axle_length_m = 0.38;
+  int left_sign = -1;
+  int right_sign = 1;
+  Eigen::Isometry3d initial_X_WB = Eigen::Isometry3d::Identity();
 };
 
 /// An ER-1 Robot Control Module on a pseudo-terminal (posix_openpt), for tests: it speaks
@@ -60,6 +70,8 @@ class Er1Emulator {
   Axis axis(int index) const;
   /// Integer position as GETCMDPOS reports it.
   std::int32_t position(int index) const;
+  /// The base's true pose: the wheel speeds integrated exactly (arcs between commands).
+  Eigen::Isometry3d true_X_WB() const;
   /// Both active velocities are zero.
   bool motors_stopped() const;
   /// When the motors last went from moving to stopped (UPDATE latching zero velocity on
@@ -100,6 +112,7 @@ class Er1Emulator {
   mutable std::mutex mutex_;
   mutable Axis axes_[2];
   mutable std::chrono::steady_clock::time_point last_integration_;
+  mutable Eigen::Vector3d pose_xy_yaw_ = Eigen::Vector3d::Zero();
   std::optional<std::chrono::steady_clock::time_point> stopped_at_;
   std::vector<LoggedCommand> log_;
   int rejected_ = 0;
