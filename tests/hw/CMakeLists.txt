@@ -12,3 +12,5 @@ nbv_add_test(NAME calibrate_command_test SOURCES calibrate_command_test.cc
 add_dependencies(calibrate_command_test nbv)
 nbv_add_test(NAME hw_backend_test SOURCES hw_backend_test.cc LIBS nbv::hw nbv_test_common
              LABELS hw TIMEOUT 60)
+nbv_add_test(NAME emulated_rig_test SOURCES emulated_rig_test.cc LIBS nbv::sim nbv::hw
+             LABELS hw render TIMEOUT 60)
