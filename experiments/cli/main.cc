@@ -11,15 +11,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int status = 0;
   nbv::cli::AddDoctorCommand(app, status);
-  nbv::cli::AddNotBuiltCommand(app, "render", "Render a scene's stereo frames to PNG",
-                               "issue 4, simulation", status);
+  nbv::cli::AddRenderCommand(app, status);
   nbv::cli::AddNotBuiltCommand(app, "train", "Build the model database and view tables",
                                "issue 5, perception and training", status);
   nbv::cli::AddRunCommand(app, status);
   nbv::cli::AddSweepCommand(app, status);
   nbv::cli::AddFeaturesCommand(app, status);
-  nbv::cli::AddNotBuiltCommand(app, "calibrate", "Chessboard stereo calibration",
-                               "issue 7, hardware", status);
+  nbv::cli::AddCalibrateCommand(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

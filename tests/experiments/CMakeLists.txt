@@ -1,4 +1,4 @@
-nbv_add_test(NAME cli_test SOURCES cli_test.cc LIBS nbv_test_common LABELS integration)
+nbv_add_test(NAME cli_test SOURCES cli_test.cc LIBS nbv_test_common opencv_imgcodecs LABELS integration)
 add_dependencies(cli_test nbv)
 nbv_add_test(NAME config_reader_test SOURCES config_reader_test.cc
              LIBS nbv::experiments yaml-cpp LABELS unit)

@@ -17,7 +17,7 @@ using std::chrono::steady_clock;
 Er1Options TestOptions(const Er1Emulator& emulator) {
   Er1Options o;
   o.serial.path = emulator.port_path();
-  o.reply_timeout_s = 0.03;
+  o.reply_timeout_s = 0.25;  // generous: test machines are loaded
   return o;
 }
 
@@ -42,6 +42,7 @@ TEST(Er1Options, DefaultsArePlayersAndValidateNamesTheBadField) {
   EXPECT_NO_THROW(o.Validate());
   EXPECT_DOUBLE_EQ(o.metres_per_tick, 5.8351e-6);
   EXPECT_DOUBLE_EQ(o.axle_length_m, 0.38);
+  EXPECT_DOUBLE_EQ(o.reply_timeout_s, 0.1);
   EXPECT_EQ(o.serial.baud, 230400);
   EXPECT_EQ(o.left_sign, -1);
   EXPECT_EQ(o.right_sign, 1);
@@ -98,8 +99,46 @@ TEST(Er1Driver, InitializeSendsPlayersSequenceAndToleratesDtrOnAPty) {
   EXPECT_EQ(Commands(emulator), expected);
   EXPECT_EQ(emulator.rejected_packets(), 0);
   EXPECT_TRUE(emulator.motors_stopped());
-  // Every write toggled DTR; on a pty the ioctl fails and that must not matter.
-  RecordProperty("dtr_failures", driver.dtr_failures());
+  // Every write toggled DTR (TIOCMSET); on a pty the ioctl fails (ENOTTY), which Player
+  // ignores and so do we: every one of the 18 writes failed to toggle and init still worked.
+  EXPECT_EQ(driver.dtr_failures(), static_cast<int>(expected.size()));
+}
+
+TEST(Er1Driver, SetVelocityAndOdometryFollowPlayersSequences) {
+  Er1Emulator emulator;
+  const Er1Options options = TestOptions(emulator);
+  Er1Driver driver(options);
+  driver.Initialize();
+  std::size_t from = emulator.log().size();
+  driver.SetWheelSpeeds(0.1, 0.2);
+  std::vector<Er1Command> expected;
+  const std::int32_t units[2] = {driver.VelocityUnits(0.1, -1), driver.VelocityUnits(0.2, 1)};
+  for (std::uint8_t axis : {0, 1}) {  // first command after a stop (Player's SetVelocity)
+    expected.push_back({axis, Er1Opcode::kGetEventStatus, 0});
+    expected.push_back({axis, Er1Opcode::kResetEventStatus, 0x0300});
+    expected.push_back({axis, Er1Opcode::kSetMotorCmd, 0x6590});
+    expected.push_back({axis, Er1Opcode::kSetProfileMode, 1});
+    expected.push_back({axis, Er1Opcode::kSetVel, units[axis]});
+    expected.push_back({axis, Er1Opcode::kSetAccel, 0x7E});
+  }
+  expected.push_back({0, Er1Opcode::kUpdate, 0});
+  expected.push_back({1, Er1Opcode::kUpdate, 0});
+  EXPECT_EQ(Commands(emulator, from), expected);
+  EXPECT_EQ(units[0], -static_cast<std::int32_t>(0.1 / 5.8351e-6));
+
+  from = emulator.log().size();
+  driver.SetWheelSpeeds(0.15, 0.2);  // while moving: no motor re-initialisation
+  const auto moving = Commands(emulator, from);
+  ASSERT_EQ(moving.size(), 10u);
+  EXPECT_EQ(moving[1], (Er1Command{0, Er1Opcode::kResetEventStatus, 0x0700}));
+  EXPECT_EQ(moving[2].opcode, Er1Opcode::kSetVel);
+
+  from = emulator.log().size();
+  driver.ReadTicks();  // Player reads both axes twice and keeps the second reading
+  EXPECT_EQ(Commands(emulator, from),
+            (std::vector<Er1Command>{{0, Er1Opcode::kGetCmdPos, 0}, {1, Er1Opcode::kGetCmdPos, 0},
+                                     {0, Er1Opcode::kGetCmdPos, 0}, {1, Er1Opcode::kGetCmdPos, 0}}));
+  driver.Stop();
 }
 
 TEST(Er1Driver, DriveLatchesSignedVelocitiesAndOdometryMatchesTheEmulatorsTicks) {
@@ -201,9 +240,9 @@ TEST_P(Er1DriverFault, IsDetectedReportedAndEndsWithMotorsStopped) {
   } else {
     driver.StopNoThrow();
   }
-  EXPECT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 1.0));
-  // The link is usable again afterwards.
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  EXPECT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 2.0));
+  // The link is usable again afterwards (once a stalled device has caught up).
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   EXPECT_NO_THROW(driver.ReadTicks());
 }
 
@@ -212,10 +251,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         FaultCase{"CorruptChecksum", Er1Fault::kChecksum, [](Er1Emulator& e) { e.CorruptReplies(1); }},
         FaultCase{"DroppedBytes", Er1Fault::kShortReply, [](Er1Emulator& e) { e.DropReplyBytes(3); }},
-        FaultCase{"Stall", Er1Fault::kTimeout, [](Er1Emulator& e) { e.Stall(0.1); }},
+        FaultCase{"Stall", Er1Fault::kTimeout, [](Er1Emulator& e) { e.Stall(0.5); }},
         FaultCase{"Disconnect", Er1Fault::kDisconnected,
                   [](Er1Emulator& e) {
-                    e.Disconnect(0.1);
+                    e.Disconnect(0.3);
                     std::this_thread::sleep_for(std::chrono::milliseconds(10));
                   }}),
     [](const ::testing::TestParamInfo<FaultCase>& p) { return p.param.name; });

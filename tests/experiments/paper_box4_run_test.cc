@@ -1,0 +1,91 @@
+// Integration: a shortened paper_box4 trial end to end through the `nbv` executable —
+// real Bullet world, real OSMesa rendering, real SIFT, the trained database — and the
+// run directory it leaves.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "run_command.h"
+
+namespace nbv {
+namespace {
+namespace fs = std::filesystem;
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string JsonValue(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return "<missing>";
+  auto begin = at + key.size() + 3;
+  while (json[begin] == ' ') ++begin;
+  auto end = json.find_first_of(",\n}", begin);
+  std::string v = json.substr(begin, end - begin);
+  if (!v.empty() && v.front() == '"') v = v.substr(1, v.size() - 2);
+  return v;
+}
+
+int CountLines(const fs::path& p) {
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+std::string Config() { return std::string(NBV_SOURCE_DIR) + "/experiments/configs/paper_box4.yaml"; }
+std::string Database() { return std::string(NBV_BINARY_DIR) + "/databases/box4.nbvdb"; }
+
+TEST(PaperBox4, ShortenedTrialIdentifiesTheTrueModel) {
+  const fs::path out = fs::path(NBV_BINARY_DIR) / "test_runs" / "paper_box4_short";
+  fs::remove_all(out);
+  const auto r = test::RunCommand(std::string(NBV_EXE) + " run " + Config() + " --quiet --out " +
+                                  out.string() + " --set database=" + Database() +
+                                  " --set duration_s=60");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string summary = ReadFile(out / "summary.json");
+  EXPECT_EQ(JsonValue(summary, "true_model"), "box2") << summary;
+  EXPECT_EQ(JsonValue(summary, "identified_model"), "box2") << summary;
+  EXPECT_GE(std::stod(JsonValue(summary, "p_true_final")), 0.95) << summary;
+  EXPECT_NE(JsonValue(summary, "time_to_identify_s"), "null") << summary;
+  // The run directory DESIGN promises.
+  for (const char* f : {"config.yaml", "version.txt", "frames.csv", "decisions.csv",
+                        "decision_000.png", "fig2.png", "fig3.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f << "\n" << r.output;
+  }
+  EXPECT_GT(CountLines(out / "frames.csv"), 100);  // 5 Hz for 60 s, plus the header
+  EXPECT_NE(ReadFile(out / "config.yaml").find("duration_s: 60"), std::string::npos);
+}
+
+TEST(PaperBox4, SameSeedReproducesTheRunExactly) {
+  const fs::path base = fs::path(NBV_BINARY_DIR) / "test_runs";
+  std::string frames[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = base / ("paper_box4_repeat_" + std::to_string(k));
+    fs::remove_all(out);
+    const auto r = test::RunCommand(std::string(NBV_EXE) + " run " + Config() +
+                                    " --quiet --no-figures --out " + out.string() +
+                                    " --set database=" + Database() + " --set duration_s=8");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    frames[k] = ReadFile(out / "frames.csv");
+  }
+  EXPECT_FALSE(frames[0].empty());
+  EXPECT_EQ(frames[0], frames[1]);
+}
+
+TEST(PaperBox4, BadOverrideIsAnErrorNamingTheKey) {
+  const auto r = test::RunCommand(std::string(NBV_EXE) + " run " + Config() +
+                                  " --set planner.monte_carlo_samples=0 --out /tmp/nbv_never");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("planner.monte_carlo_samples"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists("/tmp/nbv_never/summary.json"));
+}
+
+}  // namespace
+}  // namespace nbv
