@@ -1,0 +1,258 @@
+#include "nbv/core/next_best_view_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <stdexcept>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "nbv/core/action_space.h"
+#include "nbv/core/synthetic_world.h"
+
+namespace nbv {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+using Mode = NextBestViewPlannerOptions::Mode;
+
+constexpr double kRingRadius = 1.0;
+
+ViewTableGrid Grid() {
+  ViewTableGrid g;
+  g.num_azimuth = 36;
+  g.num_elevation = 5;
+  g.min_elevation_rad = -0.7;
+  g.max_elevation_rad = 0.7;
+  g.num_distance = 2;
+  g.min_distance_m = 0.5;
+  g.max_distance_m = 2.0;
+  return g;
+}
+
+struct World {
+  SyntheticWorld world = SyntheticWorld::PaperBoxes(SyntheticWorldOptions{}, 15);
+  ModelDatabase db = world.BuildDatabase(Grid(), 2);
+};
+
+const World& GetWorld() {
+  static const World w;
+  return w;
+}
+
+Odometry AtRingAngle(double angle) {
+  Odometry o;
+  o.ring_angle_rad = angle;
+  o.X_WB = RingBasePose(angle, kRingRadius);
+  return o;
+}
+
+std::unique_ptr<NextBestViewPlanner> MakePlanner(const ModelDatabase& db, Mode mode, int samples,
+                                                 int particles, int positions,
+                                                 double cost_per_m = 0.0, std::uint64_t seed = 5) {
+  RingActionSpaceOptions ring;
+  ring.ring_radius_m = kRingRadius;
+  ring.num_positions = positions;
+  ring.cost_per_m = cost_per_m;
+  NextBestViewPlannerOptions po;
+  po.mode = mode;
+  po.num_samples = samples;
+  po.seed = seed;
+  MultiModelTrackerOptions to;
+  to.filter.num_particles = particles;
+  to.seed = 3;
+  return std::make_unique<NextBestViewPlanner>(db, std::make_unique<RingActionSpace>(ring), po, to);
+}
+
+// Feeds `frames` measurements of model `true_model` at X_WO from ring angle `angle`.
+void Observe(NextBestViewPlanner& planner, const SyntheticWorld& world, int true_model,
+             const Eigen::Isometry3d& X_WO, double angle, int frames, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const Eigen::Isometry3d X_WC = AtRingAngle(angle).X_WB * DefaultRingCameraMount();
+  for (int k = 0; k < frames; ++k) {
+    planner.CalcCurrentEntropy(world.Observe(true_model, X_WO, X_WC, 0.2 * k, rng), X_WC);
+  }
+}
+
+TEST(NextBestViewPlanner, FastPathAgreesWithReference) {
+  // Stated tolerances. Per candidate 0.35 bits: the reference's Monte Carlo standard error
+  // at N = 40 is about 0.1 bits where the distinguishing face is half visible, and there
+  // the fast path's single-bin hypothesis likelihood (approximation A2) is up to 0.3 bits
+  // more optimistic than the reference's integral over particles. Over all candidates the
+  // mean absolute difference is within 0.1 bits. When the reference's best candidate leads
+  // the runner-up by more than 0.1 bits both choose it; otherwise (a tie within noise) the
+  // fast choice scores within 0.35 bits of the reference's best under the reference.
+  constexpr double kGainTolerance = 0.35;
+  constexpr double kMeanTolerance = 0.1;
+  constexpr double kTieMargin = 0.1;
+  const World& w = GetWorld();
+  const double yaw = 0.3;
+  const Eigen::Isometry3d X_WO = Pose6{0.02, 0.0, 0.0, 0.0, 0.0, yaw}.ToIsometry();
+  // The distinguishing face (-y in O) faces ring angle yaw - pi/2.
+  const double face = yaw - M_PI / 2;
+  struct Case {
+    double start;
+    int true_model;
+    double cost_per_m;
+    bool unique_best;
+  };
+  // Face 100 deg counter-clockwise of the robot: +80 deg is the best view. Face straight
+  // behind: +-160 deg are mirror images, a tie.
+  const double deg = M_PI / 180;
+  for (const Case& c : {Case{face - 100 * deg, 0, 0.8, true}, Case{face - 100 * deg, 3, 0.8, true},
+                        Case{face + M_PI, 2, 0.1, false}}) {
+    auto fast = MakePlanner(w.db, Mode::kFast, 200, 60, 9, c.cost_per_m);
+    auto reference = MakePlanner(w.db, Mode::kReference, 40, 60, 9, c.cost_per_m);
+    Observe(*fast, w.world, c.true_model, X_WO, c.start, 3, 21);
+    Observe(*reference, w.world, c.true_model, X_WO, c.start, 3, 21);
+    const Decision df = fast->SelectAction(AtRingAngle(c.start));
+    const Decision dr = reference->SelectAction(AtRingAngle(c.start));
+    ASSERT_EQ(df.candidates.size(), dr.candidates.size());
+    double max_gain = 0.0, sum_abs = 0.0;
+    for (size_t m = 0; m < df.candidates.size(); ++m) {
+      EXPECT_NEAR(df.information_gain_bits[m], dr.information_gain_bits[m], kGainTolerance)
+          << df.candidates[m].label;
+      sum_abs += std::abs(df.information_gain_bits[m] - dr.information_gain_bits[m]);
+      max_gain = std::max(max_gain, dr.information_gain_bits[m]);
+    }
+    EXPECT_LT(sum_abs / df.candidates.size(), kMeanTolerance);
+    EXPECT_GT(max_gain, 1.5) << "the case must contain an informative view";
+    ASSERT_TRUE(df.has_action());
+    ASSERT_TRUE(dr.has_action());
+    std::vector<double> sorted = dr.score;
+    std::sort(sorted.rbegin(), sorted.rend());
+    ASSERT_EQ(sorted[0] - sorted[1] > kTieMargin, c.unique_best);
+    if (c.unique_best) {
+      EXPECT_EQ(df.chosen, dr.chosen) << df.action().label << " vs " << dr.action().label;
+    } else {
+      EXPECT_GE(dr.score[df.chosen], dr.score[dr.chosen] - kGainTolerance)
+          << "the fast choice must be as good under the reference";
+    }
+  }
+}
+
+TEST(NextBestViewPlanner, SameSeedSameDecision) {
+  const World& w = GetWorld();
+  const Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  for (Mode mode : {Mode::kFast, Mode::kReference}) {
+    const int n = mode == Mode::kFast ? 100 : 5;
+    auto a = MakePlanner(w.db, mode, n, 50, 6);
+    auto b = MakePlanner(w.db, mode, n, 50, 6);
+    Observe(*a, w.world, 1, X_WO, 1.0, 2, 4);
+    Observe(*b, w.world, 1, X_WO, 1.0, 2, 4);
+    const Decision da = a->SelectAction(AtRingAngle(1.0));
+    const Decision db = b->SelectAction(AtRingAngle(1.0));
+    EXPECT_EQ(da.chosen, db.chosen);
+    EXPECT_EQ(da.information_gain_bits, db.information_gain_bits);
+    EXPECT_EQ(da.planner, "information_gain");
+  }
+}
+
+TEST(NextBestViewPlanner, ActionCostIsSubtractedFromTheGain) {
+  const World& w = GetWorld();
+  auto p = MakePlanner(w.db, Mode::kFast, 100, 50, 12, 0.3);
+  Observe(*p, w.world, 0, Eigen::Isometry3d::Identity(), M_PI / 2, 2, 6);
+  const Decision d = p->SelectAction(AtRingAngle(M_PI / 2));
+  for (size_t m = 0; m < d.candidates.size(); ++m) {
+    EXPECT_NEAR(d.score[m], d.information_gain_bits[m] - 0.3 * d.candidates[m].travel_m, 1e-12);
+    EXPECT_NEAR(d.information_gain_bits[m],
+                d.current_entropy_bits - d.expected_entropy_bits[m], 1e-12);
+  }
+  EXPECT_EQ(d.chosen, SelectBestScore(d.score));
+}
+
+TEST(SelectBestScore, IsAlgorithmOnesArgmaxWithNullWhenNothingGains) {
+  EXPECT_EQ(SelectBestScore({0.1, 0.5, 0.5, 0.2}), 1);
+  EXPECT_EQ(SelectBestScore({0.0, -0.1}), -1);  // u* = NULL
+  EXPECT_EQ(SelectBestScore({}), -1);
+}
+
+class EmptyActionSpace : public ActionSpace {
+ protected:
+  std::vector<CandidateAction> DoCandidates(const Odometry&) const override { return {}; }
+  std::string DoName() const override { return "empty"; }
+};
+
+TEST(NextBestViewPlanner, BadInputThrowsNamingTheValue) {
+  const World& w = GetWorld();
+  NextBestViewPlannerOptions po;
+  po.num_samples = 0;
+  EXPECT_THAT([&] { NextBestViewPlanner(w.db, std::make_unique<RingActionSpace>(RingActionSpaceOptions{}), po, MultiModelTrackerOptions{}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("num_samples = 0")));
+  po = NextBestViewPlannerOptions{};
+
+  {
+    // Rebuild with a negative prior through the builder: AddModel rejects it already.
+    ModelDatabase db2;
+    EXPECT_THAT([&] { db2.AddModel("x", -0.25); },
+                ThrowsMessage<std::invalid_argument>(HasSubstr("-0.25")));
+  }
+  // Priors that do not sum to 1.
+  std::vector<SyntheticModel> models;
+  for (int i = 0; i < 4; ++i) models.push_back(w.world.model(i));
+  models[0].prior = 0.4;
+  const ModelDatabase bad = SyntheticWorld(models, SyntheticWorldOptions{}).BuildDatabase(Grid(), 1);
+  EXPECT_THAT([&] { NextBestViewPlanner(bad, std::make_unique<RingActionSpace>(RingActionSpaceOptions{}), po, MultiModelTrackerOptions{}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("priors sum to 1.15")));
+  // An empty model set.
+  EXPECT_THAT([&] { NextBestViewPlanner(ModelDatabase{}, std::make_unique<RingActionSpace>(RingActionSpaceOptions{}), po, MultiModelTrackerOptions{}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("no models")));
+  // No action space, and an action space without actions.
+  EXPECT_THROW(NextBestViewPlanner(w.db, nullptr, po, MultiModelTrackerOptions{}),
+               std::invalid_argument);
+  NextBestViewPlanner empty(w.db, std::make_unique<EmptyActionSpace>(), po, MultiModelTrackerOptions{});
+  EXPECT_THAT([&] { empty.SelectAction(AtRingAngle(0.0)); },
+              ThrowsMessage<std::logic_error>(HasSubstr("no candidate actions")));
+  // Time going backwards.
+  auto p = MakePlanner(w.db, Mode::kFast, 10, 20, 4);
+  Measurement m;
+  m.stamp_s = 5.0;
+  p->CalcCurrentEntropy(m, AtRingAngle(0).X_WB * DefaultRingCameraMount());
+  m.stamp_s = 4.0;
+  EXPECT_THAT([&] { p->CalcCurrentEntropy(m, AtRingAngle(0).X_WB * DefaultRingCameraMount()); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("before the previous")));
+}
+
+TEST(RingActionSpace, CandidatesAreEvenlySpacedRingPosesLookingAtTheCentre) {
+  RingActionSpaceOptions o;
+  o.ring_radius_m = 1.5;
+  o.num_positions = 8;
+  o.speed_mps = 0.2;
+  o.cost_per_m = 0.1;
+  const RingActionSpace space(o);
+  const double theta = 0.4;
+  Odometry odo;
+  odo.ring_angle_rad = theta;
+  const auto c = space.Candidates(odo);
+  ASSERT_EQ(c.size(), 8u);
+  for (int m = 0; m < 8; ++m) {
+    const double offset = WrapAngle(2 * M_PI * m / 8);
+    EXPECT_NEAR(c[m].ring.target_angle_rad, theta + offset, 1e-12);
+    const Eigen::Vector3d p_WB = c[m].X_WB.translation();
+    EXPECT_NEAR(p_WB.head<2>().norm(), 1.5, 1e-12);
+    EXPECT_NEAR(std::atan2(p_WB.y(), p_WB.x()), WrapAngle(theta + offset), 1e-12);
+    // Optical axis horizontal, towards the ring centre; image y points down.
+    const Eigen::Vector3d z_C = c[m].X_WC.linear().col(2);
+    EXPECT_NEAR(z_C.dot(-p_WB.normalized()), 1.0, 1e-12);
+    EXPECT_NEAR(c[m].X_WC.linear().col(1).z(), -1.0, 1e-12);
+    EXPECT_NEAR(c[m].X_WC.translation().z(), 0.15, 1e-12);
+    EXPECT_NEAR(c[m].travel_m, std::abs(offset) * 1.5, 1e-12);
+    EXPECT_NEAR(c[m].duration_s, c[m].travel_m / 0.2, 1e-12);
+    EXPECT_NEAR(c[m].cost, 0.1 * c[m].travel_m, 1e-12);
+    EXPECT_NEAR(c[m].ring.turn_rate_radps * 1.5, c[m].ring.linear_speed_mps, 1e-12);
+    EXPECT_EQ(offset > 0, c[m].ring.linear_speed_mps > 0.0) << "the shorter way round";
+    EXPECT_EQ(offset < 0, c[m].ring.linear_speed_mps < 0.0);
+  }
+  EXPECT_EQ(c[0].ring.linear_speed_mps, 0.0) << "candidate 0 stays";
+  o.num_positions = 0;
+  EXPECT_THAT([&] { o.Validate(); }, ThrowsMessage<std::invalid_argument>(HasSubstr("num_positions = 0")));
+  o = RingActionSpaceOptions{};
+  o.X_BC.linear() *= 2.0;
+  EXPECT_THROW(RingActionSpace{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nbv
