@@ -10,3 +10,5 @@ nbv_add_test(NAME measurement_model_test SOURCES measurement_model_test.cc LIBS 
 nbv_add_test(NAME pose_filter_test SOURCES pose_filter_test.cc LIBS nbv::core nbv_test_common LABELS unit)
 nbv_add_test(NAME expected_entropy_test SOURCES expected_entropy_test.cc LIBS nbv::core nbv_test_common LABELS unit)
 nbv_add_test(NAME next_best_view_planner_test SOURCES next_best_view_planner_test.cc LIBS nbv::core nbv_test_common LABELS unit)
+nbv_add_test(NAME synthetic_world_test SOURCES synthetic_world_test.cc LIBS nbv::core nbv_test_common LABELS unit)
+nbv_add_test(NAME multi_model_tracker_test SOURCES multi_model_tracker_test.cc LIBS nbv::core nbv_test_common LABELS unit)
