@@ -28,6 +28,7 @@
 #include "expected_entropy.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -268,7 +269,14 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
   std::vector<Eigen::Isometry3d> X_CO(M);
   std::vector<int> bin(M, 0);
   std::vector<double> base(M);  // b_j = log p_j + B_j
+  // Predicted points X_CO^j p_O, computed on first use (most are never needed).
+  constexpr double kNotComputed = std::numeric_limits<double>::infinity();
   std::vector<std::vector<Eigen::Vector3d>> mu(M);
+  auto point = [&](int j, int g) -> const Eigen::Vector3d& {
+    Eigen::Vector3d& p = mu[j][g];
+    if (p.x() == kNotComputed) p = X_CO[j] * db.model(j).points_O[g];
+    return p;
+  };
   for (int j = 0; j < M; ++j) {
     base[j] = log_p_[j];
     if (!initialized_[j]) continue;
@@ -276,9 +284,7 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
     const MeasurementModel& mm = state.filter(j).measurement_model();
     bin[j] = db.model(j).view_table.grid().BinOfRelativePose(X_CO[j]);
     base[j] += mm.LogMissSum(bin[j]);
-    const auto& pts = db.model(j).points_O;
-    mu[j].resize(pts.size());
-    for (size_t g = 0; g < pts.size(); ++g) mu[j][g] = X_CO[j] * pts[g];
+    mu[j].assign(db.model(j).points_O.size(), Eigen::Vector3d::Constant(kNotComputed));
   }
   // Covariance inflation of model j's predicted points (A2): isotropic, position variance
   // plus rotation variance times the squared lever arm, both after the random walk.
@@ -290,19 +296,36 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
     inflate_rot[j] = var_rotation_[j] + step.tail<3>().squaredNorm() / 3.0;
   }
   // Contribution (relative to clutter) of model j's feature g when D~ holds it at `p`
-  // with per-axis noise sigma (A3).
-  auto delta = [&](int j, int g, const Eigen::Vector3d& p, const Eigen::Vector3f& sigma) {
-    const MeasurementModel& mm = state.filter(j).measurement_model();
+  // with per-axis noise sigma (A3). Inputs first, so equal inputs can skip the logs.
+  struct DeltaInputs {
+    double hit_bonus;
+    Eigen::Vector3d variance;
+    Eigen::Vector3d d;
+    bool operator==(const DeltaInputs& o) const {
+      return hit_bonus == o.hit_bonus && variance == o.variance && d == o.d;
+    }
+  };
+  auto delta_inputs = [&](int j, int g, const Eigen::Vector3d& p, const Eigen::Vector3f& sigma) {
     const double inflate = inflate0[j] + inflate_rot[j] * db.model(j).points_O[g].squaredNorm();
-    const Eigen::Vector3d d = p - mu[j][g];
+    DeltaInputs in;
+    in.hit_bonus = state.filter(j).measurement_model().HitBonus(bin[j], g);
+    in.variance = sigma.cast<double>().cwiseAbs2() + Eigen::Vector3d::Constant(inflate);
+    in.d = p - point(j, g);
+    return in;
+  };
+  const MeasurementModel& mm0 = state.filter(0).measurement_model();
+  auto delta_of = [&](const DeltaInputs& in) {
     double m2 = 0.0, log_det = 0.0;
     for (int k = 0; k < 3; ++k) {
-      const double v = static_cast<double>(sigma[k]) * sigma[k] + inflate;
-      m2 += d[k] * d[k] / v;
-      log_det += std::log(v);
+      m2 += in.d[k] * in.d[k] / in.variance[k];
+      log_det += std::log(in.variance[k]);
     }
     const double log_norm = -0.5 * (3.0 * std::log(2.0 * M_PI) + log_det);
-    return mm.HitBonus(bin[j], g) + mm.LogMatchDensity(m2, log_norm) - log_c;
+    // Every model shares the measurement options, so model 0's density serves all.
+    return in.hit_bonus + mm0.LogMatchDensity(m2, log_norm) - log_c;
+  };
+  auto delta = [&](int j, int g, const Eigen::Vector3d& p, const Eigen::Vector3f& sigma) {
+    return delta_of(delta_inputs(j, g, p, sigma));
   };
 
   // Precomputed sums over all hypotheses for the sparse entropy update (A5).
@@ -337,14 +360,18 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
           distinct_initialized = false;
           break;
         }
-        consensus += p_[j] * mu[j][owners[k].second];
+        consensus += p_[j] * point(j, owners[k].second);
         wsum += p_[j];
       }
       if (distinct_initialized && wsum > 0.0) {
         consensus /= wsum;
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (const auto& [j, g] : owners) {
-          const double v = delta(j, g, consensus, sigma);
+        const DeltaInputs first = delta_inputs(owners[0].first, owners[0].second, consensus, sigma);
+        const double v0 = delta_of(first);
+        double lo = v0, hi = v0;
+        for (size_t k = 1; k < owners.size(); ++k) {
+          const DeltaInputs in = delta_inputs(owners[k].first, owners[k].second, consensus, sigma);
+          if (in == first) continue;  // identical inputs, identical contribution
+          const double v = delta_of(in);
           lo = std::min(lo, v);
           hi = std::max(hi, v);
         }
@@ -360,53 +387,75 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
     double delta;
   };
   struct Entry {
-    float probability;
-    std::vector<Touch> touches;
+    std::uint64_t threshold;  // detected when rng() < threshold, i.e. P_d * 2^64
+    int begin, end;           // range in `touches`
   };
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  static_assert(std::mt19937_64::min() == 0 && std::mt19937_64::max() == ~0ull);
+  struct EntryList {
+    int bin = -1;
+    std::vector<Entry> entries;
+  };
   std::vector<double> accum(M, 0.0);
   std::vector<int> touched_list;
   std::vector<char> touched(M, 0);
+  std::vector<Touch> touches;
+  std::vector<EntryList> lists;
+  std::vector<int> list_of_sample;
   double H_plus = 0.0;
   const int S = options_.fast_pose_samples;
   for (int i : sources_) {
     const ModelEntry& mi = db.model(i);
-    const PoseFilterOptions& fo = state.filter(i).options();
-    const Vector6d step = StepSigma(fo, horizon);
-    // The informative entries of D~'s distribution at each source pose sample.
-    std::vector<std::vector<Entry>> entries(S);
+    const Vector6d step = StepSigma(state.filter(i).options(), horizon);
+    // The informative entries of D~'s distribution at each source pose sample; they
+    // depend on the pose only through its bin, so samples in one bin share one list.
+    touches.clear();
+    lists.clear();
+    list_of_sample.assign(S, -1);
     for (int s = 0; s < S; ++s) {
       const Pose6 x = AddScaled(pose_samples_[i][s], step, unit_noise_[i][s]);
-      const Eigen::Isometry3d X_CO_i = X_CW * x.ToIsometry();
-      for (const ViewEntry& e : mi.view_table.Lookup(X_CO_i)) {
+      const int b = mi.view_table.grid().BinOfRelativePose(X_CW * x.ToIsometry());
+      for (size_t l = 0; l < lists.size(); ++l) {
+        if (lists[l].bin == b) list_of_sample[s] = static_cast<int>(l);
+      }
+      if (list_of_sample[s] >= 0) continue;
+      list_of_sample[s] = static_cast<int>(lists.size());
+      EntryList list;
+      list.bin = b;
+      for (const ViewEntry& e : mi.view_table.Entries(b)) {
         const int identity = ids.identity[i][e.feature];
         if (!is_informative(identity, e.sigma_C)) continue;
-        const Eigen::Vector3d p_i = X_CO[i] * mi.points_O[e.feature];
-        Entry entry{e.detect_probability, {}};
+        const Eigen::Vector3d p_i = point(i, e.feature);
+        const double p = std::clamp(static_cast<double>(e.detect_probability), 0.0, 1.0);
+        const std::uint64_t threshold =
+            p >= 1.0 ? ~0ull : static_cast<std::uint64_t>(std::ldexp(p, 64));
+        Entry entry{threshold, static_cast<int>(touches.size()), 0};
         for (const auto& [j, g] : ids.owners[identity]) {
           if (!initialized_[j]) continue;
-          entry.touches.push_back({j, delta(j, g, p_i, e.sigma_C)});
+          touches.push_back({j, delta(j, g, p_i, e.sigma_C)});
         }
-        entries[s].push_back(std::move(entry));
+        entry.end = static_cast<int>(touches.size());
+        list.entries.push_back(entry);
       }
+      lists.push_back(std::move(list));
     }
     double G = 0.0;
     for (int n = 0; n < options_.num_samples; ++n) {
-      const auto& list = entries[n % S];
+      const auto& list = lists[list_of_sample[n % S]].entries;
       if (list.empty()) {
         G += H_base_nats;
         continue;
       }
       touched_list.clear();
       for (const Entry& e : list) {
-        if (uniform(rng) >= e.probability) continue;
-        for (const Touch& t : e.touches) {
-          if (!touched[t.model]) {
-            touched[t.model] = 1;
-            touched_list.push_back(t.model);
-            accum[t.model] = 0.0;
+        if (rng() >= e.threshold) continue;
+        for (int t = e.begin; t < e.end; ++t) {
+          const Touch& touch = touches[t];
+          if (!touched[touch.model]) {
+            touched[touch.model] = 1;
+            touched_list.push_back(touch.model);
+            accum[touch.model] = 0.0;
           }
-          accum[t.model] += t.delta;
+          accum[touch.model] += touch.delta;
         }
       }
       if (touched_list.empty()) {
