@@ -222,12 +222,16 @@ FastExpectedEntropy::FastExpectedEntropy(const MultiModelTracker& state,
   var_rotation_.assign(M, 0.0);
   pose_samples_.resize(M);
   unit_noise_.resize(M);
-  std::normal_distribution<double> normal(0.0, 1.0);
   const int S = options.fast_pose_samples;
+  // Every model draws from the same stream (common random numbers): models with identical
+  // beliefs get identical pose samples.
+  const std::uint64_t pose_seed = rng();
   for (int j = 0; j < M; ++j) {
     const PoseFilter& f = state.filter(j);
     initialized_[j] = f.initialized();
     if (!f.initialized()) continue;
+    std::mt19937_64 pose_rng(pose_seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
     mean_[j] = f.Mean();
     const Matrix6d cov = f.Covariance();
     var_position_[j] = cov.topLeftCorner<3, 3>().trace() / 3.0;
@@ -235,13 +239,13 @@ FastExpectedEntropy::FastExpectedEntropy(const MultiModelTracker& state,
     // A4: systematic draws of S particles, with unit noise for the random walk.
     const auto& w = f.weights();
     std::uniform_real_distribution<double> u0(0.0, 1.0 / S);
-    double pointer = u0(rng), cumulative = w[0];
+    double pointer = u0(pose_rng), cumulative = w[0];
     size_t k = 0;
     for (int s = 0; s < S; ++s) {
       while (pointer > cumulative && k + 1 < w.size()) cumulative += w[++k];
       pose_samples_[j].push_back(f.particles()[k]);
       Vector6d z;
-      for (int a = 0; a < 6; ++a) z[a] = normal(rng);
+      for (int a = 0; a < 6; ++a) z[a] = normal(pose_rng);
       unit_noise_[j].push_back(z);
       pointer += 1.0 / S;
     }

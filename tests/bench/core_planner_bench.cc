@@ -115,6 +115,26 @@ void BM_ExpectedEntropyReference(benchmark::State& state) {
 BENCHMARK(BM_ExpectedEntropyFast)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExpectedEntropyReference)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// A whole decision in both modes on a configuration small enough for the reference:
+// 4 models, 6 candidates, N = 20, 100 particles.
+void DecisionSmall(benchmark::State& state, NextBestViewPlannerOptions::Mode mode) {
+  const World& w = GetWorld(4);
+  auto planner = MakePlanner(w, mode, 100, 20, 6);
+  const Odometry odo = AtRingAngle(kStartAngle);
+  for (auto _ : state) {
+    Decision d = planner->SelectAction(odo);
+    benchmark::DoNotOptimize(d.chosen);
+  }
+}
+void BM_DecisionSmallFast(benchmark::State& state) {
+  DecisionSmall(state, NextBestViewPlannerOptions::Mode::kFast);
+}
+void BM_DecisionSmallReference(benchmark::State& state) {
+  DecisionSmall(state, NextBestViewPlannerOptions::Mode::kReference);
+}
+BENCHMARK(BM_DecisionSmallFast)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DecisionSmallReference)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 // F1 per frame: descriptor matching to 4 models and 4 particle-filter updates.
 void BM_CalcCurrentEntropy(benchmark::State& state) {
   const World& w = GetWorld(4);

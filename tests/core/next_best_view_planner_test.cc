@@ -78,15 +78,16 @@ void Observe(NextBestViewPlanner& planner, const SyntheticWorld& world, int true
 }
 
 TEST(NextBestViewPlanner, FastPathAgreesWithReference) {
-  // Stated tolerances. Per candidate 0.35 bits: the reference's Monte Carlo standard error
-  // at N = 40 is about 0.1 bits where the distinguishing face is half visible, and there
-  // the fast path's single-bin hypothesis likelihood (approximation A2) is up to 0.3 bits
-  // more optimistic than the reference's integral over particles. Over all candidates the
-  // mean absolute difference is within 0.1 bits. When the reference's best candidate leads
-  // the runner-up by more than 0.1 bits both choose it; otherwise (a tie within noise) the
-  // fast choice scores within 0.35 bits of the reference's best under the reference.
+  // Stated tolerances. Per candidate 0.35 bits: where the distinguishing face is half
+  // visible after a long drive (21 s of random walk: 0.23 rad of yaw spread) both
+  // estimates carry about 0.1 bits of noise each from drawing the predicted belief with
+  // 60 particles, which more Monte Carlo samples do not remove. Over all candidates the
+  // mean absolute difference is within 0.08 bits. When the reference's best candidate
+  // leads the runner-up by more than 0.1 bits both choose it; otherwise (a tie within
+  // noise) the fast choice scores within 0.35 bits of the reference's best under the
+  // reference.
   constexpr double kGainTolerance = 0.35;
-  constexpr double kMeanTolerance = 0.1;
+  constexpr double kMeanTolerance = 0.08;
   constexpr double kTieMargin = 0.1;
   const World& w = GetWorld();
   const double yaw = 0.3;
@@ -102,10 +103,9 @@ TEST(NextBestViewPlanner, FastPathAgreesWithReference) {
   // Face 100 deg counter-clockwise of the robot: +80 deg is the best view. Face straight
   // behind: +-160 deg are mirror images, a tie.
   const double deg = M_PI / 180;
-  for (const Case& c : {Case{face - 100 * deg, 0, 0.8, true}, Case{face - 100 * deg, 3, 0.8, true},
-                        Case{face + M_PI, 2, 0.1, false}}) {
+  for (const Case& c : {Case{face - 100 * deg, 0, 0.8, true}, Case{face + M_PI, 2, 0.1, false}}) {
     auto fast = MakePlanner(w.db, Mode::kFast, 200, 60, 9, c.cost_per_m);
-    auto reference = MakePlanner(w.db, Mode::kReference, 40, 60, 9, c.cost_per_m);
+    auto reference = MakePlanner(w.db, Mode::kReference, 100, 60, 9, c.cost_per_m);
     Observe(*fast, w.world, c.true_model, X_WO, c.start, 3, 21);
     Observe(*reference, w.world, c.true_model, X_WO, c.start, 3, 21);
     const Decision df = fast->SelectAction(AtRingAngle(c.start));

@@ -67,8 +67,10 @@ struct NextBestViewPlannerOptions {
 
   // Fast path.
   /// Source poses per model: the simulated measurements of model i are drawn at this many
-  /// particles of bel_k+1,i (systematic resampling), > 0.
-  int fast_pose_samples = 4;
+  /// particles of bel_k+1,i (systematic resampling), > 0. At num_samples every sample has
+  /// its own pose, as in the reference; fewer is cheaper but noisier wherever visibility
+  /// depends on the pose uncertainty (sample n uses pose n mod fast_pose_samples).
+  int fast_pose_samples = 100;
   /// Feature identities whose log-likelihood contribution differs by less than this
   /// (nats) across all models carry no information and are skipped, >= 0.
   double fast_uninformative_tolerance_nats = 1e-6;
