@@ -33,6 +33,7 @@
 #include <limits>
 #include <numeric>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "nbv/core/check.h"
 #include "nbv/core/model_belief.h"
@@ -75,11 +76,17 @@ Vector6d StepSigma(const PoseFilterOptions& o, double horizon_s) {
 FeatureIdentities ComputeFeatureIdentities(const ModelDatabase& db, const ModelMatcher& matcher) {
   FeatureIdentities out;
   out.identity.resize(db.num_models());
-  bool all_labelled = true;
+  // Labels name feature identities only when every feature has one and no label repeats
+  // within a model; face labels (several features per label, as the training phase
+  // writes) do not, and the descriptors decide instead.
+  bool labels_are_identities = true;
   for (const ModelEntry& m : db.models()) {
-    for (int l : m.labels) all_labelled = all_labelled && l >= 0;
+    std::unordered_set<int> seen;
+    for (int l : m.labels) {
+      labels_are_identities = labels_are_identities && l >= 0 && seen.insert(l).second;
+    }
   }
-  if (all_labelled) {
+  if (labels_are_identities) {
     std::unordered_map<int, int> dense;
     for (int i = 0; i < db.num_models(); ++i) {
       const ModelEntry& m = db.model(i);

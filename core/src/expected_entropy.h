@@ -22,7 +22,8 @@ struct FeatureIdentities {
   int num_identities() const { return static_cast<int>(owners.size()); }
 };
 
-/// From the labels when every feature has one (label = identity), otherwise by matching
+/// From the labels when every feature has one and labels are unique within each model
+/// (label = identity, as in the synthetic world); otherwise (e.g. face labels) by matching
 /// every model's descriptors against every other model's with `matcher` (union-find over
 /// the matches; O(models^2) matchings, once per planner).
 FeatureIdentities ComputeFeatureIdentities(const ModelDatabase& database,

@@ -134,6 +134,32 @@ TEST(NextBestViewPlanner, FastPathAgreesWithReference) {
   }
 }
 
+TEST(NextBestViewPlanner, FaceLabelledDatabaseGivesTheSameDecision) {
+  // The training phase labels features by box face, not by identity: the fast path must
+  // then find the cross-model correspondences from the descriptors, and decide exactly as
+  // with identity labels.
+  const World& w = GetWorld();
+  ModelDatabase faces;
+  faces.set_model_set_fingerprint(w.db.model_set_fingerprint());
+  for (int i = 0; i < w.db.num_models(); ++i) {
+    const ModelEntry& m = w.db.model(i);
+    const int id = faces.AddModel(m.name, m.prior);
+    for (int f = 0; f < m.num_features(); ++f) {
+      faces.AddFeature(id, m.points_O[f], m.descriptors.row(f), w.world.model(i).features[f].face);
+    }
+    faces.SetViewTable(id, m.view_table);
+  }
+  const Eigen::Isometry3d X_WO = Pose6{0.0, 0.01, 0.0, 0.0, 0.0, 0.5}.ToIsometry();
+  auto a = MakePlanner(w.db, Mode::kFast, 100, 50, 12);
+  auto b = MakePlanner(faces, Mode::kFast, 100, 50, 12);
+  Observe(*a, w.world, 1, X_WO, 2.0, 2, 8);
+  Observe(*b, w.world, 1, X_WO, 2.0, 2, 8);
+  const Decision da = a->SelectAction(AtRingAngle(2.0));
+  const Decision db = b->SelectAction(AtRingAngle(2.0));
+  EXPECT_EQ(da.information_gain_bits, db.information_gain_bits);
+  EXPECT_GT(*std::max_element(da.information_gain_bits.begin(), da.information_gain_bits.end()), 1.5);
+}
+
 TEST(NextBestViewPlanner, SameSeedSameDecision) {
   const World& w = GetWorld();
   const Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
