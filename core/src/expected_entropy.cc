@@ -31,7 +31,6 @@
 #include <cstdint>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -42,20 +41,6 @@ namespace nbv::internal {
 namespace {
 
 constexpr double kLn2 = 0.69314718055994530942;
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int Find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void Unite(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 Pose6 AddScaled(const Pose6& p, const Vector6d& sigma, const Vector6d& z) {
   Vector6d v = p.ToVector() + sigma.cwiseProduct(z);
@@ -99,24 +84,12 @@ FeatureIdentities ComputeFeatureIdentities(const ModelDatabase& db, const ModelM
     }
     return out;
   }
-  std::vector<int> offset(db.num_models() + 1, 0);
-  for (int i = 0; i < db.num_models(); ++i) offset[i + 1] = offset[i] + db.model(i).num_features();
-  UnionFind uf(offset.back());
-  for (int i = 0; i < db.num_models(); ++i) {
-    for (int j = i + 1; j < db.num_models(); ++j) {
-      for (const FeatureMatch& m : matcher.MatchDescriptors(db.model(i).descriptors, j)) {
-        uf.Unite(offset[i] + m.measured, offset[j] + m.model_feature);
-      }
-    }
-  }
-  std::unordered_map<int, int> dense;
+  out.identity = MatchFeatureIdentities(db, matcher);
   for (int i = 0; i < db.num_models(); ++i) {
     for (int f = 0; f < db.model(i).num_features(); ++f) {
-      const int root = uf.Find(offset[i] + f);
-      auto [it, inserted] = dense.emplace(root, static_cast<int>(out.owners.size()));
-      if (inserted) out.owners.emplace_back();
-      out.identity[i].push_back(it->second);
-      out.owners[it->second].emplace_back(i, f);
+      const int u = out.identity[i][f];
+      if (u >= out.num_identities()) out.owners.resize(u + 1);
+      out.owners[u].emplace_back(i, f);
     }
   }
   return out;

@@ -1,5 +1,6 @@
 #include "nbv/core/model_database.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -81,6 +82,69 @@ void ModelDatabase::SetViewTable(int model, ViewTable table) {
                                 std::to_string(table.num_features()));
   }
   models_[model].view_table = std::move(table);
+}
+
+void ModelDatabase::PoolSharedViewStatistics(const std::vector<std::vector<int>>& identity) {
+  if (static_cast<int>(identity.size()) != num_models()) {
+    throw std::invalid_argument("ModelDatabase::PoolSharedViewStatistics: identities for " +
+                                std::to_string(identity.size()) + " models, database has " +
+                                std::to_string(num_models()));
+  }
+  if (models_.empty()) return;
+  const ViewTableGrid& grid = models_[0].view_table.grid();
+  int num_identities = 0;
+  for (int i = 0; i < num_models(); ++i) {
+    const ModelEntry& m = models_[i];
+    if (m.view_table.empty() || !(m.view_table.grid() == grid)) {
+      throw std::invalid_argument("ModelDatabase::PoolSharedViewStatistics: model '" + m.name +
+                                  "' has no view table or a different grid");
+    }
+    if (static_cast<int>(identity[i].size()) != m.num_features()) {
+      throw std::invalid_argument("ModelDatabase::PoolSharedViewStatistics: model '" + m.name +
+                                  "' has " + std::to_string(m.num_features()) +
+                                  " features but " + std::to_string(identity[i].size()) +
+                                  " identities");
+    }
+    for (int u : identity[i]) {
+      if (u < 0) throw std::invalid_argument("ModelDatabase::PoolSharedViewStatistics: negative identity");
+      num_identities = std::max(num_identities, u + 1);
+    }
+  }
+  std::vector<int> owners(num_identities, 0);
+  for (const auto& ids : identity) {
+    for (int u : ids) ++owners[u];
+  }
+  const int num_bins = grid.num_bins();
+  std::vector<std::vector<std::vector<ViewEntry>>> pooled(num_models());
+  std::vector<double> sum_p(num_identities);
+  std::vector<Eigen::Vector3d> sum_sigma(num_identities);
+  for (int i = 0; i < num_models(); ++i) pooled[i].resize(num_bins);
+  for (int b = 0; b < num_bins; ++b) {
+    std::fill(sum_p.begin(), sum_p.end(), 0.0);
+    std::fill(sum_sigma.begin(), sum_sigma.end(), Eigen::Vector3d::Zero());
+    for (int i = 0; i < num_models(); ++i) {
+      for (const ViewEntry& e : models_[i].view_table.Entries(b)) {
+        const int u = identity[i][e.feature];
+        sum_p[u] += e.detect_probability;
+        sum_sigma[u] += e.detect_probability * e.sigma_C.cast<double>();
+      }
+    }
+    for (int i = 0; i < num_models(); ++i) {
+      for (int f = 0; f < models_[i].num_features(); ++f) {
+        const int u = identity[i][f];
+        if (!(sum_p[u] > 0.0)) continue;
+        ViewEntry e;
+        e.feature = f;
+        e.detect_probability = static_cast<float>(sum_p[u] / owners[u]);
+        e.sigma_C = (sum_sigma[u] / sum_p[u]).cast<float>();
+        if (e.detect_probability > 0.0f) pooled[i][b].push_back(e);
+      }
+    }
+  }
+  for (int i = 0; i < num_models(); ++i) {
+    models_[i].view_table =
+        ViewTable::FromBins(grid, models_[i].num_features(), std::move(pooled[i]));
+  }
 }
 
 const ModelEntry& ModelDatabase::model(int i) const {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <numeric>
+#include <unordered_map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -127,6 +129,36 @@ std::vector<FeatureMatch> ModelMatcher::MatchDescriptors(const cv::Mat& descript
     matches.push_back(fm);
   }
   return matches;
+}
+
+std::vector<std::vector<int>> MatchFeatureIdentities(const ModelDatabase& db,
+                                                     const ModelMatcher& matcher) {
+  std::vector<int> offset(db.num_models() + 1, 0);
+  for (int i = 0; i < db.num_models(); ++i) offset[i + 1] = offset[i] + db.model(i).num_features();
+  std::vector<int> parent(offset.back());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (int i = 0; i < db.num_models(); ++i) {
+    for (int j = i + 1; j < db.num_models(); ++j) {
+      for (const FeatureMatch& m : matcher.MatchDescriptors(db.model(i).descriptors, j)) {
+        const int a = find(offset[i] + m.measured), b = find(offset[j] + m.model_feature);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  }
+  std::vector<std::vector<int>> identity(db.num_models());
+  std::unordered_map<int, int> dense;
+  for (int i = 0; i < db.num_models(); ++i) {
+    for (int f = 0; f < db.model(i).num_features(); ++f) {
+      const auto [it, inserted] =
+          dense.emplace(find(offset[i] + f), static_cast<int>(dense.size()));
+      identity[i].push_back(it->second);
+    }
+  }
+  return identity;
 }
 
 }  // namespace nbv

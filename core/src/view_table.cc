@@ -143,6 +143,36 @@ std::vector<SimulatedFeature> ViewTable::Sample(const Eigen::Isometry3d& X_CO,
   return out;
 }
 
+ViewTable ViewTable::FromBins(const ViewTableGrid& grid, int num_features,
+                              std::vector<std::vector<ViewEntry>> bins) {
+  grid.Validate();
+  if (num_features < 1 || static_cast<int>(bins.size()) != grid.num_bins()) {
+    throw std::invalid_argument("ViewTable::FromBins: " + std::to_string(bins.size()) +
+                                " bins for a grid of " + std::to_string(grid.num_bins()) +
+                                " and " + std::to_string(num_features) + " features");
+  }
+  ViewTable t;
+  t.grid_ = grid;
+  t.num_features_ = num_features;
+  t.dense_probability_.assign(bins.size() * static_cast<size_t>(num_features), 0.0f);
+  for (size_t b = 0; b < bins.size(); ++b) {
+    std::sort(bins[b].begin(), bins[b].end(),
+              [](const ViewEntry& x, const ViewEntry& y) { return x.feature < y.feature; });
+    for (size_t k = 0; k < bins[b].size(); ++k) {
+      const ViewEntry& e = bins[b][k];
+      if (e.feature < 0 || e.feature >= num_features || !(e.detect_probability > 0.0f) ||
+          !(e.detect_probability <= 1.0f) || !(e.sigma_C.minCoeff() >= 0.0f) ||
+          (k > 0 && bins[b][k - 1].feature == e.feature)) {
+        throw std::invalid_argument("ViewTable::FromBins: bad entry for feature " +
+                                    std::to_string(e.feature) + " in bin " + std::to_string(b));
+      }
+      t.dense_probability_[b * num_features + e.feature] = e.detect_probability;
+    }
+  }
+  t.bins_ = std::move(bins);
+  return t;
+}
+
 void ViewTable::Write(std::ostream& out) const {
   using internal::WritePod;
   WritePod<std::int32_t>(out, grid_.num_azimuth);

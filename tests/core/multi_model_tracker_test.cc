@@ -1,5 +1,6 @@
 #include "nbv/core/multi_model_tracker.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -78,6 +79,80 @@ TEST(MultiModelTracker, CommonRandomNumbersKeepSharedFaceEvidenceExactlyEqual) {
     t.Update(w.world.Observe(1, Eigen::Isometry3d::Identity(), X_WC, 0.3 * k, rng), X_WC);
   }
   for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(t.belief().probability(i), 0.25);
+}
+
+// A database trained the way the training phase does it: from noisy simulated views of
+// each model separately (own random stream per model), so the shared faces' detection
+// statistics differ between models by sampling noise.
+ModelDatabase SampledDatabase(const SyntheticWorld& world, const ViewTableGrid& grid) {
+  ModelDatabase db;
+  for (int i = 0; i < world.num_models(); ++i) {
+    const SyntheticModel& m = world.model(i);
+    const int id = db.AddModel(m.name, m.prior);
+    for (const SyntheticFeature& f : m.features) {
+      db.AddFeature(id, f.p_O, world.Descriptor(f.identity), f.face);
+    }
+    ViewTableBuilder builder(grid, static_cast<int>(m.features.size()));
+    std::mt19937_64 rng(1000 + i);
+    for (int b = 0; b < grid.num_bins(); ++b) {
+      const Eigen::Isometry3d X_OC = LookAt(grid.BinCenter(b), Eigen::Vector3d(0, 0, 0.15));
+      for (int view = 0; view < 3; ++view) {
+        SyntheticObservationTruth truth;
+        const Measurement obs = world.Observe(i, Eigen::Isometry3d::Identity(), X_OC, 0, rng, &truth);
+        std::vector<ViewTableBuilder::Detection> det;
+        for (size_t k = 0; k < obs.features.size(); ++k) {
+          const int f = truth.model_feature[k];
+          if (f < 0) continue;
+          det.push_back({f, obs.features[k].p_C - X_OC.inverse() * m.features[f].p_O, true});
+        }
+        builder.AddObservation(X_OC.inverse(), det);
+      }
+    }
+    db.SetViewTable(id, builder.Build());
+  }
+  return db;
+}
+
+TEST(MultiModelTracker, PooledViewStatisticsKeepSeparatelyTrainedSharedFacesEqual) {
+  const SyntheticWorld world = SyntheticWorld::PaperBoxes(SyntheticWorldOptions{}, 15);
+  ModelDatabase db = SampledDatabase(world, Grid());
+  const ModelMatcher matcher(db, ModelMatcherOptions{});
+  const auto identity = MatchFeatureIdentities(db, matcher);
+  // The descriptors recover the world's identities exactly (face labels would not).
+  for (int i = 0; i < 4; ++i) {
+    for (int f = 0; f < 60; ++f) {
+      for (int j = 0; j < 4; ++j) {
+        for (int g = 0; g < 60; ++g) {
+          EXPECT_EQ(identity[i][f] == identity[j][g],
+                    world.model(i).features[f].identity == world.model(j).features[g].identity);
+        }
+      }
+    }
+  }
+  const Eigen::Isometry3d X_WC = RingBasePose(M_PI / 2 + 0.5, 1.0) * DefaultRingCameraMount();
+  auto run = [&](const ModelDatabase& database) {
+    MultiModelTracker t(database, Options());
+    std::mt19937_64 rng(4);
+    for (int k = 0; k < 10; ++k) {
+      t.Update(world.Observe(0, Eigen::Isometry3d::Identity(), X_WC, 0.3 * k, rng), X_WC);
+    }
+    double worst = 0.0;
+    for (int i = 0; i < 4; ++i) worst = std::max(worst, std::abs(t.belief().probability(i) - 0.25));
+    return worst;
+  };
+  const double drift_raw = run(db);
+  db.PoolSharedViewStatistics(identity);
+  const double drift_pooled = run(db);
+  EXPECT_GT(drift_raw, 0.05) << "separately trained tables drift (else this test shows nothing)";
+  EXPECT_LT(drift_pooled, 0.05);
+  // Pooled tables agree exactly across models for the shared features.
+  for (int b = 0; b < Grid().num_bins(); b += 7) {
+    for (int f = 0; f < 45; ++f) {
+      EXPECT_EQ(db.model(0).view_table.DetectProbability(b, f),
+                db.model(3).view_table.DetectProbability(b, f));
+    }
+  }
+  EXPECT_THROW(db.PoolSharedViewStatistics({{0}}), std::invalid_argument);
 }
 
 TEST(MultiModelTracker, MalformedInputThrows) {

@@ -46,6 +46,17 @@ class ModelDatabase {
   /// Sets the view table; its feature count must equal the model's.
   void SetViewTable(int model, ViewTable table);
 
+  /// Makes features that are one physical feature in several models (equal
+  /// identity[i][f], e.g. from MatchFeatureIdentities in model_matcher.h) share their
+  /// view-table statistics: in every bin each owner's P_d becomes the owners' mean (a
+  /// feature absent from a bin counts as P_d = 0) and its noise the P_d-weighted mean.
+  /// Faces shared between models but trained separately then carry identical detection
+  /// statistics, so that seeing them cannot favour one model through sampling noise of the
+  /// training views (negative information would otherwise drift the probabilities).
+  /// Throws std::invalid_argument when `identity` does not fit the models, a model has no
+  /// view table, or the view tables use different grids.
+  void PoolSharedViewStatistics(const std::vector<std::vector<int>>& identity);
+
   int num_models() const { return static_cast<int>(models_.size()); }
   const ModelEntry& model(int i) const;
   const std::vector<ModelEntry>& models() const { return models_; }

@@ -62,4 +62,12 @@ class ModelMatcher {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Global feature identities across models: identity[i][f] is equal for features of
+/// different models that are one physical feature (a face shared between models), found by
+/// matching every model's descriptors against every other model's with `matcher` and
+/// joining the matches (union-find); O(models^2) matchings. Identities are 0, 1, ... in
+/// order of first appearance (model 0's features first).
+std::vector<std::vector<int>> MatchFeatureIdentities(const ModelDatabase& database,
+                                                     const ModelMatcher& matcher);
+
 }  // namespace nbv

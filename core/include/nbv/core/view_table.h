@@ -82,6 +82,12 @@ class ViewTable {
                                        const std::vector<Eigen::Vector3d>& points_O,
                                        std::mt19937_64& rng) const;
 
+  /// A table from its per-bin entries (bins.size() == grid.num_bins(); each bin's entries
+  /// with distinct features in [0, num_features) and P in (0, 1]; sorted here). Throws
+  /// std::invalid_argument naming the bin otherwise.
+  static ViewTable FromBins(const ViewTableGrid& grid, int num_features,
+                            std::vector<std::vector<ViewEntry>> bins);
+
   /// Binary (de)serialisation used by ModelDatabase; throws std::runtime_error on a short
   /// or inconsistent stream (`what` names the source).
   void Write(std::ostream& out) const;
