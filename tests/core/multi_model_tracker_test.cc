@@ -1,0 +1,172 @@
+#include "nbv/core/multi_model_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "nbv/core/action_space.h"
+#include "nbv/core/synthetic_world.h"
+
+namespace nbv {
+namespace {
+
+ViewTableGrid Grid() {
+  ViewTableGrid g;
+  g.num_azimuth = 36;
+  g.num_elevation = 5;
+  g.min_elevation_rad = -0.7;
+  g.max_elevation_rad = 0.7;
+  g.num_distance = 2;
+  g.min_distance_m = 0.5;
+  g.max_distance_m = 2.0;
+  return g;
+}
+
+struct World {
+  SyntheticWorld world = SyntheticWorld::PaperBoxes(SyntheticWorldOptions{}, 15);
+  ModelDatabase db = world.BuildDatabase(Grid(), 2);
+};
+
+const World& GetWorld() {
+  static const World w;
+  return w;
+}
+
+MultiModelTrackerOptions Options() {
+  MultiModelTrackerOptions o;
+  o.filter.num_particles = 150;
+  return o;
+}
+
+TEST(MultiModelTracker, EveryModelHasAPoseEstimateAndProbabilityEachFrame) {
+  const World& w = GetWorld();
+  MultiModelTracker t(w.db, Options());
+  const Pose6 truth{0.03, -0.02, 0.0, 0.0, 0.0, -0.4};
+  // Between the distinguishing face (normal at ring angle -pi/2 - 0.4) and the shared +x face.
+  const Eigen::Isometry3d X_WC = RingBasePose(-M_PI / 2 - 0.4 + 0.75, 1.0) * DefaultRingCameraMount();
+  std::mt19937_64 rng(2);
+  for (int k = 0; k < 4; ++k) {
+    const Measurement m = w.world.Observe(2, truth.ToIsometry(), X_WC, 0.3 * k, rng);
+    const double h = t.Update(m, X_WC);
+    EXPECT_DOUBLE_EQ(h, t.entropy_bits());
+    double sum = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const ModelEstimate e = t.Estimate(i);
+      EXPECT_TRUE(e.initialized) << "shared faces initialise every model's filter";
+      EXPECT_GT(e.num_matches, 3);
+      EXPECT_TRUE(std::isfinite(e.log_likelihood));
+      EXPECT_GE(e.covariance.diagonal().minCoeff(), 0.0);
+      EXPECT_NEAR(PoseDifference(e.mean_X_WO, truth).head<3>().norm(), 0.0, 0.03) << "model " << i;
+      sum += e.probability;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+  }
+  EXPECT_GT(t.belief().probability(2), 0.99);
+  EXPECT_GT(t.Estimate(2).num_matches, t.Estimate(0).num_matches);
+  EXPECT_EQ(t.num_updates(), 4);
+  EXPECT_DOUBLE_EQ(t.last_stamp_s(), 0.9);
+}
+
+TEST(MultiModelTracker, CommonRandomNumbersKeepSharedFaceEvidenceExactlyEqual) {
+  const World& w = GetWorld();
+  MultiModelTracker t(w.db, Options());
+  const Eigen::Isometry3d X_WC = RingBasePose(M_PI / 2, 1.0) * DefaultRingCameraMount();
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 5; ++k) {
+    t.Update(w.world.Observe(1, Eigen::Isometry3d::Identity(), X_WC, 0.3 * k, rng), X_WC);
+  }
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(t.belief().probability(i), 0.25);
+}
+
+// A database trained the way the training phase does it: from noisy simulated views of
+// each model separately (own random stream per model), so the shared faces' detection
+// statistics differ between models by sampling noise.
+ModelDatabase SampledDatabase(const SyntheticWorld& world, const ViewTableGrid& grid) {
+  ModelDatabase db;
+  for (int i = 0; i < world.num_models(); ++i) {
+    const SyntheticModel& m = world.model(i);
+    const int id = db.AddModel(m.name, m.prior);
+    for (const SyntheticFeature& f : m.features) {
+      db.AddFeature(id, f.p_O, world.Descriptor(f.identity), f.face);
+    }
+    ViewTableBuilder builder(grid, static_cast<int>(m.features.size()));
+    std::mt19937_64 rng(1000 + i);
+    for (int b = 0; b < grid.num_bins(); ++b) {
+      const Eigen::Isometry3d X_OC = LookAt(grid.BinCenter(b), Eigen::Vector3d(0, 0, 0.15));
+      for (int view = 0; view < 3; ++view) {
+        SyntheticObservationTruth truth;
+        const Measurement obs = world.Observe(i, Eigen::Isometry3d::Identity(), X_OC, 0, rng, &truth);
+        std::vector<ViewTableBuilder::Detection> det;
+        for (size_t k = 0; k < obs.features.size(); ++k) {
+          const int f = truth.model_feature[k];
+          if (f < 0) continue;
+          det.push_back({f, obs.features[k].p_C - X_OC.inverse() * m.features[f].p_O, true});
+        }
+        builder.AddObservation(X_OC.inverse(), det);
+      }
+    }
+    db.SetViewTable(id, builder.Build());
+  }
+  return db;
+}
+
+TEST(MultiModelTracker, PooledViewStatisticsKeepSeparatelyTrainedSharedFacesEqual) {
+  const SyntheticWorld world = SyntheticWorld::PaperBoxes(SyntheticWorldOptions{}, 15);
+  ModelDatabase db = SampledDatabase(world, Grid());
+  const ModelMatcher matcher(db, ModelMatcherOptions{});
+  const auto identity = MatchFeatureIdentities(db, matcher);
+  // The descriptors recover the world's identities exactly (face labels would not).
+  for (int i = 0; i < 4; ++i) {
+    for (int f = 0; f < 60; ++f) {
+      for (int j = 0; j < 4; ++j) {
+        for (int g = 0; g < 60; ++g) {
+          EXPECT_EQ(identity[i][f] == identity[j][g],
+                    world.model(i).features[f].identity == world.model(j).features[g].identity);
+        }
+      }
+    }
+  }
+  const Eigen::Isometry3d X_WC = RingBasePose(M_PI / 2 + 0.5, 1.0) * DefaultRingCameraMount();
+  auto run = [&](const ModelDatabase& database) {
+    MultiModelTracker t(database, Options());
+    std::mt19937_64 rng(4);
+    for (int k = 0; k < 10; ++k) {
+      t.Update(world.Observe(0, Eigen::Isometry3d::Identity(), X_WC, 0.3 * k, rng), X_WC);
+    }
+    double worst = 0.0;
+    for (int i = 0; i < 4; ++i) worst = std::max(worst, std::abs(t.belief().probability(i) - 0.25));
+    return worst;
+  };
+  const double drift_raw = run(db);
+  db.PoolSharedViewStatistics(identity);
+  const double drift_pooled = run(db);
+  EXPECT_GT(drift_raw, 0.05) << "separately trained tables drift (else this test shows nothing)";
+  EXPECT_LT(drift_pooled, 0.05);
+  // Pooled tables agree exactly across models for the shared features.
+  for (int b = 0; b < Grid().num_bins(); b += 7) {
+    for (int f = 0; f < 45; ++f) {
+      EXPECT_EQ(db.model(0).view_table.DetectProbability(b, f),
+                db.model(3).view_table.DetectProbability(b, f));
+    }
+  }
+  EXPECT_THROW(db.PoolSharedViewStatistics({{0}}), std::invalid_argument);
+}
+
+TEST(MultiModelTracker, MalformedInputThrows) {
+  const World& w = GetWorld();
+  MultiModelTracker t(w.db, Options());
+  Measurement m;
+  EXPECT_THROW(t.Update(m, {{}, {}}, Eigen::Isometry3d::Identity()), std::invalid_argument);
+  m.stamp_s = std::nan("");
+  EXPECT_THROW(t.Update(m, Eigen::Isometry3d::Identity()), std::invalid_argument);
+  MultiModelTrackerOptions o = Options();
+  o.probability_floor = 0.3;  // 4 models: must be < 0.25
+  EXPECT_THROW(MultiModelTracker(w.db, o), std::invalid_argument);
+  EXPECT_THROW(t.filter(4), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nbv
