@@ -13,9 +13,12 @@
 //  A3 The simulated point noise enters through its covariance, not through a drawn value:
 //     a detected feature contributes the Gaussian term at the offset between the source
 //     model's and model j's predicted points (zero when both agree on the pose).
-//  A4 D~ is drawn at fast_pose_samples particles of bel_k+1,i per source model (the same
-//     particles and noise for every candidate: common random numbers), not at a fresh
-//     particle per sample.
+//  A4 D~ is drawn at fast_pose_samples particles of bel_k+1,i per source model, drawn
+//     once per decision (the same particles and random-walk noise for every candidate and,
+//     by common random numbers, for every model with the same belief). With the default
+//     (100 = N) each sample has its own pose as in the reference; fewer poses are cheaper
+//     but noisy wherever the pose uncertainty decides visibility. Samples whose poses
+//     share a view-table bin share one precomputed list of detectable features.
 //  A5 A feature identity owned by every model with the same contribution (within
 //     fast_uninformative_tolerance_nats) adds the same constant to every log p(D~|M_j), so
 //     it cancels in Eq. (8) and its detection is not drawn. The others touch only their
