@@ -160,6 +160,26 @@ TEST(NextBestViewPlanner, FaceLabelledDatabaseGivesTheSameDecision) {
   EXPECT_GT(*std::max_element(da.information_gain_bits.begin(), da.information_gain_bits.end()), 1.5);
 }
 
+TEST(NextBestViewPlanner, ExpectedGainIsNonNegativeOnThePaperWorld) {
+  // Random object yaw, robot position and true model; every candidate's gain (fast path,
+  // N = 100) is >= 0 up to Monte Carlo noise (0.02 bits).
+  const World& w = GetWorld();
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int true_model = trial % 4;
+    const Eigen::Isometry3d X_WO = Pose6{0.0, 0.0, 0.0, 0.0, 0.0, angle(rng)}.ToIsometry();
+    const double start = angle(rng);
+    auto p = MakePlanner(w.db, Mode::kFast, 100, 50, 36, 0.0, 100 + trial);
+    Observe(*p, w.world, true_model, X_WO, start, 1 + trial % 3, 50 + trial);
+    const Decision d = p->SelectAction(AtRingAngle(start));
+    for (size_t m = 0; m < d.candidates.size(); ++m) {
+      EXPECT_GE(d.information_gain_bits[m], -0.02) << "trial " << trial << " " << d.candidates[m].label;
+      EXPECT_LE(d.information_gain_bits[m], d.current_entropy_bits + 1e-9);
+    }
+  }
+}
+
 TEST(NextBestViewPlanner, SameSeedSameDecision) {
   const World& w = GetWorld();
   const Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
