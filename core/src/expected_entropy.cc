@@ -247,7 +247,7 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
   if (sources_.empty() || source_weight_sum_ <= 0.0) return state.belief().EntropyBits();
   const double horizon = PredictionHorizon(u, options_);
   const Eigen::Isometry3d X_CW = u.X_WC.inverse();
-  const double log_c = state.filter(0).measurement_model().log_clutter();
+  const double log_c = state.filter(0).measurement_model().log_unmatched();
   const double s2_model = state.options().measurement.model_point_sigma_m *
                           state.options().measurement.model_point_sigma_m;
 
@@ -309,7 +309,7 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
     }
     const double log_norm = -0.5 * (3.0 * std::log(2.0 * M_PI) + log_det);
     // Every model shares the measurement options, so model 0's density serves all.
-    return in.hit_bonus + mm0.LogMatchDensity(m2, log_norm) - log_c;
+    return mm0.LogMatchTerm(in.hit_bonus, m2, log_norm) - log_c;
   };
   auto delta = [&](int j, int g, const Eigen::Vector3d& p, const Eigen::Vector3f& sigma) {
     return delta_of(delta_inputs(j, g, p, sigma));

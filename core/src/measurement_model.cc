@@ -33,6 +33,8 @@ void MeasurementModelOptions::Validate() const {
     fail("clutter_density_per_m3", clutter_density_per_m3, "must be finite and > 0");
   if (!(min_detect_probability > 0.0 && min_detect_probability < 0.5))
     fail("min_detect_probability", min_detect_probability, "must be in (0, 0.5)");
+  if (symmetric_outliers && !(outlier_probability > 0.0))
+    fail("outlier_probability", outlier_probability, "must be > 0 with symmetric_outliers");
 }
 
 MeasurementModel::MeasurementModel(const ModelEntry& model, const MeasurementModelOptions& options)
@@ -43,6 +45,7 @@ MeasurementModel::MeasurementModel(const ModelEntry& model, const MeasurementMod
   log_outlier_ = options_.outlier_probability > 0.0
                      ? std::log(options_.outlier_probability) + log_clutter_
                      : -std::numeric_limits<double>::infinity();
+  log_unmatched_ = options_.symmetric_outliers ? log_outlier_ : log_clutter_;
   const ViewTable& table = model.view_table;
   const int num_bins = table.empty() ? 1 : table.grid().num_bins();
   log_miss_sum_.assign(num_bins, 0.0);
@@ -112,18 +115,27 @@ double MeasurementModel::LogMatchDensity(double mahalanobis_sq, double log_norma
   return LogAddExp(log_inlier_ + log_normalizer - 0.5 * mahalanobis_sq, log_outlier_);
 }
 
+double MeasurementModel::LogMatchTerm(double hit_bonus, double mahalanobis_sq,
+                                      double log_normalizer) const {
+  if (!options_.symmetric_outliers) {
+    return hit_bonus + LogMatchDensity(mahalanobis_sq, log_normalizer);
+  }
+  return LogAddExp(log_inlier_ + hit_bonus + log_normalizer - 0.5 * mahalanobis_sq,
+                   log_outlier_);
+}
+
 double MeasurementModel::LogLikelihood(const PreparedMeasurement& prepared,
                                        const Eigen::Isometry3d& X_CO) const {
   const ViewTable& table = model_->view_table;
   const int bin = table.empty() ? 0 : table.grid().BinOfRelativePose(X_CO);
-  double ll = log_miss_sum_[bin] + prepared.num_unmatched * log_clutter_;
+  double ll = log_miss_sum_[bin] + prepared.num_unmatched * log_unmatched_;
   const float* bonus = hit_bonus_.data() + static_cast<size_t>(bin) * num_features_;
   const Eigen::Matrix3d R = X_CO.linear();
   const Eigen::Vector3d t = X_CO.translation();
   for (const PreparedMeasurement::Term& term : prepared.matched) {
     const Eigen::Vector3d d = term.p_C - (R * model_->points_O[term.model_feature] + t);
     const double m2 = d.dot(term.information * d);
-    ll += bonus[term.model_feature] + LogMatchDensity(m2, term.log_normalizer);
+    ll += LogMatchTerm(bonus[term.model_feature], m2, term.log_normalizer);
   }
   return ll;
 }
@@ -139,7 +151,7 @@ int MeasurementModel::CountInliers(const PreparedMeasurement& prepared,
 }
 
 double MeasurementModel::ClutterOnlyLogLikelihood(const PreparedMeasurement& prepared) const {
-  return prepared.num_measured * log_clutter_;
+  return prepared.num_measured * log_unmatched_;
 }
 
 }  // namespace nbv

@@ -1,6 +1,7 @@
 #include "nbv/core/model_database.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -305,6 +306,112 @@ ModelDatabase ModelDatabase::Load(const std::string& path) {
     db.models_.push_back(std::move(m));
   }
   return db;
+}
+
+void ModelDatabase::UnifySharedFeatures(const std::vector<std::vector<int>>& identity) {
+  if (static_cast<int>(identity.size()) != num_models()) {
+    throw std::invalid_argument("ModelDatabase::UnifySharedFeatures: " +
+                                std::to_string(identity.size()) + " identity lists for " +
+                                std::to_string(num_models()) + " models");
+  }
+  int n = 0;
+  for (int i = 0; i < num_models(); ++i) {
+    if (static_cast<int>(identity[i].size()) != models_[i].num_features()) {
+      throw std::invalid_argument("ModelDatabase::UnifySharedFeatures: model '" +
+                                  models_[i].name + "' has " +
+                                  std::to_string(models_[i].num_features()) + " features but " +
+                                  std::to_string(identity[i].size()) + " identities");
+    }
+    for (int id : identity[i]) n = std::max(n, id + 1);
+  }
+  std::vector<Eigen::Vector3d> sum_p(n, Eigen::Vector3d::Zero());
+  std::vector<cv::Mat> sum_d(n);
+  std::vector<int> count(n, 0);
+  for (int i = 0; i < num_models(); ++i) {
+    for (int f = 0; f < models_[i].num_features(); ++f) {
+      const int id = identity[i][f];
+      sum_p[id] += models_[i].points_O[f];
+      cv::Mat d;
+      models_[i].descriptors.row(f).convertTo(d, CV_64F);
+      if (sum_d[id].empty()) sum_d[id] = d.clone(); else sum_d[id] += d;
+      ++count[id];
+    }
+  }
+  for (int i = 0; i < num_models(); ++i) {
+    for (int f = 0; f < models_[i].num_features(); ++f) {
+      const int id = identity[i][f];
+      if (count[id] < 2) continue;
+      models_[i].points_O[f] = sum_p[id] / count[id];
+      cv::Mat mean = sum_d[id] / count[id];
+      mean.convertTo(models_[i].descriptors.row(f), CV_32F);
+    }
+  }
+}
+
+int ModelDatabase::DropInconsistentlySharedFeatures(const std::vector<std::vector<int>>& identity) {
+  if (static_cast<int>(identity.size()) != num_models()) {
+    throw std::invalid_argument("ModelDatabase::DropInconsistentlySharedFeatures: " +
+                                std::to_string(identity.size()) + " identity lists for " +
+                                std::to_string(num_models()) + " models");
+  }
+  std::map<int, std::set<int>> owners;  // identity -> models owning it
+  for (int i = 0; i < num_models(); ++i) {
+    if (static_cast<int>(identity[i].size()) != models_[i].num_features()) {
+      throw std::invalid_argument("ModelDatabase::DropInconsistentlySharedFeatures: model '" +
+                                  models_[i].name + "' has " +
+                                  std::to_string(models_[i].num_features()) + " features but " +
+                                  std::to_string(identity[i].size()) + " identities");
+    }
+    for (int id : identity[i]) owners[id].insert(i);
+  }
+  int removed = 0;
+  for (int i = 0; i < num_models(); ++i) {
+    ModelEntry& m = models_[i];
+    auto label_of = [&](int f) { return m.labels.empty() ? -1 : m.labels[f]; };
+    // The most common owner set of each face (ties: the smaller set, for determinism).
+    std::map<int, std::map<std::set<int>, int>> counts;
+    for (int f = 0; f < m.num_features(); ++f) ++counts[label_of(f)][owners[identity[i][f]]];
+    std::map<int, std::set<int>> mode;
+    for (const auto& [label, c] : counts) {
+      int best = -1;
+      for (const auto& [set, n] : c) {
+        if (n > best) {
+          best = n;
+          mode[label] = set;
+        }
+      }
+    }
+    std::vector<int> new_index(m.num_features(), -1);
+    ModelEntry kept;
+    kept.name = m.name;
+    kept.prior = m.prior;
+    cv::Mat descriptors;
+    for (int f = 0; f < m.num_features(); ++f) {
+      if (owners[identity[i][f]] != mode[label_of(f)]) {
+        ++removed;
+        continue;
+      }
+      new_index[f] = static_cast<int>(kept.points_O.size());
+      kept.points_O.push_back(m.points_O[f]);
+      descriptors.push_back(m.descriptors.row(f));
+      if (!m.labels.empty()) kept.labels.push_back(m.labels[f]);
+    }
+    kept.descriptors = descriptors;
+    if (!m.view_table.empty()) {
+      const ViewTableGrid& grid = m.view_table.grid();
+      std::vector<std::vector<ViewEntry>> bins(grid.num_bins());
+      for (int b = 0; b < grid.num_bins(); ++b) {
+        for (ViewEntry e : m.view_table.Entries(b)) {
+          if (new_index[e.feature] < 0) continue;
+          e.feature = new_index[e.feature];
+          bins[b].push_back(e);
+        }
+      }
+      kept.view_table = ViewTable::FromBins(grid, kept.num_features(), std::move(bins));
+    }
+    m = std::move(kept);
+  }
+  return removed;
 }
 
 }  // namespace nbv

@@ -1,5 +1,6 @@
 #include "nbv/core/model_matcher.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -30,6 +31,10 @@ struct ModelMatcher::Impl {
   std::vector<cv::Ptr<cv::DescriptorMatcher>> matchers;
   std::vector<int> num_features;
   int descriptor_size = 0;
+  // Identity-consistent matching (UseIdentities).
+  cv::Ptr<cv::DescriptorMatcher> identity_matcher;
+  std::vector<std::vector<std::pair<int, int>>> owners;  // identity -> (model, feature)
+  int num_identities = 0;
 };
 
 namespace {
@@ -76,9 +81,104 @@ int ModelMatcher::num_models() const { return static_cast<int>(impl_->matchers.s
 
 std::vector<std::vector<FeatureMatch>> ModelMatcher::Match(const Measurement& measurement) const {
   std::vector<std::vector<FeatureMatch>> out(num_models());
-  for (int i = 0; i < num_models(); ++i) out[i] = MatchModel(measurement, i);
+  if (!impl_->identity_matcher) {
+    for (int i = 0; i < num_models(); ++i) out[i] = MatchModel(measurement, i);
+    return out;
+  }
+  if (measurement.features.empty()) return out;
+  if (measurement.descriptors.rows != static_cast<int>(measurement.features.size()) ||
+      measurement.descriptors.type() != CV_32F ||
+      measurement.descriptors.cols != impl_->descriptor_size) {
+    throw std::invalid_argument("ModelMatcher: measurement has " +
+                                std::to_string(measurement.features.size()) + " features but " +
+                                std::to_string(measurement.descriptors.rows) +
+                                " descriptor rows of " + std::to_string(measurement.descriptors.cols) +
+                                " CV_32F columns (need " + std::to_string(impl_->descriptor_size) + ")");
+  }
+  std::vector<std::vector<cv::DMatch>> knn;
+  impl_->identity_matcher->knnMatch(measurement.descriptors, knn,
+                                    std::min(2, impl_->num_identities));
+  std::vector<std::map<int, size_t>> owner(num_models());
+  for (const auto& k : knn) {
+    if (k.empty()) continue;
+    const cv::DMatch& best = k[0];
+    if (best.distance > options_.max_distance) continue;
+    if (k.size() > 1 && !(best.distance < options_.ratio * k[1].distance)) continue;
+    for (const auto& [model, feature] : impl_->owners[best.trainIdx]) {
+      const FeatureMatch fm{best.queryIdx, feature, best.distance};
+      std::vector<FeatureMatch>& matches = out[model];
+      if (options_.unique_model_features) {
+        auto it = owner[model].find(feature);
+        if (it != owner[model].end()) {
+          if (fm.distance < matches[it->second].distance) matches[it->second] = fm;
+          continue;
+        }
+        owner[model][feature] = matches.size();
+      }
+      matches.push_back(fm);
+    }
+  }
   return out;
 }
+
+void ModelMatcher::UseIdentities(const std::vector<std::vector<int>>& identity) {
+  if (static_cast<int>(identity.size()) != num_models()) {
+    throw std::invalid_argument("ModelMatcher::UseIdentities: " + std::to_string(identity.size()) +
+                                " identity lists for " + std::to_string(num_models()) + " models");
+  }
+  int n = 0;
+  for (int i = 0; i < num_models(); ++i) {
+    if (static_cast<int>(identity[i].size()) != impl_->num_features[i]) {
+      throw std::invalid_argument("ModelMatcher::UseIdentities: model " + std::to_string(i) +
+                                  " has " + std::to_string(impl_->num_features[i]) +
+                                  " features but " + std::to_string(identity[i].size()) +
+                                  " identities");
+    }
+    for (int id : identity[i]) {
+      if (id < 0) throw std::invalid_argument("ModelMatcher::UseIdentities: negative identity");
+      n = std::max(n, id + 1);
+    }
+  }
+  if (n == 0) return;
+  // One representative descriptor per identity: the first owner's (owners of one identity
+  // carry the same descriptor up to training noise).
+  cv::Mat representatives(n, impl_->descriptor_size, CV_32F, cv::Scalar(0));
+  std::vector<bool> seen(n, false);
+  impl_->owners.assign(n, {});
+  for (int i = 0; i < num_models(); ++i) {
+    cv::Mat trained;
+    impl_->matchers[i]->getTrainDescriptors().at(0).copyTo(trained);
+    for (int f = 0; f < impl_->num_features[i]; ++f) {
+      const int id = identity[i][f];
+      bool owned = false;
+      for (const auto& o : impl_->owners[id]) owned = owned || o.first == i;
+      if (!owned) impl_->owners[id].push_back({i, f});
+      if (!seen[id]) {
+        trained.row(f).copyTo(representatives.row(id));
+        seen[id] = true;
+      }
+    }
+  }
+  cv::Ptr<cv::DescriptorMatcher> matcher;
+  if (options_.method == ModelMatcherOptions::Method::kBruteForce) {
+    matcher = cv::makePtr<cv::BFMatcher>(cv::NORM_L2, false);
+  } else {
+    matcher = cv::makePtr<cv::FlannBasedMatcher>(
+        cv::makePtr<cv::flann::KDTreeIndexParams>(1),
+        cv::makePtr<cv::flann::SearchParams>(options_.max_checks, 0.0f, true));
+  }
+  matcher->add(std::vector<cv::Mat>{representatives});
+  {
+    std::lock_guard<std::mutex> lock(FlannSeedMutex());
+    std::srand(options_.seed + 7919u);
+    cv::theRNG().state = options_.seed + 7919u;
+    matcher->train();
+  }
+  impl_->identity_matcher = matcher;
+  impl_->num_identities = n;
+}
+
+bool ModelMatcher::uses_identities() const { return static_cast<bool>(impl_->identity_matcher); }
 
 std::vector<FeatureMatch> ModelMatcher::MatchModel(const Measurement& measurement,
                                                    int model) const {

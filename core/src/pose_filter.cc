@@ -161,6 +161,17 @@ double PoseFilter::Update(const Measurement& measurement,
   return log_marginal;
 }
 
+std::vector<double> PoseFilter::ParticleLogLikelihoods(const PreparedMeasurement& prepared,
+                                                       const Eigen::Isometry3d& X_WC) const {
+  NBV_DEMAND(initialized_, "PoseFilter::ParticleLogLikelihoods on an uninitialised filter");
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  std::vector<double> ll(particles_.size());
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    ll[i] = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
+  }
+  return ll;
+}
+
 bool PoseFilter::CheckLostAndReinitialize(const Measurement& measurement,
                                           const std::vector<FeatureMatch>& matches,
                                           const PreparedMeasurement& prepared,

@@ -30,7 +30,7 @@ training:
 sim:
   object:
     position: [0, 0, 0]
-    yaw_rad: 0.0
+    yaw_rad: 3.14159   # the distinguishing (+x) face looks away from the robot at the start
   robot:
     start_angle_rad: 0.0
   operator:

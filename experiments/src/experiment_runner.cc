@@ -9,6 +9,7 @@
 
 #include "nbv/core/agent.h"
 #include "nbv/core/baseline_planners.h"
+#include "nbv/core/model_matcher.h"
 #include "nbv/core/stereo_feature_extractor.h"
 #include "nbv/core/training.h"
 #include "nbv/experiments/run_directory.h"
@@ -107,10 +108,29 @@ ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose) {
                 << p.view_features << " features" << std::flush;
     }
   };
-  return LoadOrTrainModelDatabase(
+  ModelDatabase database = LoadOrTrainModelDatabase(
       config.database_path, config.model_set,
-      [&config] { return sim::MakeSimTrainingStage(config.sim); }, TrainingOptionsFor(config),
+      [&config] {
+        // Training views without pixel noise: shared faces then render identically for
+        // every model and train to the same features.
+        sim::SimOptions clean = config.sim;
+        clean.pixel_noise_sigma = 0.0;
+        return sim::MakeSimTrainingStage(clean);
+      },
+      TrainingOptionsFor(config),
       progress);
+  // Faces shared between models were trained separately: give them identical view-table
+  // statistics before any filter copies them, so that sampling noise of the training views
+  // cannot favour one model when only shared faces are seen.
+  const ModelMatcherOptions& matching = config.planner.tracker.matcher;
+  const int dropped = database.DropInconsistentlySharedFeatures(
+      MatchFeatureIdentities(database, ModelMatcher(database, matching)));
+  if (verbose) std::cerr << "nbv: " << dropped << " inconsistently shared features set aside\n";
+  const std::vector<std::vector<int>> identity =
+      MatchFeatureIdentities(database, ModelMatcher(database, matching));
+  database.UnifySharedFeatures(identity);
+  database.PoolSharedViewStatistics(identity);
+  return database;
 }
 
 std::unique_ptr<ActionPlanner> MakeBaselinePlanner(const ExperimentConfig& config,

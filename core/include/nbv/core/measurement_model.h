@@ -26,6 +26,16 @@ struct MeasurementModelOptions {
   /// Negative information: model features the view table predicts visible that were not
   /// matched count with log(1 - P_detect); matched ones with log(P_detect).
   bool negative_information = true;
+  /// How a match that the pose does not explain is scored. true (default): a measured
+  /// point is clutter with probability eps whether or not it found a match, and a matched
+  /// model feature counts as detected only in the inlier branch:
+  ///   matched:   log((1 - eps) (P_d / (1 - P_d)) N(r) + eps c),   unmatched: log(eps c),
+  /// so a wrong match costs nothing relative to no match. false: matched
+  /// log(P_d / (1 - P_d)) + log((1 - eps) N(r) + eps c), unmatched log(c) — there one
+  /// stray descriptor match to a feature the model does not expect in view costs
+  /// log(eps P_min) ~ 7 nats and, on real SIFT data, decides between models that share
+  /// every face seen. Needs eps > 0.
+  bool symmetric_outliers = true;
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;
@@ -78,6 +88,10 @@ class MeasurementModel {
   }
   /// log((1 - eps) N(r; 0, Sigma) + eps c) given the Mahalanobis square and log-normalizer.
   double LogMatchDensity(double mahalanobis_sq, double log_normalizer) const;
+  /// The whole term of one match to a feature with hit bonus `hit_bonus` (see
+  /// symmetric_outliers), and the term of one unmatched measured feature.
+  double LogMatchTerm(double hit_bonus, double mahalanobis_sq, double log_normalizer) const;
+  double log_unmatched() const { return log_unmatched_; }
 
   const ModelEntry& model() const { return *model_; }
   const MeasurementModelOptions& options() const { return options_; }
@@ -90,6 +104,7 @@ class MeasurementModel {
   double log_clutter_;
   double log_inlier_;   // log(1 - eps)
   double log_outlier_;  // log(eps * c), -inf when eps = 0
+  double log_unmatched_;  // log(eps * c) (symmetric outliers) or log(c)
   std::vector<double> log_miss_sum_;
   std::vector<float> hit_bonus_;
 };

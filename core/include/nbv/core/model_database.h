@@ -56,6 +56,21 @@ class ModelDatabase {
   /// Throws std::invalid_argument when `identity` does not fit the models, a model has no
   /// view table, or the view tables use different grids.
   void PoolSharedViewStatistics(const std::vector<std::vector<int>>& identity);
+  /// Gives features that are one physical feature in several models (equal identity[i][f])
+  /// one object-frame point and one descriptor: the means over their owners. Separately
+  /// trained copies of a shared face then predict identical measurements, so that seeing
+  /// it is equally likely under every model that has it (training noise of a millimetre
+  /// per point, over ~100 points a frame, would otherwise favour one model). Throws
+  /// std::invalid_argument when `identity` does not fit the models.
+  void UnifySharedFeatures(const std::vector<std::vector<int>>& identity);
+  /// Removes the features whose set of owning models (equal identity[i][f]) differs from the
+  /// most common owner set among the features of the same model and face label (labels[f];
+  /// -1 counts as one face): a feature that training found on one copy of a shared face but
+  /// not on another, or a distinct-face feature that happens to resemble another model's.
+  /// Such features would make seeing a shared face favour whichever models happened to keep
+  /// them. View tables are reindexed. Returns the number of features removed. Throws
+  /// std::invalid_argument when `identity` does not fit the models.
+  int DropInconsistentlySharedFeatures(const std::vector<std::vector<int>>& identity);
 
   int num_models() const { return static_cast<int>(models_.size()); }
   const ModelEntry& model(int i) const;

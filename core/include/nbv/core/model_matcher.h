@@ -53,6 +53,17 @@ class ModelMatcher {
   /// Matches raw descriptors (rows) against model `model`.
   std::vector<FeatureMatch> MatchDescriptors(const cv::Mat& descriptors, int model) const;
 
+  /// Identity-consistent matching: from now on Match() compares each measured descriptor
+  /// once with one representative descriptor per feature identity (identity[i][f] as from
+  /// MatchFeatureIdentities), the ratio test between the two nearest identities, and gives
+  /// the winning identity to every model that owns it. A feature on a face that several
+  /// models share then counts for all of them or for none, instead of passing the ratio
+  /// test against one model's features and failing it against another's — with ~100
+  /// matches a frame such per-model differences alone would drive the probabilities.
+  /// Throws std::invalid_argument when `identity` does not fit the database.
+  void UseIdentities(const std::vector<std::vector<int>>& identity);
+  bool uses_identities() const;
+
   int num_models() const;
   const ModelMatcherOptions& options() const { return options_; }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -23,6 +24,19 @@ struct MultiModelTrackerOptions {
   /// identical evidence (shared faces) draw identical particles and stay exactly equally
   /// likely instead of drifting apart by particle noise. false: seed + model index.
   bool common_random_numbers = true;
+  /// Shared support: every model's belief bel_k,i is a weighting of ONE particle set
+  /// (predicted once per frame, resampled from the defensive mixture of the models'
+  /// beliefs), so Eq. (10)'s marginal likelihoods of models that share every feature seen
+  /// are equal exactly, not up to each filter's particle noise (with ~100 matched SIFT
+  /// points a few millimetres of pose noise are tens of nats). Each bel_k,i is still the
+  /// Bayes filter of Eq. (11)-(12); only its sample support is common. false: one
+  /// independent particle filter per model (PoseFilter::Predict / Update).
+  bool shared_support = true;
+  /// Identity-consistent matching (ModelMatcher::UseIdentities with the database's
+  /// MatchFeatureIdentities): a measured feature on a shared face matches every model that
+  /// has that face, or none. false: each model matched on its own (the ratio test then
+  /// depends on each model's other features).
+  bool identity_matching = true;
 
   /// Throws std::invalid_argument naming the field and value (also validates the parts).
   void Validate() const;
@@ -66,6 +80,8 @@ class MultiModelTracker {
   ModelEstimate Estimate(int model) const;
   const ModelMatcher& matcher() const { return matcher_; }
   const MultiModelTrackerOptions& options() const { return options_; }
+  /// Times the shared particle set was re-initialised after losing the object.
+  int num_shared_reinitializations() const { return num_shared_reinitializations_; }
   /// Time of the last update (s); negative before the first.
   double last_stamp_s() const { return last_stamp_s_; }
   int num_updates() const { return num_updates_; }
@@ -80,6 +96,18 @@ class MultiModelTracker {
   std::vector<int> last_num_matches_;
   double last_stamp_s_ = -1.0;
   int num_updates_ = 0;
+
+  // Shared support (options_.shared_support).
+  std::vector<double> SharedUpdate(const Measurement& measurement,
+                                   const std::vector<std::vector<FeatureMatch>>& matches,
+                                   const Eigen::Isometry3d& X_WC, double dt_s);
+  bool SharedInitialize(const Measurement& measurement,
+                        const std::vector<std::vector<FeatureMatch>>& matches,
+                        const Eigen::Isometry3d& X_WC, bool only_if_lost);
+  void SharedResample();
+  std::mt19937_64 shared_rng_;
+  bool shared_initialized_ = false;
+  int num_shared_reinitializations_ = 0;
 };
 
 }  // namespace nbv

@@ -75,6 +75,12 @@ class PoseFilter {
   double Update(const Measurement& measurement, const std::vector<FeatureMatch>& matches,
                 const Eigen::Isometry3d& X_WC);
 
+  /// log p(D_k | X_p, M_i) of every particle p with the camera at X_WC, leaving the filter
+  /// unchanged (the shared-support tracker weighs one particle set under every model).
+  /// Aborts if uninitialised.
+  std::vector<double> ParticleLogLikelihoods(const PreparedMeasurement& prepared,
+                                             const Eigen::Isometry3d& X_WC) const;
+
   /// Weighted mean (angles by circular mean) and covariance (angle residuals wrapped) of
   /// X_WO. Aborts if uninitialised.
   Pose6 Mean() const;
