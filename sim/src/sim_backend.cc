@@ -94,18 +94,18 @@ struct SimBackend::Impl {
     for (long long i = 0; i < steps; ++i) world->Step();
   }
 
-  RenderedStereo RenderNow() {
+  RenderedStereo RenderNow(const RenderRequest& request = {}) {
     renderer->SetInstancePose(scene.turntable, world->X_WT() * Eigen::Translation3d(
                                                                   0, 0, -options.base_height_m));
     renderer->SetInstancePose(scene.object, world->X_WO());
     renderer->SetInstancePose(scene.robot,
                               world->X_WB() * Eigen::Translation3d(0, 0, 0.01 + kRobotHeight / 2));
-    return renderer->Render(world->X_WB() * options.X_BC());
+    return renderer->Render(world->X_WB() * options.X_BC(), request);
   }
 
   StereoFrame Grab() {
     Advance(steps_per_frame);
-    last = RenderNow();
+    last = RenderNow(RenderRequest{options.render_ground_truth, options.render_ground_truth});
     StereoFrame frame;
     frame.stamp_s = world->time_s();
     frame.left = noise.Apply(last.left);

@@ -28,8 +28,9 @@ class SimBackend final : public Backend {
   /// Advances the world by `duration_s` (rounded to whole physics steps) without
   /// rendering: physics, operator, ring follower, odometry.
   void Advance(double duration_s);
-  /// The ground truth of the last Grab(): depth and labels of the left view and the clean
-  /// (noise-free) images. Labels: kLabelObject, kLabelTurntable, kLabelRobot, kLabelGround.
+  /// The ground truth of the last Grab(): the clean (noise-free) images and, when
+  /// options().render_ground_truth, depth and labels of the left view. Labels:
+  /// kLabelObject, kLabelTurntable, kLabelRobot, kLabelGround; 0 = sky.
   const RenderedStereo& last_render() const;
   /// Renders the current state without advancing time (noise-free; depth and labels).
   RenderedStereo RenderNow();

@@ -96,6 +96,9 @@ struct SimOptions {
   double camera_pitch_down_rad = 0.0;
   double camera_rate_hz = 15.0;  ///< Grab() advances the simulation by 1 / rate (s)
   double pixel_noise_sigma = 2.0;  ///< Gaussian noise added to each 8-bit channel (0 = none)
+  /// Grab() also reads back the left view's depth and labels (SimBackend::last_render());
+  /// off saves about 0.3 ms per frame at 320x240 when nobody looks at the ground truth.
+  bool render_ground_truth = true;
 
   double physics_step_s = 1.0 / 240.0;  ///< fixed Bullet step (s)
   double control_period_s = 0.05;       ///< RingFollower period (s; Player polls at 50 ms)
