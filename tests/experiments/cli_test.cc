@@ -59,6 +59,31 @@ TEST(NbvCli, RenderWritesStereoDepthLabelsAndPosesPerFrame) {
   EXPECT_EQ(lines, 4);  // header + 3 frames
 }
 
+TEST(NbvCli, RenderIsByteIdenticalAcrossProcesses) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "nbv_cli_render_twice";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.yaml")
+      << "sim:\n  model_set: " << NBV_SOURCE_DIR << "/assets/models/box4/models.yaml\n"
+      << "  seed: 5\n  operator: {policy: random_walk}\n"
+      << "render:\n  action: {target_angle: -0.5, speed: 0.3}\n";
+  for (const char* out : {"a", "b"}) {
+    const auto r = RunCommand(std::string(NBV_EXE) + " render " + (dir / "scene.yaml").string() +
+                              " --out " + (dir / out).string() + " --frames 2");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const char* f : {"left_0001.png", "right_0001.png", "depth_mm_0001.png", "poses.csv"}) {
+    const std::string a = bytes(dir / "a" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_TRUE(a == bytes(dir / "b" / f)) << f << " differs between two runs";
+  }
+}
+
 TEST(NbvCli, RenderWithABadConfigNamesFileAndLine) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "nbv_cli_render_bad";

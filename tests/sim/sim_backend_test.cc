@@ -122,6 +122,29 @@ TEST(SimBackend, RingActionEndsWithinTwoCentimetresOfTheTarget) {
   }
 }
 
+TEST(SimBackend, WithDefaultOdometryNoiseTheActionEndsWhereOdometryThinks) {
+  // Steering from noisy odometry (as on hardware): the follower stops on the target by its
+  // own estimate; the true position is off by the odometry drift, which the noise model
+  // bounds (slip ~1 %, scale ~0.2 %: a few cm over a metre).
+  SimOptions options = Box4Options();
+  options.pixel_noise_sigma = 0;
+  SimBackend backend(options);
+  const double target = 1.0;
+  backend.base().Execute(MakeRingAction(0.0, target, 0.3, options.ring_radius_m));
+  while (!backend.base().IsIdle()) backend.Advance(0.1);
+  backend.Advance(0.5);
+  const Odometry odo = backend.base().GetOdometry();
+  const Eigen::Vector3d p = backend.TrueX_WB()->translation();
+  const double true_error =
+      (p - options.ring_radius_m * Eigen::Vector3d(std::cos(target), std::sin(target), 0)).norm();
+  std::cout << "default odometry noise, 1 m along the ring: odometry angle error "
+            << odo.ring_angle_rad - target << " rad, true position error " << 100 * true_error
+            << " cm\n";
+  EXPECT_LT(std::abs(odo.ring_angle_rad - target), 0.01);
+  EXPECT_GT(true_error, 1e-3);
+  EXPECT_LT(true_error, 0.05);
+}
+
 TEST(SimBackend, OdometryErrorIsNonZeroAndWithinTheNoiseModel) {
   SimOptions options = Box4Options();
   options.pixel_noise_sigma = 0;
