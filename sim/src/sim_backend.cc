@@ -166,9 +166,12 @@ class SimTrainingStage final : public TrainingStage {
         renderer_(calibration_),
         noise_(options.pixel_noise_sigma, options.seed),
         camera_(this) {
-    const int ground_mesh =
-        renderer_.AddGroundPlane(10.0, 0.5, {0.62, 0.60, 0.56}, {0.50, 0.48, 0.45});
-    renderer_.AddInstance(ground_mesh, Eigen::Isometry3d::Identity(), SimBackend::kLabelGround);
+    if (options.training_ground_plane) {
+      const int ground_mesh =
+          renderer_.AddGroundPlane(10.0, 0.5, {0.62, 0.60, 0.56}, {0.50, 0.48, 0.45});
+      renderer_.AddInstance(ground_mesh, Eigen::Isometry3d::Identity(),
+                            SimBackend::kLabelGround);
+    }
     for (const ModelSpec& model : options.model_set.models) {
       const int mesh = renderer_.AddMesh(model.mesh_path);
       const int instance =

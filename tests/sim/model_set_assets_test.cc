@@ -153,6 +153,28 @@ TEST(SimTrainingStage, RendersFromExactlyTheRequestedCameraPose) {
   EXPECT_NEAR(bounds.x + bounds.width - 1, c.cx() + half_w, 1.5);
   EXPECT_NEAR(bounds.y, c.cy() - half_h, 1.5);
   EXPECT_NEAR(bounds.y + bounds.height - 1, c.cy() + half_h, 1.5);
+
+  // Without the ground plane, everything off the face is the background colour.
+  options.training_ground_plane = false;
+  auto bare = MakeSimTrainingStage(options);
+  bare->ShowModel(3, Eigen::Isometry3d::Identity());
+  bare->MoveCameraTo(X_WC);
+  const cv::Mat alone = bare->camera().Grab().left;
+  const StereoRendererOptions defaults;
+  const cv::Vec3b background(static_cast<uchar>(std::lround(255 * defaults.background_rgb.z())),
+                             static_cast<uchar>(std::lround(255 * defaults.background_rgb.y())),
+                             static_cast<uchar>(std::lround(255 * defaults.background_rgb.x())));
+  int off_face = 0, not_background = 0;
+  for (int v = 0; v < alone.rows; ++v) {
+    for (int u = 0; u < alone.cols; ++u) {
+      if (bounds.contains(cv::Point(u, v))) continue;
+      ++off_face;
+      const cv::Vec3b px = alone.at<cv::Vec3b>(v, u);
+      if (cv::norm(px, background, cv::NORM_INF) > 1) ++not_background;
+    }
+  }
+  EXPECT_GT(off_face, 40000);
+  EXPECT_EQ(not_background, 0);
 }
 
 }  // namespace

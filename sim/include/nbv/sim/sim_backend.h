@@ -63,10 +63,11 @@ class SimBackend final : public Backend {
 /// The factory the Agent's configuration uses: a SimBackend as a Backend.
 std::unique_ptr<Backend> MakeSimBackend(const SimOptions& options);
 
-/// The training stage of the simulator: no robot, no physics; shows model i at X_WO on the
-/// ground plane (no turntable) and renders from exactly the requested X_WC, using the
-/// options' model set, calibration and pixel noise (set pixel_noise_sigma = 0 for clean
-/// training views). Grab() stamps frames 0, 1/rate, 2/rate, ...
+/// The training stage of the simulator: no robot, no physics, no turntable; shows model i
+/// at X_WO (on the ground plane when options.training_ground_plane) and renders from
+/// exactly the requested X_WC, using the options' model set, calibration and pixel noise
+/// (set pixel_noise_sigma = 0 for clean training views). Grab() stamps frames 0, 1/rate,
+/// 2/rate, ... Only the model set, calibration, pixel noise, camera rate and seed are used.
 std::unique_ptr<TrainingStage> MakeSimTrainingStage(const SimOptions& options);
 
 }  // namespace nbv::sim

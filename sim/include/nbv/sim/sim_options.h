@@ -15,7 +15,8 @@ namespace nbv::sim {
 enum class OperatorKind {
   kStatic,       ///< the base never moves
   kRandomWalk,   ///< random walk in planar position and yaw, kept inside the ring
-  kAdversarial,  ///< turns the distinguishing face away from the robot, bounded turn rate
+  kAdversarial,  ///< yaws the distinguishing face away from the robot at a bounded rate
+                 ///< (the base's position stays put)
   kScripted,     ///< follows timed waypoints read from a file
 };
 
@@ -99,6 +100,9 @@ struct SimOptions {
   /// Grab() also reads back the left view's depth and labels (SimBackend::last_render());
   /// off saves about 0.3 ms per frame at 320x240 when nobody looks at the ground truth.
   bool render_ground_truth = true;
+  /// MakeSimTrainingStage draws the ground plane under the model (as a real training room
+  /// would have a floor); false renders the model alone on the background colour.
+  bool training_ground_plane = true;
 
   double physics_step_s = 1.0 / 240.0;  ///< fixed Bullet step (s)
   double control_period_s = 0.05;       ///< RingFollower period (s; Player polls at 50 ms)
