@@ -248,6 +248,39 @@ TEST(SimBackend, AdversarialTurnRateMustStayBelowTheRobotsAngularSpeed) {
   }
 }
 
+TEST(SimBackend, RandomWalkOperatorMovesButStaysInsideItsDisc) {
+  SimOptions options = Box4Options();
+  options.operator_policy.kind = OperatorKind::kRandomWalk;
+  options.operator_policy.walk_speed_sigma_mps = 0.05;
+  options.operator_policy.max_offset_m = 0.12;
+  SimBackend backend(options);
+  double max_offset = 0.0, yaw_change = 0.0;
+  const Eigen::Isometry3d X_WT0 = backend.TrueX_WT();
+  for (int i = 0; i < 240; ++i) {  // 120 s
+    backend.Advance(0.5);
+    const Eigen::Isometry3d X_WT = backend.TrueX_WT();
+    max_offset = std::max(max_offset, X_WT.translation().head<2>().norm());
+    yaw_change = std::max(yaw_change,
+                          Eigen::AngleAxisd(X_WT0.linear().transpose() * X_WT.linear()).angle());
+    EXPECT_NEAR(X_WT.translation().z(), options.base_height_m, 1e-12);
+  }
+  std::cout << "random walk: largest offset " << max_offset << " m (bound 0.12 m)\n";
+  EXPECT_GT(max_offset, 0.06);
+  EXPECT_LE(max_offset, 0.12 + 1e-9);
+  EXPECT_GT(yaw_change, 0.1);
+}
+
+TEST(SimBackend, StaticOperatorNeverMovesTheObject) {
+  SimOptions options = Box4Options();
+  options.base_yaw_rad = 0.3;
+  SimBackend backend(options);
+  const Eigen::Isometry3d X_WO0 = *backend.TrueX_WO();
+  EXPECT_TRUE(X_WO0.isApprox(options.InitialX_WO(), 1e-12));
+  backend.base().Execute(MakeRingAction(0.0, 1.0, 0.3, options.ring_radius_m));
+  backend.Advance(10.0);
+  EXPECT_TRUE(backend.TrueX_WO()->isApprox(X_WO0, 1e-12));
+}
+
 TEST(SimBackend, ScriptedOperatorFollowsWaypoints) {
   const auto path = std::filesystem::temp_directory_path() / "nbv_waypoints.txt";
   std::ofstream(path) << "# t x y yaw\n0 0 0 0\n2 0.1 0 0.5\n4 0.1 0.1 0.5\n";
