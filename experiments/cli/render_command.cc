@@ -24,7 +24,7 @@
 //                encoder_sigma: 0.002, scale_sigma: 0.002}
 //     operator: {policy: adversarial, max_turn_rate: 0.2, dead_band: 0.05,
 //                walk_speed_sigma: 0.02, walk_yaw_rate_sigma: 0.1, change_period: 1.0,
-//                max_offset: 0.15, waypoints: path.txt}
+//                max_offset: 0.15, position_walk: false, waypoints: path.txt}
 //   render:                       # optional
 //     action: {target_angle: 1.0, speed: 0.3}   # the robot drives while frames are taken
 #include <filesystem>
@@ -147,7 +147,7 @@ RenderConfig LoadRenderConfig(const std::string& path) {
   if (const YAML::Node p = s["operator"]) {
     y::RequireKeys(path, p, "sim.operator", {},
                    {"policy", "walk_speed_sigma", "walk_yaw_rate_sigma", "change_period",
-                    "max_offset", "max_turn_rate", "dead_band", "waypoints"});
+                    "max_offset", "max_turn_rate", "dead_band", "position_walk", "waypoints"});
     sim::OperatorOptions& op = o.operator_policy;
     if (p["policy"]) {
       try {
@@ -162,6 +162,7 @@ RenderConfig LoadRenderConfig(const std::string& path) {
     Optional(path, p, "sim.operator", "max_offset", &op.max_offset_m);
     Optional(path, p, "sim.operator", "max_turn_rate", &op.max_turn_rate_radps);
     Optional(path, p, "sim.operator", "dead_band", &op.dead_band_rad);
+    Optional(path, p, "sim.operator", "position_walk", &op.adversarial_position_walk);
     if (p["waypoints"]) {
       op.waypoints_path =
           Relative(config, y::Get<std::string>(path, p, "sim.operator", "waypoints")).string();

@@ -68,34 +68,38 @@ OperatorPolicy::OperatorPolicy(const OperatorOptions& options, const PlanarPose&
   }
 }
 
+void OperatorPolicy::Walk(double t_s, double dt_s, bool turn) {
+  if (t_s >= next_change_s_) {
+    std::normal_distribution<double> speed(0.0, options_.walk_speed_sigma_mps);
+    std::normal_distribution<double> yaw_rate(0.0, options_.walk_yaw_rate_sigma_radps);
+    vx_ = speed(engine_);
+    vy_ = speed(engine_);
+    yaw_rate_ = yaw_rate(engine_);
+    next_change_s_ = t_s + options_.change_period_s;
+  }
+  const Eigen::Vector2d next(pose_.x + vx_ * dt_s, pose_.y + vy_ * dt_s);
+  if (next.norm() > options_.max_offset_m) {
+    // Turn back towards the centre: the walk stays inside the allowed disc.
+    const Eigen::Vector2d inward = -next.normalized();
+    const double speed = std::hypot(vx_, vy_);
+    vx_ = speed * inward.x();
+    vy_ = speed * inward.y();
+  } else {
+    pose_.x = next.x();
+    pose_.y = next.y();
+  }
+  if (turn) pose_.yaw += yaw_rate_ * dt_s;
+}
+
 void OperatorPolicy::Step(double t_s, double dt_s, const Eigen::Vector2d& robot_position_W) {
   switch (options_.kind) {
     case OperatorKind::kStatic:
       return;
-    case OperatorKind::kRandomWalk: {
-      if (t_s >= next_change_s_) {
-        std::normal_distribution<double> speed(0.0, options_.walk_speed_sigma_mps);
-        std::normal_distribution<double> turn(0.0, options_.walk_yaw_rate_sigma_radps);
-        vx_ = speed(engine_);
-        vy_ = speed(engine_);
-        yaw_rate_ = turn(engine_);
-        next_change_s_ = t_s + options_.change_period_s;
-      }
-      const Eigen::Vector2d next(pose_.x + vx_ * dt_s, pose_.y + vy_ * dt_s);
-      if (next.norm() > options_.max_offset_m) {
-        // Turn back towards the centre: the walk stays inside the allowed disc.
-        const Eigen::Vector2d inward = -next.normalized();
-        const double speed = std::hypot(vx_, vy_);
-        vx_ = speed * inward.x();
-        vy_ = speed * inward.y();
-      } else {
-        pose_.x = next.x();
-        pose_.y = next.y();
-      }
-      pose_.yaw += yaw_rate_ * dt_s;
+    case OperatorKind::kRandomWalk:
+      Walk(t_s, dt_s, /*turn=*/true);
       return;
-    }
     case OperatorKind::kAdversarial: {
+      if (options_.adversarial_position_walk) Walk(t_s, dt_s, /*turn=*/false);
       if (n_T_.norm() < 1e-9) return;
       // Aim the distinguishing face's normal straight away from the robot.
       const Eigen::Vector2d away = Eigen::Vector2d(pose_.x, pose_.y) - robot_position_W;

@@ -41,6 +41,9 @@ class OperatorPolicy {
   const PlanarPose& pose() const { return pose_; }
 
  private:
+  // Random walk in position (and yaw when `turn`), kept inside max_offset_m.
+  void Walk(double t_s, double dt_s, bool turn);
+
   OperatorOptions options_;
   PlanarPose pose_;
   Eigen::Vector2d n_T_ = Eigen::Vector2d::Zero();  // distinguishing normal, turntable frame

@@ -125,7 +125,9 @@ void SimOptions::Validate() const {
   RequirePositive("wheel_radius_m", wheel_radius_m);
   odometry.Validate();
   operator_policy.Validate(ring_radius_m, max_wheel_speed_mps / ring_radius_m);
-  if (operator_policy.kind == OperatorKind::kRandomWalk &&
+  if ((operator_policy.kind == OperatorKind::kRandomWalk ||
+       (operator_policy.kind == OperatorKind::kAdversarial &&
+        operator_policy.adversarial_position_walk)) &&
       operator_policy.max_offset_m + base_radius_m >= ring_radius_m - 0.15) {
     Bad("operator_policy.max_offset_m", operator_policy.max_offset_m,
         "such that max_offset_m + base_radius_m stays 0.15 m inside ring_radius_m (" +

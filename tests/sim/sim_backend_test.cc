@@ -236,6 +236,25 @@ TEST(SimBackend, AdversarialOperatorKeepsTheDistinguishingFaceFromAStaticRobot) 
   EXPECT_TRUE(seen);
 }
 
+TEST(SimBackend, AdversarialOperatorWithPositionWalkStillHidesTheFace) {
+  SimOptions options = Box4Options(3);
+  options.operator_policy.kind = OperatorKind::kAdversarial;
+  options.operator_policy.adversarial_position_walk = true;
+  options.operator_policy.walk_speed_sigma_mps = 0.05;
+  options.base_yaw_rad = kPi;  // face already turned away from the robot on +x
+  SimBackend backend(options);
+  const Eigen::Vector3d n_O(1, 0, 0), c_O(0.15, 0, 0.2);
+  double moved = 0.0;
+  int visible = 0;
+  for (int i = 0; i < 120; ++i) {  // 60 s
+    backend.Advance(0.5);
+    moved = std::max(moved, backend.TrueX_WT().translation().head<2>().norm());
+    if (FaceInView(backend, n_O, c_O)) ++visible;
+  }
+  EXPECT_GT(moved, 0.03);
+  EXPECT_EQ(visible, 0);
+}
+
 TEST(SimBackend, AdversarialTurnRateMustStayBelowTheRobotsAngularSpeed) {
   SimOptions options = Box4Options();
   options.operator_policy.kind = OperatorKind::kAdversarial;

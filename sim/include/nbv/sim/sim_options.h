@@ -16,7 +16,7 @@ enum class OperatorKind {
   kStatic,       ///< the base never moves
   kRandomWalk,   ///< random walk in planar position and yaw, kept inside the ring
   kAdversarial,  ///< yaws the distinguishing face away from the robot at a bounded rate
-                 ///< (the base's position stays put)
+                 ///< (position fixed unless adversarial_position_walk)
   kScripted,     ///< follows timed waypoints read from a file
 };
 
@@ -41,6 +41,9 @@ struct OperatorOptions {
   /// Adversarial: the operator aims the distinguishing face's normal directly away from
   /// the robot and does not turn while it is within this angle of that aim (rad).
   double dead_band_rad = 0.05;
+  /// Adversarial: also random-walk the base's position (walk_speed_sigma_mps,
+  /// change_period_s, max_offset_m) while turning, like the filter's motion model.
+  bool adversarial_position_walk = false;
   /// Scripted: a text file with one waypoint per line `t x y yaw` (s, m, m, rad), times
   /// strictly increasing; '#' starts a comment. The base moves linearly between
   /// waypoints and holds the last one.
