@@ -11,6 +11,7 @@
 // cut-outs) so that SIFT finds many features at 320x240 from a ring of 1 m.
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -199,6 +200,7 @@ int main(int argc, char** argv) {
   }
   const std::string dir = argv[1];
   try {
+    std::filesystem::create_directories(dir);
     // Lateral faces: 0.30 m wide x 0.40 m tall -> 384 x 512 px (1280 px/m).
     const int w = 384, h = 512;
     WritePng(dir + "/lateral_a.png", Collage(101, w, h, ""));
