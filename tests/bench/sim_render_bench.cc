@@ -65,14 +65,16 @@ void BM_SimBackendGrab(benchmark::State& state) {
   nbv::sim::SimOptions options;
   options.model_set = nbv::experiments::LoadModelSet(nbv::sim::DefaultBox4ModelSetPath());
   options.operator_policy.kind = nbv::sim::OperatorKind::kAdversarial;
+  options.render_ground_truth = state.range(0) != 0;
   nbv::sim::SimBackend backend(options);
   for (auto _ : state) {
     auto frame = backend.camera().Grab();
     benchmark::DoNotOptimize(frame.left.data);
   }
-  state.SetLabel("320x240, 1/15 s of physics + render + noise (sigma 2)");
+  state.SetLabel(std::string("320x240, 1/15 s of physics + render + noise (sigma 2)") +
+                 (state.range(0) != 0 ? " + depth/labels" : ""));
 }
-BENCHMARK(BM_SimBackendGrab)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_SimBackendGrab)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
 
