@@ -227,7 +227,9 @@ struct StereoRenderer::Impl {
         glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, texture.cols, texture.rows, 0, GL_BGR,
                      GL_UNSIGNED_BYTE, texture.data);
         glGenerateMipmap(GL_TEXTURE_2D);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                        options.trilinear_filtering ? GL_LINEAR_MIPMAP_LINEAR
+                                                    : GL_LINEAR_MIPMAP_NEAREST);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);

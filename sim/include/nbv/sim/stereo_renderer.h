@@ -36,6 +36,9 @@ struct StereoRendererOptions {
   Eigen::Vector3d background_rgb{0.55, 0.62, 0.70};  ///< colour where nothing is drawn, [0,1]
   Eigen::Vector3d light_direction_W{0.3, 0.2, 1.0};  ///< towards the (directional) light
   double ambient = 0.45;  ///< ambient light fraction, [0, 1]
+  /// Textures are sampled trilinearly (blending two mipmap levels); false uses the nearest
+  /// level: about 15 % less rasterisation work, slightly more aliasing between mip levels.
+  bool trilinear_filtering = true;
   void Validate() const;  ///< throws std::invalid_argument naming the field and value
 };
 
