@@ -94,18 +94,18 @@ struct SimBackend::Impl {
     for (long long i = 0; i < steps; ++i) world->Step();
   }
 
-  RenderedStereo RenderNow() {
+  RenderedStereo RenderNow(const RenderRequest& request = {}) {
     renderer->SetInstancePose(scene.turntable, world->X_WT() * Eigen::Translation3d(
                                                                   0, 0, -options.base_height_m));
     renderer->SetInstancePose(scene.object, world->X_WO());
     renderer->SetInstancePose(scene.robot,
                               world->X_WB() * Eigen::Translation3d(0, 0, 0.01 + kRobotHeight / 2));
-    return renderer->Render(world->X_WB() * options.X_BC());
+    return renderer->Render(world->X_WB() * options.X_BC(), request);
   }
 
   StereoFrame Grab() {
     Advance(steps_per_frame);
-    last = RenderNow();
+    last = RenderNow(RenderRequest{options.render_ground_truth, options.render_ground_truth});
     StereoFrame frame;
     frame.stamp_s = world->time_s();
     frame.left = noise.Apply(last.left);
@@ -166,9 +166,12 @@ class SimTrainingStage final : public TrainingStage {
         renderer_(calibration_),
         noise_(options.pixel_noise_sigma, options.seed),
         camera_(this) {
-    const int ground_mesh =
-        renderer_.AddGroundPlane(10.0, 0.5, {0.62, 0.60, 0.56}, {0.50, 0.48, 0.45});
-    renderer_.AddInstance(ground_mesh, Eigen::Isometry3d::Identity(), SimBackend::kLabelGround);
+    if (options.training_ground_plane) {
+      const int ground_mesh =
+          renderer_.AddGroundPlane(10.0, 0.5, {0.62, 0.60, 0.56}, {0.50, 0.48, 0.45});
+      renderer_.AddInstance(ground_mesh, Eigen::Isometry3d::Identity(),
+                            SimBackend::kLabelGround);
+    }
     for (const ModelSpec& model : options.model_set.models) {
       const int mesh = renderer_.AddMesh(model.mesh_path);
       const int instance =

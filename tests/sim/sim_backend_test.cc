@@ -122,6 +122,29 @@ TEST(SimBackend, RingActionEndsWithinTwoCentimetresOfTheTarget) {
   }
 }
 
+TEST(SimBackend, WithDefaultOdometryNoiseTheActionEndsWhereOdometryThinks) {
+  // Steering from noisy odometry (as on hardware): the follower stops on the target by its
+  // own estimate; the true position is off by the odometry drift, which the noise model
+  // bounds (slip ~1 %, scale ~0.2 %: a few cm over a metre).
+  SimOptions options = Box4Options();
+  options.pixel_noise_sigma = 0;
+  SimBackend backend(options);
+  const double target = 1.0;
+  backend.base().Execute(MakeRingAction(0.0, target, 0.3, options.ring_radius_m));
+  while (!backend.base().IsIdle()) backend.Advance(0.1);
+  backend.Advance(0.5);
+  const Odometry odo = backend.base().GetOdometry();
+  const Eigen::Vector3d p = backend.TrueX_WB()->translation();
+  const double true_error =
+      (p - options.ring_radius_m * Eigen::Vector3d(std::cos(target), std::sin(target), 0)).norm();
+  std::cout << "default odometry noise, 1 m along the ring: odometry angle error "
+            << odo.ring_angle_rad - target << " rad, true position error " << 100 * true_error
+            << " cm\n";
+  EXPECT_LT(std::abs(odo.ring_angle_rad - target), 0.01);
+  EXPECT_GT(true_error, 1e-3);
+  EXPECT_LT(true_error, 0.05);
+}
+
 TEST(SimBackend, OdometryErrorIsNonZeroAndWithinTheNoiseModel) {
   SimOptions options = Box4Options();
   options.pixel_noise_sigma = 0;
@@ -213,6 +236,25 @@ TEST(SimBackend, AdversarialOperatorKeepsTheDistinguishingFaceFromAStaticRobot) 
   EXPECT_TRUE(seen);
 }
 
+TEST(SimBackend, AdversarialOperatorWithPositionWalkStillHidesTheFace) {
+  SimOptions options = Box4Options(3);
+  options.operator_policy.kind = OperatorKind::kAdversarial;
+  options.operator_policy.adversarial_position_walk = true;
+  options.operator_policy.walk_speed_sigma_mps = 0.05;
+  options.base_yaw_rad = kPi;  // face already turned away from the robot on +x
+  SimBackend backend(options);
+  const Eigen::Vector3d n_O(1, 0, 0), c_O(0.15, 0, 0.2);
+  double moved = 0.0;
+  int visible = 0;
+  for (int i = 0; i < 120; ++i) {  // 60 s
+    backend.Advance(0.5);
+    moved = std::max(moved, backend.TrueX_WT().translation().head<2>().norm());
+    if (FaceInView(backend, n_O, c_O)) ++visible;
+  }
+  EXPECT_GT(moved, 0.03);
+  EXPECT_EQ(visible, 0);
+}
+
 TEST(SimBackend, AdversarialTurnRateMustStayBelowTheRobotsAngularSpeed) {
   SimOptions options = Box4Options();
   options.operator_policy.kind = OperatorKind::kAdversarial;
@@ -223,6 +265,39 @@ TEST(SimBackend, AdversarialTurnRateMustStayBelowTheRobotsAngularSpeed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_turn_rate_radps"), std::string::npos) << e.what();
   }
+}
+
+TEST(SimBackend, RandomWalkOperatorMovesButStaysInsideItsDisc) {
+  SimOptions options = Box4Options();
+  options.operator_policy.kind = OperatorKind::kRandomWalk;
+  options.operator_policy.walk_speed_sigma_mps = 0.05;
+  options.operator_policy.max_offset_m = 0.12;
+  SimBackend backend(options);
+  double max_offset = 0.0, yaw_change = 0.0;
+  const Eigen::Isometry3d X_WT0 = backend.TrueX_WT();
+  for (int i = 0; i < 240; ++i) {  // 120 s
+    backend.Advance(0.5);
+    const Eigen::Isometry3d X_WT = backend.TrueX_WT();
+    max_offset = std::max(max_offset, X_WT.translation().head<2>().norm());
+    yaw_change = std::max(yaw_change,
+                          Eigen::AngleAxisd(X_WT0.linear().transpose() * X_WT.linear()).angle());
+    EXPECT_NEAR(X_WT.translation().z(), options.base_height_m, 1e-12);
+  }
+  std::cout << "random walk: largest offset " << max_offset << " m (bound 0.12 m)\n";
+  EXPECT_GT(max_offset, 0.06);
+  EXPECT_LE(max_offset, 0.12 + 1e-9);
+  EXPECT_GT(yaw_change, 0.1);
+}
+
+TEST(SimBackend, StaticOperatorNeverMovesTheObject) {
+  SimOptions options = Box4Options();
+  options.base_yaw_rad = 0.3;
+  SimBackend backend(options);
+  const Eigen::Isometry3d X_WO0 = *backend.TrueX_WO();
+  EXPECT_TRUE(X_WO0.isApprox(options.InitialX_WO(), 1e-12));
+  backend.base().Execute(MakeRingAction(0.0, 1.0, 0.3, options.ring_radius_m));
+  backend.Advance(10.0);
+  EXPECT_TRUE(backend.TrueX_WO()->isApprox(X_WO0, 1e-12));
 }
 
 TEST(SimBackend, ScriptedOperatorFollowsWaypoints) {

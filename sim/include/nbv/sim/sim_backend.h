@@ -28,8 +28,9 @@ class SimBackend final : public Backend {
   /// Advances the world by `duration_s` (rounded to whole physics steps) without
   /// rendering: physics, operator, ring follower, odometry.
   void Advance(double duration_s);
-  /// The ground truth of the last Grab(): depth and labels of the left view and the clean
-  /// (noise-free) images. Labels: kLabelObject, kLabelTurntable, kLabelRobot, kLabelGround.
+  /// The ground truth of the last Grab(): the clean (noise-free) images and, when
+  /// options().render_ground_truth, depth and labels of the left view. Labels:
+  /// kLabelObject, kLabelTurntable, kLabelRobot, kLabelGround; 0 = sky.
   const RenderedStereo& last_render() const;
   /// Renders the current state without advancing time (noise-free; depth and labels).
   RenderedStereo RenderNow();
@@ -62,10 +63,11 @@ class SimBackend final : public Backend {
 /// The factory the Agent's configuration uses: a SimBackend as a Backend.
 std::unique_ptr<Backend> MakeSimBackend(const SimOptions& options);
 
-/// The training stage of the simulator: no robot, no physics; shows model i at X_WO on the
-/// ground plane (no turntable) and renders from exactly the requested X_WC, using the
-/// options' model set, calibration and pixel noise (set pixel_noise_sigma = 0 for clean
-/// training views). Grab() stamps frames 0, 1/rate, 2/rate, ...
+/// The training stage of the simulator: no robot, no physics, no turntable; shows model i
+/// at X_WO (on the ground plane when options.training_ground_plane) and renders from
+/// exactly the requested X_WC, using the options' model set, calibration and pixel noise
+/// (set pixel_noise_sigma = 0 for clean training views). Grab() stamps frames 0, 1/rate,
+/// 2/rate, ... Only the model set, calibration, pixel noise, camera rate and seed are used.
 std::unique_ptr<TrainingStage> MakeSimTrainingStage(const SimOptions& options);
 
 }  // namespace nbv::sim

@@ -15,7 +15,8 @@ namespace nbv::sim {
 enum class OperatorKind {
   kStatic,       ///< the base never moves
   kRandomWalk,   ///< random walk in planar position and yaw, kept inside the ring
-  kAdversarial,  ///< turns the distinguishing face away from the robot, bounded turn rate
+  kAdversarial,  ///< yaws the distinguishing face away from the robot at a bounded rate
+                 ///< (position fixed unless adversarial_position_walk)
   kScripted,     ///< follows timed waypoints read from a file
 };
 
@@ -40,6 +41,9 @@ struct OperatorOptions {
   /// Adversarial: the operator aims the distinguishing face's normal directly away from
   /// the robot and does not turn while it is within this angle of that aim (rad).
   double dead_band_rad = 0.05;
+  /// Adversarial: also random-walk the base's position (walk_speed_sigma_mps,
+  /// change_period_s, max_offset_m) while turning, like the filter's motion model.
+  bool adversarial_position_walk = false;
   /// Scripted: a text file with one waypoint per line `t x y yaw` (s, m, m, rad), times
   /// strictly increasing; '#' starts a comment. The base moves linearly between
   /// waypoints and holds the last one.
@@ -96,6 +100,12 @@ struct SimOptions {
   double camera_pitch_down_rad = 0.0;
   double camera_rate_hz = 15.0;  ///< Grab() advances the simulation by 1 / rate (s)
   double pixel_noise_sigma = 2.0;  ///< Gaussian noise added to each 8-bit channel (0 = none)
+  /// Grab() also reads back the left view's depth and labels (SimBackend::last_render());
+  /// off saves about 0.3 ms per frame at 320x240 when nobody looks at the ground truth.
+  bool render_ground_truth = true;
+  /// MakeSimTrainingStage draws the ground plane under the model (as a real training room
+  /// would have a floor); false renders the model alone on the background colour.
+  bool training_ground_plane = true;
 
   double physics_step_s = 1.0 / 240.0;  ///< fixed Bullet step (s)
   double control_period_s = 0.05;       ///< RingFollower period (s; Player polls at 50 ms)
