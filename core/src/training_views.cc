@@ -86,27 +86,6 @@ void TrainingOptions::Validate() const {
   view_table_grid.Validate();
 }
 
-Eigen::Isometry3d LookAt(const Eigen::Vector3d& p_OC, const Eigen::Vector3d& target_O) {
-  const Eigen::Vector3d forward = target_O - p_OC;
-  if (!(forward.norm() > 1e-9)) {
-    throw std::invalid_argument("LookAt: the camera position equals the target");
-  }
-  const Eigen::Vector3d z = forward.normalized();
-  const Eigen::Vector3d down(0, 0, -1);
-  const Eigen::Vector3d y_raw = down - down.dot(z) * z;
-  if (!(y_raw.norm() > 1e-6)) {
-    throw std::invalid_argument("LookAt: the camera would look straight up or down");
-  }
-  const Eigen::Vector3d y = y_raw.normalized();
-  const Eigen::Vector3d x = y.cross(z);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear().col(0) = x;
-  X.linear().col(1) = y;
-  X.linear().col(2) = z;
-  X.translation() = p_OC;
-  return X;
-}
-
 std::vector<Eigen::Isometry3d> TrainingViewpoints(const TrainingOptions& options) {
   options.Validate();
   std::vector<Eigen::Isometry3d> views;

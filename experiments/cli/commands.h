@@ -14,6 +14,8 @@ void AddDoctorCommand(CLI::App& app, int& status);
 void AddRenderCommand(CLI::App& app, int& status);
 /// `nbv features --left L --right R [--calib C] --out F.csv` (features_command.cc).
 void AddFeaturesCommand(CLI::App& app, int& status);
+/// `nbv train --models M.yaml --out DB [...]` (train_command.cc).
+void AddTrainCommand(CLI::App& app, int& status);
 /// `nbv calibrate --left GLOB --right GLOB --board COLSxROWS --square M --out F.yaml`
 /// (calibrate_command.cc, issue 7).
 void AddCalibrateCommand(CLI::App& app, int& status);

@@ -12,8 +12,7 @@ int main(int argc, char** argv) {
   int status = 0;
   nbv::cli::AddDoctorCommand(app, status);
   nbv::cli::AddRenderCommand(app, status);
-  nbv::cli::AddNotBuiltCommand(app, "train", "Build the model database and view tables",
-                               "issue 5, perception and training", status);
+  nbv::cli::AddTrainCommand(app, status);
   nbv::cli::AddNotBuiltCommand(app, "run", "Run one experiment", "issue 6, experiments",
                                status);
   nbv::cli::AddNotBuiltCommand(app, "sweep", "Run seeded trials over models and planners",

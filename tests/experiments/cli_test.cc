@@ -100,7 +100,7 @@ TEST_P(NotBuiltSubcommand, ExitsTwoAndNeverClaimsSuccess) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cli, NotBuiltSubcommand,
-                         ::testing::Values("train", "run", "sweep"));
+                         ::testing::Values("run", "sweep"));
 
 }  // namespace
 }  // namespace nbv

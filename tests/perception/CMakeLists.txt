@@ -8,3 +8,12 @@ nbv_add_test(NAME features_command_test SOURCES features_command_test.cc
 add_dependencies(features_command_test nbv)
 nbv_add_test(NAME rendered_stereo_test SOURCES rendered_stereo_test.cc
              LIBS nbv::core nbv::sim nbv_test_common opencv_imgproc LABELS render)
+nbv_add_test(NAME training_views_test SOURCES training_views_test.cc
+             LIBS nbv::core nbv_test_common LABELS unit)
+nbv_add_test(NAME training_test SOURCES training_test.cc
+             LIBS nbv::core nbv::sim nbv::experiments nbv_test_common LABELS render)
+nbv_add_test(NAME rendered_perception_test SOURCES rendered_perception_test.cc
+             LIBS nbv::core nbv::sim nbv::experiments nbv_test_common opencv_imgproc LABELS render)
+nbv_add_test(NAME train_command_test SOURCES train_command_test.cc
+             LIBS nbv::core nbv::experiments nbv_test_common LABELS integration)
+add_dependencies(train_command_test nbv)

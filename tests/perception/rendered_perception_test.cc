@@ -3,6 +3,7 @@
 // trained on the simulator's training stage; RANSAC poses against the true poses.
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <random>
@@ -97,6 +98,9 @@ TEST_F(RenderedPerception, RansacPoseFromARenderedFrameIsWithinOneCentimetreAndT
   const Eigen::Isometry3d truth = X_WC.inverse() * X_WO;
   const double dt = (h[0].X_CO.translation() - truth.translation()).norm();
   const double dr = Eigen::AngleAxisd(h[0].X_CO.linear().transpose() * truth.linear()).angle();
+  std::cout << "RANSAC pose: " << h[0].inliers.size() << " inliers of " << c.size()
+            << " matches, translation error " << dt << " m, rotation error "
+            << dr * 180.0 / M_PI << " deg\n";
   EXPECT_LT(dt, 0.01) << "translation error (m); " << h[0].inliers.size() << " inliers of " << c.size();
   EXPECT_LT(dr, 2.0 * M_PI / 180.0) << "rotation error (rad)";
 }
@@ -128,6 +132,8 @@ TEST_F(RenderedPerception, TheFaceInViewIsRecognisedFromTheMatches) {
     std::mt19937_64 rng(2);
     const std::vector<PoseHypothesis> h = EstimatePoseHypotheses(c, PoseRansacOptions{}, rng);
     ASSERT_FALSE(h.empty()) << "azimuth " << azimuth;
+    std::cout << "azimuth " << azimuth << ": " << h[0].inliers.size() << " inliers, face "
+              << DominantFace(matches, h[0], database_->model(0)) << " (expected " << face << ")\n";
     EXPECT_EQ(DominantFace(matches, h[0], database_->model(0)), face) << "azimuth " << azimuth;
   }
 }
@@ -153,6 +159,8 @@ TEST_F(RenderedPerception, SharedFacesMatchAcrossModelsAndTheDistinguishingFaceD
       ++both;
       if ((it->second - database_->model(1).points_O[f.model_feature]).norm() < 0.01) ++same_place;
     }
+    std::cout << "shared face: " << to1.size() << " matches to box1, " << to2.size()
+              << " to box2; " << same_place << " of " << both << " common at the same place\n";
     ASSERT_GT(both, 15);
     EXPECT_GT(same_place, both * 9 / 10) << "a measured feature matches the same place on both models";
   }
@@ -163,6 +171,8 @@ TEST_F(RenderedPerception, SharedFacesMatchAcrossModelsAndTheDistinguishingFaceD
     std::vector<FeatureMatch> to1, to2;
     const auto c1 = Correspondences(m, 0, &to1);
     const auto c2 = Correspondences(m, 1, &to2);
+    std::cout << "distinguishing face: " << to1.size() << " matches to box1, " << to2.size()
+              << " to box2\n";
     ASSERT_GT(to1.size(), 20u);
     EXPECT_LT(to2.size(), to1.size() / 4) << "box2's +x face differs; matches " << to2.size()
                                           << " vs " << to1.size();

@@ -28,7 +28,6 @@ TEST(LookAt, OpticalAxisPointsAtTheTargetAndTheImageIsUpright) {
   // Image x is horizontal (no roll) and image y points down.
   EXPECT_NEAR(R.col(0).z(), 0.0, 1e-12);
   EXPECT_LT(R.col(1).z(), 0.0);
-  EXPECT_THROW(LookAt(p, p + Eigen::Vector3d(0, 0, 1)), std::invalid_argument);
 }
 
 TEST(TrainingViewpoints, RingsAtEveryDistanceAndHeightLookingAtTheAxis) {
@@ -76,7 +75,7 @@ std::vector<TrainingObservation> Observe(const std::vector<Eigen::Vector3d>& poi
 }
 
 cv::Mat RandomDescriptor(std::mt19937_64& rng) {
-  std::uniform_real_distribution<float> u(0.0f, 60.0f);
+  std::uniform_real_distribution<float> u(0.0f, 100.0f);  // pairs ~460 apart
   cv::Mat d(1, 128, CV_32F);
   for (int c = 0; c < 128; ++c) d.at<float>(0, c) = u(rng);
   return d;

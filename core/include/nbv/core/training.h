@@ -13,6 +13,7 @@
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_set.h"
 #include "nbv/core/stereo_feature_extractor.h"
+#include "nbv/core/synthetic_world.h"  // LookAt
 #include "nbv/core/training_stage.h"
 #include "nbv/core/view_table.h"
 
@@ -52,10 +53,25 @@ struct TrainingOptions {
   /// noise features.
   int min_views_per_feature = 2;
 
-  ViewTableGrid view_table_grid;  ///< how the view tables catalogue relative poses
+  /// How the view tables catalogue relative poses. The default matches the default views:
+  /// 36 azimuth bins (one per view), one elevation bin (a ring camera at one height sees
+  /// the object from one elevation), 3 distance bins over [0.7, 1.3] m (one per ring).
+  /// Bins no training view falls in copy the nearest trained bin, so a grid much finer than
+  /// the views only makes the database bigger; add elevation bins with heights_m.
+  ViewTableGrid view_table_grid = DefaultTrainingGrid();
   /// Noise given to a view-table entry whose feature was seen only once in a bin, per axis
   /// of C (m), > 0. Otherwise the RMS training residual is used.
   Eigen::Vector3d default_sigma_C = Eigen::Vector3d::Constant(0.005);
+
+  static ViewTableGrid DefaultTrainingGrid() {
+    ViewTableGrid g;
+    g.num_azimuth = 36;
+    g.num_elevation = 1;
+    g.num_distance = 3;
+    g.min_distance_m = 0.7;
+    g.max_distance_m = 1.3;
+    return g;
+  }
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;
@@ -65,13 +81,9 @@ struct TrainingOptions {
 };
 
 /// The camera poses X_OC (left optical frame C in O) of the training views, in the order
-/// they are taken: distance-major, then height, then azimuth.
+/// they are taken: distance-major, then height, then azimuth. Each is LookAt (declared in
+/// synthetic_world.h: optical z to the target, image y as close to -z_O as possible).
 std::vector<Eigen::Isometry3d> TrainingViewpoints(const TrainingOptions& options);
-
-/// A camera pose X_OC at p_OC looking towards the point `target_O`, optical y axis as close
-/// to -z_O (down) as the direction allows (image upright). Throws std::invalid_argument when
-/// the camera would look straight up or down.
-Eigen::Isometry3d LookAt(const Eigen::Vector3d& p_OC, const Eigen::Vector3d& target_O);
 
 /// One stereo feature of one training view, brought into the object frame.
 struct TrainingObservation {
