@@ -136,4 +136,27 @@ std::vector<PoseHypothesis> EstimatePoseHypotheses(
   return hypotheses;
 }
 
+std::vector<PointCorrespondence> MakeCorrespondences(const Measurement& measurement,
+                                                     const std::vector<FeatureMatch>& matches,
+                                                     const ModelEntry& model) {
+  std::vector<PointCorrespondence> c;
+  c.reserve(matches.size());
+  for (const FeatureMatch& m : matches) {
+    NBV_DEMAND(m.measured >= 0 && m.measured < static_cast<int>(measurement.features.size()),
+               "FeatureMatch::measured is outside the measurement");
+    NBV_DEMAND(m.model_feature >= 0 && m.model_feature < model.num_features(),
+               "FeatureMatch::model_feature is outside the model");
+    c.push_back({model.points_O[m.model_feature], measurement.features[m.measured].p_C});
+  }
+  return c;
+}
+
+std::vector<PoseHypothesis> EstimatePoseHypotheses(const Measurement& measurement,
+                                                   const std::vector<FeatureMatch>& matches,
+                                                   const ModelEntry& model,
+                                                   const PoseRansacOptions& options,
+                                                   std::mt19937_64& rng) {
+  return EstimatePoseHypotheses(MakeCorrespondences(measurement, matches, model), options, rng);
+}
+
 }  // namespace nbv

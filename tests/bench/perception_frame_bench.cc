@@ -7,8 +7,15 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
 
+#include <filesystem>
+#include <memory>
+
 #include "../perception/rendered_scene.h"
+#include "nbv/core/model_matcher.h"
 #include "nbv/core/stereo_feature_extractor.h"
+#include "nbv/core/training.h"
+#include "nbv/experiments/model_set_yaml.h"
+#include "nbv/sim/sim_backend.h"
 
 namespace nbv {
 namespace {
@@ -53,6 +60,63 @@ void BM_ExtractStereoFrame(benchmark::State& state) {
   state.counters["features"] = static_cast<double>(n);
 }
 BENCHMARK(BM_ExtractStereoFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The box4 database with the default training; trained once and kept in the temp directory
+// (retrained when the model set changes).
+const ModelDatabase& Box4Database() {
+  static const ModelDatabase db = [] {
+    const ModelSet set = experiments::LoadModelSet(sim::DefaultBox4ModelSetPath());
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "nbv_bench_frame_box4.nbvdb").string();
+    return LoadOrTrainModelDatabase(
+        path, set,
+        [&set] {
+          sim::SimOptions sim;
+          sim.model_set = set;
+          return sim::MakeSimTrainingStage(sim);
+        },
+        TrainingOptions{});
+  }();
+  return db;
+}
+
+// The whole front end of one agent cycle: stereo features, then Best-Bin-First matching to
+// all four models (ModelMatcher defaults: one kd-tree per model, 64 checks).
+void BM_FrameWithDatabaseMatching(benchmark::State& state) {
+  const ModelDatabase& db = Box4Database();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  const StereoCalibration calib = test::Bumblebee320();
+  const StereoFrame& f = BenchScene().frame;
+  const StereoFeatureExtractor extractor;
+  const ModelMatcher matcher(db, ModelMatcherOptions{});
+  size_t matches = 0;
+  for (auto _ : state) {
+    const Measurement m = extractor.Extract(f, calib);
+    const auto all = matcher.Match(m);
+    matches = 0;
+    for (const auto& per_model : all) matches += per_model.size();
+    benchmark::DoNotOptimize(all.data());
+  }
+  state.counters["matches"] = static_cast<double>(matches);
+}
+BENCHMARK(BM_FrameWithDatabaseMatching)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Database matching alone (the measurement extracted once).
+void BM_DatabaseMatching(benchmark::State& state) {
+  const ModelDatabase& db = Box4Database();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  const Measurement m = StereoFeatureExtractor().Extract(BenchScene().frame, test::Bumblebee320());
+  ModelMatcherOptions options;
+  options.method = state.range(1) == 0 ? ModelMatcherOptions::Method::kBestBinFirst
+                                       : ModelMatcherOptions::Method::kBruteForce;
+  const ModelMatcher matcher(db, options);
+  for (auto _ : state) {
+    const auto all = matcher.Match(m);
+    benchmark::DoNotOptimize(all.data());
+  }
+  state.counters["features"] = static_cast<double>(m.features.size());
+}
+BENCHMARK(BM_DatabaseMatching)->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace nbv

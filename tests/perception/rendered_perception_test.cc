@@ -90,10 +90,12 @@ TEST_F(RenderedPerception, RansacPoseFromARenderedFrameIsWithinOneCentimetreAndT
   const Eigen::Isometry3d X_WC = CameraAround(X_WO, 2.0, 0.95);
   const Scene s = Render(0, X_WO, X_WC);
   const Measurement m = extractor_.Extract(s.frame, calib_);
-  const std::vector<PointCorrespondence> c = Correspondences(m, 0);
+  std::vector<FeatureMatch> matches;
+  const std::vector<PointCorrespondence> c = Correspondences(m, 0, &matches);
   ASSERT_GE(c.size(), 10u);
   std::mt19937_64 rng(1);
-  const std::vector<PoseHypothesis> h = EstimatePoseHypotheses(c, PoseRansacOptions{}, rng);
+  const std::vector<PoseHypothesis> h =
+      EstimatePoseHypotheses(m, matches, database_->model(0), PoseRansacOptions{}, rng);
   ASSERT_FALSE(h.empty());
   const Eigen::Isometry3d truth = X_WC.inverse() * X_WO;
   const double dt = (h[0].X_CO.translation() - truth.translation()).norm();

@@ -6,6 +6,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "nbv/core/measurement.h"
+#include "nbv/core/model_database.h"
+#include "nbv/core/model_matcher.h"
+
 namespace nbv {
 
 /// One 3-D to 3-D correspondence: a model feature's point p_O in the object frame O and the
@@ -52,5 +56,21 @@ Eigen::Isometry3d FitRigidTransform(const std::vector<PointCorrespondence>& corr
 std::vector<PoseHypothesis> EstimatePoseHypotheses(
     const std::vector<PointCorrespondence>& correspondences, const PoseRansacOptions& options,
     std::mt19937_64& rng);
+
+/// The correspondences of descriptor matches to one model: (model.points_O[model_feature],
+/// measurement.features[measured].p_C) for each match, in match order. NBV_DEMAND on
+/// indices out of range (matches come from ModelMatcher on this measurement and model).
+std::vector<PointCorrespondence> MakeCorrespondences(const Measurement& measurement,
+                                                     const std::vector<FeatureMatch>& matches,
+                                                     const ModelEntry& model);
+
+/// Pose hypotheses X_CO of `model` from a measurement and its matches to that model (the
+/// Agent's use: initialise or rescue model i's pose filter). Inlier indices refer to
+/// `matches`.
+std::vector<PoseHypothesis> EstimatePoseHypotheses(const Measurement& measurement,
+                                                   const std::vector<FeatureMatch>& matches,
+                                                   const ModelEntry& model,
+                                                   const PoseRansacOptions& options,
+                                                   std::mt19937_64& rng);
 
 }  // namespace nbv
