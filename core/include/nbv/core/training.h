@@ -53,11 +53,13 @@ struct TrainingOptions {
   /// noise features.
   int min_views_per_feature = 2;
 
-  /// How the view tables catalogue relative poses. The default matches the default views:
-  /// 36 azimuth bins (one per view), one elevation bin (a ring camera at one height sees
-  /// the object from one elevation), 3 distance bins over [0.7, 1.3] m (one per ring).
-  /// Bins no training view falls in copy the nearest trained bin, so a grid much finer than
-  /// the views only makes the database bigger; add elevation bins with heights_m.
+  /// How the view tables catalogue relative poses. The default suits the default views:
+  /// 36 azimuth bins (10 degrees, one per azimuth), one elevation bin (a ring camera at
+  /// one height sees the object from one elevation) and one distance bin over
+  /// [0.7, 1.3] m, so each bin holds the 3 views of the 3 rings and its detection
+  /// probabilities are estimated from 3 looks (with independent pixel noise) instead of 1.
+  /// Bins that no training view falls in copy the nearest trained bin, so a grid finer than
+  /// the views only makes the database bigger; add elevation bins along with heights_m.
   ViewTableGrid view_table_grid = DefaultTrainingGrid();
   /// Noise given to a view-table entry whose feature was seen only once in a bin, per axis
   /// of C (m), > 0. Otherwise the RMS training residual is used.
@@ -67,7 +69,7 @@ struct TrainingOptions {
     ViewTableGrid g;
     g.num_azimuth = 36;
     g.num_elevation = 1;
-    g.num_distance = 3;
+    g.num_distance = 1;
     g.min_distance_m = 0.7;
     g.max_distance_m = 1.3;
     return g;
