@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -118,8 +119,17 @@ StereoMatches StereoFeatureExtractor::Match(const cv::Mat& left, const cv::Mat& 
                        options_.sift_sigma);
   std::vector<cv::KeyPoint> kp_left, kp_right;
   cv::Mat desc_left, desc_right;
-  sift->detectAndCompute(grey_left, cv::noArray(), kp_left, desc_left);
-  sift->detectAndCompute(grey_right, cv::noArray(), kp_right, desc_right);
+  // Left and right as two parallel tasks when OpenCV has threads (each then runs SIFT
+  // serially inside: nested parallel_for_ is serial); the results do not depend on it.
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& range) {
+    for (int side = range.start; side < range.end; ++side) {
+      if (side == 0) {
+        sift->detectAndCompute(grey_left, cv::noArray(), kp_left, desc_left);
+      } else {
+        sift->detectAndCompute(grey_right, cv::noArray(), kp_right, desc_right);
+      }
+    }
+  });
 
   StereoMatches out;
   out.left_keypoints = static_cast<int>(kp_left.size());
