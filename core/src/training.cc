@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,6 +20,104 @@ bool InsideBox(const Eigen::Vector3d& p_O, const Eigen::Vector3d& size, double m
 
 }  // namespace
 
+namespace {
+
+// What one model's training views gave.
+struct ModelViews {
+  std::vector<TrainingObservation> observations;
+  std::vector<Eigen::Isometry3d> X_CO_of_view;
+  std::vector<int> bin_of_view;
+  std::vector<MergedFeature> merged;
+};
+
+// A feature as written to the database: the members (model, merged feature) it stands for
+// (one unless shared across models) and its canonical point and descriptor.
+struct SharedFeature {
+  std::vector<std::pair<int, int>> members;
+  Eigen::Vector3d sum_p = Eigen::Vector3d::Zero();
+  std::vector<double> sum_descriptor;
+  double weight = 0.0;
+  Eigen::Vector3d p_O = Eigen::Vector3d::Zero();
+  std::vector<float> descriptor;
+  int last_model = -1;
+
+  void Add(int model, int feature, const MergedFeature& f) {
+    const double w = static_cast<double>(f.observations.size());
+    if (sum_descriptor.empty()) {
+      sum_descriptor.assign(f.descriptor.cols, 0.0);
+      descriptor.assign(f.descriptor.cols, 0.0f);
+    }
+    members.emplace_back(model, feature);
+    sum_p += w * f.p_O;
+    const float* d = f.descriptor.ptr<float>(0);
+    for (size_t k = 0; k < sum_descriptor.size(); ++k) sum_descriptor[k] += w * d[k];
+    weight += w;
+    p_O = sum_p / weight;
+    for (size_t k = 0; k < sum_descriptor.size(); ++k) {
+      descriptor[k] = static_cast<float>(sum_descriptor[k] / weight);
+    }
+    last_model = model;
+  }
+};
+
+float Distance(const std::vector<float>& a, const float* b) {
+  float sum = 0.0f;
+  for (size_t k = 0; k < a.size(); ++k) {
+    const float d = a[k] - b[k];
+    sum += d * d;
+  }
+  return std::sqrt(sum);
+}
+
+// Groups the models' merged features: in model order, a feature joins the group (without a
+// member of its own model yet) whose canonical point is within merge_distance_m and whose
+// descriptor is closest within merge_descriptor_distance; otherwise it starts a group.
+// group_of[m][f] is the group of model m's feature f.
+std::vector<SharedFeature> GroupAcrossModels(const std::vector<ModelViews>& models,
+                                             const TrainingOptions& options,
+                                             std::vector<std::vector<int>>* group_of) {
+  std::vector<SharedFeature> groups;
+  group_of->assign(models.size(), {});
+  const double r2 = options.merge_distance_m * options.merge_distance_m;
+  for (size_t m = 0; m < models.size(); ++m) {
+    const std::vector<MergedFeature>& merged = models[m].merged;
+    (*group_of)[m].assign(merged.size(), -1);
+    // Groups formed by earlier models only: a model's own features never merge.
+    const size_t searchable = groups.size();
+    for (size_t f = 0; f < merged.size(); ++f) {
+      int best = -1;
+      float best_distance = std::numeric_limits<float>::max();
+      if (options.share_features_across_models) {
+        for (size_t g = 0; g < searchable; ++g) {
+          if (groups[g].last_model == static_cast<int>(m)) continue;
+          if ((groups[g].p_O - merged[f].p_O).squaredNorm() >= r2) continue;
+          const float dd = Distance(groups[g].descriptor, merged[f].descriptor.ptr<float>(0));
+          if (dd < options.merge_descriptor_distance && dd < best_distance) {
+            best_distance = dd;
+            best = static_cast<int>(g);
+          }
+        }
+      }
+      if (best < 0) {
+        groups.emplace_back();
+        best = static_cast<int>(groups.size()) - 1;
+      }
+      groups[best].Add(static_cast<int>(m), static_cast<int>(f), merged[f]);
+      (*group_of)[m][f] = best;
+    }
+  }
+  return groups;
+}
+
+// Per-bin detection statistics of one database feature, pooled over its members' views.
+struct BinStats {
+  double views = 0.0;
+  double detections = 0.0;
+  Eigen::Vector3d sum_sq = Eigen::Vector3d::Zero();
+};
+
+}  // namespace
+
 ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
                                  const TrainingOptions& options,
                                  const TrainingProgressCallback& progress,
@@ -28,23 +127,21 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
   const std::vector<Eigen::Isometry3d> viewpoints = TrainingViewpoints(options);
   const StereoFeatureExtractor extractor(options.features);
   const Eigen::Isometry3d X_OW = options.X_WO.inverse();
-
-  ModelDatabase db;
-  db.set_model_set_fingerprint(set.Fingerprint());
-  if (summary != nullptr) summary->clear();
+  const ViewTableGrid& grid = options.view_table_grid;
   const int num_models = static_cast<int>(set.models.size());
+
+  // 1. Look at every model from every viewpoint; merge each model's features across views.
+  std::vector<ModelViews> models(num_models);
   for (int m = 0; m < num_models; ++m) {
     const ModelSpec& spec = set.models[m];
+    ModelViews& mv = models[m];
     stage.ShowModel(m, options.X_WO);
     const StereoCalibration calibration = stage.camera().calibration();
-
-    std::vector<TrainingObservation> observations;
-    std::vector<Eigen::Isometry3d> X_CO_of_view;
-    X_CO_of_view.reserve(viewpoints.size());
     for (size_t v = 0; v < viewpoints.size(); ++v) {
       const Eigen::Isometry3d X_WC = stage.MoveCameraTo(options.X_WO * viewpoints[v]);
       const Eigen::Isometry3d X_OC = X_OW * X_WC;
-      X_CO_of_view.push_back(X_OC.inverse());
+      mv.X_CO_of_view.push_back(X_OC.inverse());
+      mv.bin_of_view.push_back(grid.BinOfRelativePose(mv.X_CO_of_view.back()));
       const Measurement meas = extractor.Extract(stage.camera().Grab(), calibration);
       int on_model = 0;
       for (size_t k = 0; k < meas.features.size(); ++k) {
@@ -55,7 +152,7 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
         o.p_O = p_O;
         o.p_C = meas.features[k].p_C;
         o.descriptor = meas.descriptors.row(static_cast<int>(k)).clone();
-        observations.push_back(std::move(o));
+        mv.observations.push_back(std::move(o));
         ++on_model;
       }
       if (progress) {
@@ -69,51 +166,12 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
         progress(p);
       }
     }
-
-    const std::vector<MergedFeature> merged = MergeObservations(observations, options);
-    if (merged.empty()) {
+    mv.merged = MergeObservations(mv.observations, options);
+    if (mv.merged.empty()) {
       throw std::runtime_error("training model '" + spec.name + "' (mesh '" + spec.mesh_path +
                                "'): no stereo feature on the model was seen in at least " +
                                std::to_string(options.min_views_per_feature) +
                                " views; is the model textured and in view?");
-    }
-    const int model = db.AddModel(spec.name, spec.prior);
-    // Which merged feature each observation became, per view, for the view table.
-    std::vector<std::vector<ViewTableBuilder::Detection>> detections(viewpoints.size());
-    std::vector<double> views_per_feature;
-    for (size_t f = 0; f < merged.size(); ++f) {
-      const int feature =
-          db.AddFeature(model, merged[f].p_O, merged[f].descriptor, BoxFaceLabel(merged[f].p_O, spec.size_m));
-      for (int i : merged[f].observations) {
-        const TrainingObservation& o = observations[i];
-        ViewTableBuilder::Detection d;
-        d.feature = feature;
-        d.residual_C = o.p_C - X_CO_of_view[o.view] * merged[f].p_O;
-        d.has_residual = true;
-        detections[o.view].push_back(d);
-      }
-      views_per_feature.push_back(static_cast<double>(merged[f].observations.size()));
-    }
-    ViewTableBuilder builder(options.view_table_grid, static_cast<int>(merged.size()),
-                             options.default_sigma_C);
-    for (size_t v = 0; v < viewpoints.size(); ++v) {
-      std::sort(detections[v].begin(), detections[v].end(),
-                [](const auto& a, const auto& b) { return a.feature < b.feature; });
-      builder.AddObservation(X_CO_of_view[v], detections[v]);
-    }
-    db.SetViewTable(model, builder.Build());
-
-    if (summary != nullptr) {
-      TrainingModelSummary s;
-      s.name = spec.name;
-      s.views = static_cast<int>(viewpoints.size());
-      s.observations = static_cast<int>(observations.size());
-      s.merged_features = static_cast<int>(merged.size());
-      std::nth_element(views_per_feature.begin(),
-                       views_per_feature.begin() + views_per_feature.size() / 2,
-                       views_per_feature.end());
-      s.median_views_per_feature = views_per_feature[views_per_feature.size() / 2];
-      summary->push_back(s);
     }
     if (progress) {
       TrainingProgress p;
@@ -123,8 +181,82 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
       p.view = static_cast<int>(viewpoints.size());
       p.num_views = static_cast<int>(viewpoints.size());
       p.model_done = true;
-      p.model_features = static_cast<int>(merged.size());
+      p.model_features = static_cast<int>(mv.merged.size());
       progress(p);
+    }
+  }
+
+  // 2. Features several models have (the box set's shared faces) become one feature.
+  std::vector<std::vector<int>> group_of;
+  const std::vector<SharedFeature> groups = GroupAcrossModels(models, options, &group_of);
+
+  // 3. Write each model: canonical points and descriptors, and view tables whose statistics
+  // are pooled over every model that has the feature (so shared features get identical
+  // entries in every model that shares them).
+  ModelDatabase db;
+  db.set_model_set_fingerprint(set.Fingerprint());
+  if (summary != nullptr) summary->clear();
+  std::vector<std::map<int, double>> views_per_bin(num_models);
+  for (int m = 0; m < num_models; ++m) {
+    for (int b : models[m].bin_of_view) views_per_bin[m][b] += 1.0;
+  }
+  for (int m = 0; m < num_models; ++m) {
+    const ModelSpec& spec = set.models[m];
+    const ModelViews& mv = models[m];
+    const int model = db.AddModel(spec.name, spec.prior);
+    // bin -> expected entries of this model's features in that bin.
+    std::map<int, std::vector<ViewTableBuilder::Expected>> expected;
+    int shared = 0;
+    std::vector<double> views_per_feature;
+    for (size_t f = 0; f < mv.merged.size(); ++f) {
+      const SharedFeature& g = groups[group_of[m][f]];
+      cv::Mat descriptor(1, static_cast<int>(g.descriptor.size()), CV_32F);
+      std::copy(g.descriptor.begin(), g.descriptor.end(), descriptor.ptr<float>(0));
+      const int feature = db.AddFeature(model, g.p_O, descriptor, BoxFaceLabel(g.p_O, spec.size_m));
+      if (g.members.size() > 1) ++shared;
+      views_per_feature.push_back(static_cast<double>(mv.merged[f].observations.size()));
+      std::map<int, BinStats> stats;
+      for (const auto& [k, member] : g.members) {
+        for (const auto& [bin, n] : views_per_bin[k]) stats[bin].views += n;
+        for (int i : models[k].merged[member].observations) {
+          const TrainingObservation& o = models[k].observations[i];
+          BinStats& s = stats[models[k].bin_of_view[o.view]];
+          s.detections += 1.0;
+          s.sum_sq += (o.p_C - models[k].X_CO_of_view[o.view] * g.p_O).cwiseAbs2();
+        }
+      }
+      for (const auto& [bin, s] : stats) {
+        if (s.detections <= 0.0 || s.views <= 0.0) continue;
+        ViewTableBuilder::Expected e;
+        e.feature = feature;
+        e.detect_probability = std::min(1.0, s.detections / s.views);
+        e.sigma_C = (s.sum_sq / s.detections).cwiseSqrt();
+        expected[bin].push_back(e);
+      }
+    }
+    ViewTableBuilder builder(grid, static_cast<int>(mv.merged.size()), options.default_sigma_C);
+    // One expected observation per bin this model was viewed in, at one of its views there.
+    std::map<int, bool> added;
+    for (size_t v = 0; v < mv.X_CO_of_view.size(); ++v) {
+      const int bin = mv.bin_of_view[v];
+      if (added[bin]) continue;
+      added[bin] = true;
+      builder.AddExpectedObservation(mv.X_CO_of_view[v], expected[bin]);
+    }
+    db.SetViewTable(model, builder.Build());
+
+    if (summary != nullptr) {
+      TrainingModelSummary s;
+      s.name = spec.name;
+      s.views = static_cast<int>(viewpoints.size());
+      s.observations = static_cast<int>(mv.observations.size());
+      s.merged_features = static_cast<int>(mv.merged.size());
+      s.shared_features = shared;
+      std::nth_element(views_per_feature.begin(),
+                       views_per_feature.begin() + views_per_feature.size() / 2,
+                       views_per_feature.end());
+      s.median_views_per_feature = views_per_feature[views_per_feature.size() / 2];
+      summary->push_back(s);
     }
   }
   db.Validate();

@@ -91,7 +91,8 @@ int RunTrain(const TrainArgs& args) {
             << ")\n";
   for (const TrainingModelSummary& s : summary) {
     std::cout << "  " << std::left << std::setw(12) << s.name << std::right << " "
-              << s.merged_features << " features from " << s.observations
+              << s.merged_features << " features (" << s.shared_features
+              << " shared with other models) from " << s.observations
               << " observations in " << s.views << " views (median "
               << s.median_views_per_feature << " views per feature)\n";
   }

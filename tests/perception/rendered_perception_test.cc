@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "nbv/core/measurement_model.h"
 #include "nbv/core/model_matcher.h"
 #include "nbv/core/pose_hypothesis.h"
 #include "nbv/core/stereo_feature_extractor.h"
@@ -179,6 +180,42 @@ TEST_F(RenderedPerception, SharedFacesMatchAcrossModelsAndTheDistinguishingFaceD
     EXPECT_LT(to2.size(), to1.size() / 4) << "box2's +x face differs; matches " << to2.size()
                                           << " vs " << to1.size();
   }
+}
+
+// The core's measurement model p(D | X, M_i) (Eq. 2) fed with real features: at the true
+// pose, a view of a shared face explains box1 and box2 alike, a view of box1's own face
+// explains box1 far better -- what makes the model probabilities of Fig. 2 move.
+TEST_F(RenderedPerception, RealFeaturesDriveTheMeasurementModel) {
+  const Eigen::Isometry3d X_WO = Yaw(0.2, {0.02, 0.0, 0.0});
+  auto log_likelihoods = [&](double azimuth) {
+    const Eigen::Isometry3d X_WC = CameraAround(X_WO, azimuth, 1.0);
+    const Eigen::Isometry3d X_CO = X_WC.inverse() * X_WO;
+    const Measurement m = extractor_.Extract(Render(0, X_WO, X_WC).frame, calib_);
+    std::vector<double> ll;
+    for (int i = 0; i < 2; ++i) {
+      const MeasurementModel model(database_->model(i), MeasurementModelOptions{});
+      const std::vector<FeatureMatch> matches = matcher_->MatchModel(m, i);
+      const PreparedMeasurement prepared = model.Prepare(m, matches);
+      ll.push_back(model.LogLikelihood(prepared, X_CO));
+      if (matches.size() < 20) continue;  // nothing of this model in view: no pose information
+      // The true pose explains the data better than the object 5 cm off.
+      Eigen::Isometry3d off = X_CO;
+      off.translation() += Eigen::Vector3d(0.05, 0, 0);
+      EXPECT_GT(ll.back(), model.LogLikelihood(prepared, off)) << "model " << i;
+    }
+    std::cout << "azimuth " << azimuth << ": log p(D | X, box1) = " << ll[0]
+              << ", log p(D | X, box2) = " << ll[1] << "\n";
+    return ll;
+  };
+  // The -x face (shared): within 5 % of each other. (Not equal: a few measured features
+  // match one model's database and not the other's -- features of the shared faces seen
+  // too rarely in one model's training to be learned jointly, and ratio-test outcomes
+  // that depend on the model's other features. Learned separately, the gap is ~2x larger.)
+  const std::vector<double> shared = log_likelihoods(M_PI + 0.1);
+  EXPECT_LT(std::abs(shared[0] - shared[1]), 0.05 * std::abs(shared[0]));
+  // The +x face (box1's own): box1 ahead by a wide margin (> 50 nats, i.e. odds > e^50).
+  const std::vector<double> own = log_likelihoods(0.1);
+  EXPECT_GT(own[0] - own[1], 50.0);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "nbv/core/training.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -184,6 +185,54 @@ TEST_F(Training, AModelThatShowsNoFeaturesIsNamed) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("box1"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(Training, FeaturesOfSharedFacesAreLearnedJointlyAndWrittenIdentically) {
+  ModelSet set = experiments::LoadModelSet(sim::DefaultBox4ModelSetPath());
+  set.models.resize(2);
+  set.models[0].prior = set.models[1].prior = 0.5;
+  std::vector<TrainingModelSummary> summary;
+  const ModelDatabase db = Train(set, QuickTraining(), &summary);
+  const ModelEntry& a = db.model(0);
+  const ModelEntry& b = db.model(1);
+  // Pairs of features with exactly the same point and descriptor: the jointly learned ones.
+  int identical = 0, shared_face_features = 0;
+  for (int i = 0; i < a.num_features(); ++i) {
+    if (a.labels[i] != 0) ++shared_face_features;  // every face but +x is shared
+    for (int j = 0; j < b.num_features(); ++j) {
+      // (Two features may sit at one point -- SIFT's several orientations of one blob.)
+      if (a.points_O[i] != b.points_O[j] ||
+          cv::norm(a.descriptors.row(i), b.descriptors.row(j), cv::NORM_INF) != 0.0) {
+        continue;
+      }
+      ++identical;
+      EXPECT_EQ(a.labels[i], b.labels[j]);
+      // box1's own +x face is not shared with box2 (away from its edges, where SIFT blobs
+      // straddle the neighbouring shared faces).
+      const Eigen::Vector3d& p = a.points_O[i];
+      const bool inside_own_face = a.labels[i] == 0 && std::abs(p.y()) < 0.12 && p.z() > 0.03 && p.z() < 0.37;
+      EXPECT_FALSE(inside_own_face) << "box1's +x face shared with box2 at " << p.transpose();
+      for (int bin = 0; bin < a.view_table.grid().num_bins(); ++bin) {
+        EXPECT_EQ(a.view_table.DetectProbability(bin, i), b.view_table.DetectProbability(bin, j));
+      }
+      break;
+    }
+  }
+  EXPECT_EQ(identical, summary[0].shared_features);
+  EXPECT_EQ(identical, summary[1].shared_features);
+  // Most features of the shared faces are learned jointly (the rest were seen in too few
+  // views of one of the models to be grouped).
+  EXPECT_GT(identical, shared_face_features * 6 / 10) << identical << " of " << shared_face_features;
+
+  // Without sharing, no two features coincide exactly (in point or descriptor).
+  TrainingOptions separate = QuickTraining();
+  separate.share_features_across_models = false;
+  const ModelDatabase apart = Train(set, separate);
+  int coincide = 0;
+  for (const Eigen::Vector3d& p : apart.model(0).points_O) {
+    for (const Eigen::Vector3d& q : apart.model(1).points_O) coincide += (p == q) ? 1 : 0;
+  }
+  EXPECT_EQ(coincide, 0);
 }
 
 }  // namespace

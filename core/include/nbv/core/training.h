@@ -52,6 +52,15 @@ struct TrainingOptions {
   /// A model feature must be seen in at least this many views, >= 1: drops one-off
   /// noise features.
   int min_views_per_feature = 2;
+  /// Features that several models have -- the same place in O (merge_distance_m) and the
+  /// same look (merge_descriptor_distance), as on the box set's shared faces -- are learned
+  /// jointly: one point, one descriptor and one set of view-table statistics pooled over
+  /// the views of every model that has them, written identically into each of those
+  /// models. Then models that share the faces seen so far explain the data alike (up to
+  /// descriptor matching), and stay equally likely until a distinguishing face is seen
+  /// (paper Fig. 2); trained separately, training noise alone makes them differ by tens
+  /// of nats per frame. false: every model is learned on its own views only.
+  bool share_features_across_models = true;
 
   /// How the view tables catalogue relative poses. The default suits the default views:
   /// 36 azimuth bins (10 degrees, one per azimuth), one elevation bin (a ring camera at
@@ -133,15 +142,19 @@ struct TrainingModelSummary {
   int views = 0;
   int observations = 0;     ///< stereo features inside the bounding box, over all views
   int merged_features = 0;  ///< features written to the database
+  int shared_features = 0;  ///< of which learned jointly with other models
   double median_views_per_feature = 0.0;
 };
 
 /// The training phase: for each model of `set`, shows it at options.X_WO on `stage`,
 /// moves the camera to every training viewpoint (X_WC = X_WO * X_OC, using the pose the
-/// stage reports it reached), extracts stereo features, brings them into O, merges them
-/// across views and builds the view table from the same views (relative pose X_CO of each
-/// view, which merged features were detected there, their residuals). The database records
-/// set.Fingerprint(). Deterministic: the same stage output gives the same database.
+/// stage reports it reached), extracts stereo features, brings them into O and merges them
+/// across views; then (share_features_across_models) groups features common to several
+/// models; and builds each model's view table from the training views (per bin of the
+/// relative pose X_CO: detection probability = detections / views, noise = RMS residual of
+/// the measured p_C against X_CO * p_O, pooled over the models sharing a feature). The
+/// database records set.Fingerprint(). Deterministic: the same stage output gives the same
+/// database.
 /// Throws std::invalid_argument for bad options or a set that fails Validate(), and
 /// std::runtime_error when a model yields no features (naming it).
 ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
