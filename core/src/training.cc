@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -41,7 +42,11 @@ struct SharedFeature {
   std::vector<float> descriptor;
   int last_model = -1;
 
-  void Add(int model, int feature, const MergedFeature& f) {
+  std::set<int> viewpoints;  // training viewpoints it was seen from, in any model
+
+  void Add(int model, int feature, const MergedFeature& f,
+           const std::vector<TrainingObservation>& observations) {
+    for (int i : f.observations) viewpoints.insert(observations[i].view);
     const double w = static_cast<double>(f.observations.size());
     if (sum_descriptor.empty()) {
       sum_descriptor.assign(f.descriptor.cols, 0.0);
@@ -102,7 +107,7 @@ std::vector<SharedFeature> GroupAcrossModels(const std::vector<ModelViews>& mode
         groups.emplace_back();
         best = static_cast<int>(groups.size()) - 1;
       }
-      groups[best].Add(static_cast<int>(m), static_cast<int>(f), merged[f]);
+      groups[best].Add(static_cast<int>(m), static_cast<int>(f), merged[f], models[m].observations);
       (*group_of)[m][f] = best;
     }
   }
@@ -129,6 +134,8 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
   const Eigen::Isometry3d X_OW = options.X_WO.inverse();
   const ViewTableGrid& grid = options.view_table_grid;
   const int num_models = static_cast<int>(set.models.size());
+  TrainingOptions every_feature = options;
+  every_feature.min_views_per_feature = 1;
 
   // 1. Look at every model from every viewpoint; merge each model's features across views.
   std::vector<ModelViews> models(num_models);
@@ -166,8 +173,26 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
         progress(p);
       }
     }
-    mv.merged = MergeObservations(mv.observations, options);
-    if (mv.merged.empty()) {
+    // Every merged feature for now: the views-per-feature threshold is applied after the
+    // grouping across models, to the views of all models that have the feature.
+    mv.merged = MergeObservations(mv.observations, every_feature);
+  }
+
+  // 2. Features several models have (the box set's shared faces) become one feature; it is
+  // kept when seen from at least min_views_per_feature viewpoints by those models together
+  // (distinct viewpoints: a mis-triangulation repeated in two models' renders of one view
+  // is not confirmed).
+  std::vector<std::vector<int>> group_of;
+  const std::vector<SharedFeature> groups = GroupAcrossModels(models, options, &group_of);
+  std::vector<std::vector<int>> kept(num_models);  // per model: its merged features kept
+  for (int m = 0; m < num_models; ++m) {
+    for (size_t f = 0; f < models[m].merged.size(); ++f) {
+      if (static_cast<int>(groups[group_of[m][f]].viewpoints.size()) >= options.min_views_per_feature) {
+        kept[m].push_back(static_cast<int>(f));
+      }
+    }
+    const ModelSpec& spec = set.models[m];
+    if (kept[m].empty()) {
       throw std::runtime_error("training model '" + spec.name + "' (mesh '" + spec.mesh_path +
                                "'): no stereo feature on the model was seen in at least " +
                                std::to_string(options.min_views_per_feature) +
@@ -181,14 +206,10 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
       p.view = static_cast<int>(viewpoints.size());
       p.num_views = static_cast<int>(viewpoints.size());
       p.model_done = true;
-      p.model_features = static_cast<int>(mv.merged.size());
+      p.model_features = static_cast<int>(kept[m].size());
       progress(p);
     }
   }
-
-  // 2. Features several models have (the box set's shared faces) become one feature.
-  std::vector<std::vector<int>> group_of;
-  const std::vector<SharedFeature> groups = GroupAcrossModels(models, options, &group_of);
 
   // 3. Write each model: canonical points and descriptors, and view tables whose statistics
   // are pooled over every model that has the feature (so shared features get identical
@@ -208,7 +229,7 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
     std::map<int, std::vector<ViewTableBuilder::Expected>> expected;
     int shared = 0;
     std::vector<double> views_per_feature;
-    for (size_t f = 0; f < mv.merged.size(); ++f) {
+    for (int f : kept[m]) {
       const SharedFeature& g = groups[group_of[m][f]];
       cv::Mat descriptor(1, static_cast<int>(g.descriptor.size()), CV_32F);
       std::copy(g.descriptor.begin(), g.descriptor.end(), descriptor.ptr<float>(0));
@@ -234,7 +255,7 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
         expected[bin].push_back(e);
       }
     }
-    ViewTableBuilder builder(grid, static_cast<int>(mv.merged.size()), options.default_sigma_C);
+    ViewTableBuilder builder(grid, static_cast<int>(kept[m].size()), options.default_sigma_C);
     // One expected observation per bin this model was viewed in, at one of its views there.
     std::map<int, bool> added;
     for (size_t v = 0; v < mv.X_CO_of_view.size(); ++v) {
@@ -250,7 +271,7 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
       s.name = spec.name;
       s.views = static_cast<int>(viewpoints.size());
       s.observations = static_cast<int>(mv.observations.size());
-      s.merged_features = static_cast<int>(mv.merged.size());
+      s.merged_features = static_cast<int>(kept[m].size());
       s.shared_features = shared;
       std::nth_element(views_per_feature.begin(),
                        views_per_feature.begin() + views_per_feature.size() / 2,

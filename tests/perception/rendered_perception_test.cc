@@ -207,12 +207,14 @@ TEST_F(RenderedPerception, RealFeaturesDriveTheMeasurementModel) {
               << ", log p(D | X, box2) = " << ll[1] << "\n";
     return ll;
   };
-  // The -x face (shared): within 5 % of each other. (Not equal: a few measured features
-  // match one model's database and not the other's -- features of the shared faces seen
-  // too rarely in one model's training to be learned jointly, and ratio-test outcomes
-  // that depend on the model's other features. Learned separately, the gap is ~2x larger.)
+  // The -x face (shared): within 3 % of each other (measured 1.9 %, 42 nats of 2200).
+  // Not equal, although the shared features are identical in both databases: a few
+  // measured features match one model and not the other (shared-face features too rare
+  // in one model's training to be learned jointly; ratio tests that see the model's other
+  // features), and each match is worth ~12 nats. A belief that multiplies these per frame
+  // drifts; see the report to the integrator.
   const std::vector<double> shared = log_likelihoods(M_PI + 0.1);
-  EXPECT_LT(std::abs(shared[0] - shared[1]), 0.05 * std::abs(shared[0]));
+  EXPECT_LT(std::abs(shared[0] - shared[1]), 0.03 * std::abs(shared[0]));
   // The +x face (box1's own): box1 ahead by a wide margin (> 50 nats, i.e. odds > e^50).
   const std::vector<double> own = log_likelihoods(0.1);
   EXPECT_GT(own[0] - own[1], 50.0);

@@ -50,7 +50,8 @@ struct TrainingOptions {
   /// ... and their descriptors closer than this (L2, OpenCV SIFT scale), > 0.
   double merge_descriptor_distance = 250.0;
   /// A model feature must be seen in at least this many views, >= 1: drops one-off
-  /// noise features.
+  /// noise features. A feature learned jointly by several models counts the distinct
+  /// viewpoints it was seen from in any of them.
   int min_views_per_feature = 2;
   /// Features that several models have -- the same place in O (merge_distance_m) and the
   /// same look (merge_descriptor_distance), as on the box set's shared faces -- are learned
@@ -131,7 +132,7 @@ struct TrainingProgress {
   int view = 0;            ///< views done for this model (1..num_views)
   int num_views = 0;
   int view_features = 0;   ///< stereo features on the model in the last view
-  bool model_done = false; ///< true once per model, after merging
+  bool model_done = false; ///< true once per model, after all models' views were merged
   int model_features = 0;  ///< merged features of the model (when model_done)
 };
 using TrainingProgressCallback = std::function<void(const TrainingProgress&)>;
