@@ -7,7 +7,7 @@
 namespace nbv::cli {
 
 /// Each Add*Command registers one `nbv` subcommand on `app`. When the subcommand runs, its
-/// callback stores the process exit status in `status` (0 success, 1 failure, 2 not built).
+/// callback stores the process exit status in `status` (0 success, non-zero failure).
 
 void AddDoctorCommand(CLI::App& app, int& status);
 /// `nbv run CONFIG [--backend B] [--set k=v]... [--out DIR]` (run_command.cc, issue 6).
@@ -18,13 +18,11 @@ void AddSweepCommand(CLI::App& app, int& status);
 void AddRenderCommand(CLI::App& app, int& status);
 /// `nbv features --left L --right R [--calib C] --out F.csv` (features_command.cc).
 void AddFeaturesCommand(CLI::App& app, int& status);
+/// `nbv train --models M.yaml --out DB [...]` (train_command.cc).
+void AddTrainCommand(CLI::App& app, int& status);
 /// `nbv calibrate --left GLOB --right GLOB --board COLSxROWS --square M --out F.yaml`
 /// (calibrate_command.cc, issue 7).
 void AddCalibrateCommand(CLI::App& app, int& status);
 
-/// A subcommand whose implementation has not landed yet: it accepts any arguments,
-/// says so on stderr, and exits with status 2. It never reports success.
-void AddNotBuiltCommand(CLI::App& app, const std::string& name, const std::string& summary,
-                        const std::string& tracked_by, int& status);
 
 }  // namespace nbv::cli

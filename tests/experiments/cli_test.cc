@@ -111,21 +111,3 @@ TEST(NbvCli, UnknownSubcommandIsAnError) {
 }  // namespace
 }  // namespace nbv
 
-namespace nbv {
-namespace {
-
-// Subcommands whose implementation has not landed. Remove a name here when its issue
-// lands it (and add a test of what it does).
-class NotBuiltSubcommand : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(NotBuiltSubcommand, ExitsTwoAndNeverClaimsSuccess) {
-  const auto r = test::RunCommand(std::string(NBV_EXE) + " " + GetParam() + " some-arg --flag");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("not built"), std::string::npos) << r.output;
-}
-
-INSTANTIATE_TEST_SUITE_P(Cli, NotBuiltSubcommand,
-                         ::testing::Values("train"));
-
-}  // namespace
-}  // namespace nbv

@@ -3,6 +3,7 @@
 // trained on the simulator's training stage; RANSAC poses against the true poses.
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <random>
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "nbv/core/measurement_model.h"
 #include "nbv/core/model_matcher.h"
 #include "nbv/core/pose_hypothesis.h"
 #include "nbv/core/stereo_feature_extractor.h"
@@ -89,14 +91,19 @@ TEST_F(RenderedPerception, RansacPoseFromARenderedFrameIsWithinOneCentimetreAndT
   const Eigen::Isometry3d X_WC = CameraAround(X_WO, 2.0, 0.95);
   const Scene s = Render(0, X_WO, X_WC);
   const Measurement m = extractor_.Extract(s.frame, calib_);
-  const std::vector<PointCorrespondence> c = Correspondences(m, 0);
+  std::vector<FeatureMatch> matches;
+  const std::vector<PointCorrespondence> c = Correspondences(m, 0, &matches);
   ASSERT_GE(c.size(), 10u);
   std::mt19937_64 rng(1);
-  const std::vector<PoseHypothesis> h = EstimatePoseHypotheses(c, PoseRansacOptions{}, rng);
+  const std::vector<PoseHypothesis> h =
+      EstimatePoseHypotheses(m, matches, database_->model(0), PoseRansacOptions{}, rng);
   ASSERT_FALSE(h.empty());
   const Eigen::Isometry3d truth = X_WC.inverse() * X_WO;
   const double dt = (h[0].X_CO.translation() - truth.translation()).norm();
   const double dr = Eigen::AngleAxisd(h[0].X_CO.linear().transpose() * truth.linear()).angle();
+  std::cout << "RANSAC pose: " << h[0].inliers.size() << " inliers of " << c.size()
+            << " matches, translation error " << dt << " m, rotation error "
+            << dr * 180.0 / M_PI << " deg\n";
   EXPECT_LT(dt, 0.01) << "translation error (m); " << h[0].inliers.size() << " inliers of " << c.size();
   EXPECT_LT(dr, 2.0 * M_PI / 180.0) << "rotation error (rad)";
 }
@@ -128,6 +135,8 @@ TEST_F(RenderedPerception, TheFaceInViewIsRecognisedFromTheMatches) {
     std::mt19937_64 rng(2);
     const std::vector<PoseHypothesis> h = EstimatePoseHypotheses(c, PoseRansacOptions{}, rng);
     ASSERT_FALSE(h.empty()) << "azimuth " << azimuth;
+    std::cout << "azimuth " << azimuth << ": " << h[0].inliers.size() << " inliers, face "
+              << DominantFace(matches, h[0], database_->model(0)) << " (expected " << face << ")\n";
     EXPECT_EQ(DominantFace(matches, h[0], database_->model(0)), face) << "azimuth " << azimuth;
   }
 }
@@ -153,6 +162,8 @@ TEST_F(RenderedPerception, SharedFacesMatchAcrossModelsAndTheDistinguishingFaceD
       ++both;
       if ((it->second - database_->model(1).points_O[f.model_feature]).norm() < 0.01) ++same_place;
     }
+    std::cout << "shared face: " << to1.size() << " matches to box1, " << to2.size()
+              << " to box2; " << same_place << " of " << both << " common at the same place\n";
     ASSERT_GT(both, 15);
     EXPECT_GT(same_place, both * 9 / 10) << "a measured feature matches the same place on both models";
   }
@@ -163,10 +174,50 @@ TEST_F(RenderedPerception, SharedFacesMatchAcrossModelsAndTheDistinguishingFaceD
     std::vector<FeatureMatch> to1, to2;
     const auto c1 = Correspondences(m, 0, &to1);
     const auto c2 = Correspondences(m, 1, &to2);
+    std::cout << "distinguishing face: " << to1.size() << " matches to box1, " << to2.size()
+              << " to box2\n";
     ASSERT_GT(to1.size(), 20u);
     EXPECT_LT(to2.size(), to1.size() / 4) << "box2's +x face differs; matches " << to2.size()
                                           << " vs " << to1.size();
   }
+}
+
+// The core's measurement model p(D | X, M_i) (Eq. 2) fed with real features: at the true
+// pose, a view of a shared face explains box1 and box2 alike, a view of box1's own face
+// explains box1 far better -- what makes the model probabilities of Fig. 2 move.
+TEST_F(RenderedPerception, RealFeaturesDriveTheMeasurementModel) {
+  const Eigen::Isometry3d X_WO = Yaw(0.2, {0.02, 0.0, 0.0});
+  auto log_likelihoods = [&](double azimuth) {
+    const Eigen::Isometry3d X_WC = CameraAround(X_WO, azimuth, 1.0);
+    const Eigen::Isometry3d X_CO = X_WC.inverse() * X_WO;
+    const Measurement m = extractor_.Extract(Render(0, X_WO, X_WC).frame, calib_);
+    std::vector<double> ll;
+    for (int i = 0; i < 2; ++i) {
+      const MeasurementModel model(database_->model(i), MeasurementModelOptions{});
+      const std::vector<FeatureMatch> matches = matcher_->MatchModel(m, i);
+      const PreparedMeasurement prepared = model.Prepare(m, matches);
+      ll.push_back(model.LogLikelihood(prepared, X_CO));
+      if (matches.size() < 20) continue;  // nothing of this model in view: no pose information
+      // The true pose explains the data better than the object 5 cm off.
+      Eigen::Isometry3d off = X_CO;
+      off.translation() += Eigen::Vector3d(0.05, 0, 0);
+      EXPECT_GT(ll.back(), model.LogLikelihood(prepared, off)) << "model " << i;
+    }
+    std::cout << "azimuth " << azimuth << ": log p(D | X, box1) = " << ll[0]
+              << ", log p(D | X, box2) = " << ll[1] << "\n";
+    return ll;
+  };
+  // The -x face (shared): within 3 % of each other (measured 1.9 %, 42 nats of 2200).
+  // Not equal, although the shared features are identical in both databases: a few
+  // measured features match one model and not the other (shared-face features too rare
+  // in one model's training to be learned jointly; ratio tests that see the model's other
+  // features), and each match is worth ~12 nats. A belief that multiplies these per frame
+  // drifts; see the report to the integrator.
+  const std::vector<double> shared = log_likelihoods(M_PI + 0.1);
+  EXPECT_LT(std::abs(shared[0] - shared[1]), 0.03 * std::abs(shared[0]));
+  // The +x face (box1's own): box1 ahead by a wide margin (> 50 nats, i.e. odds > e^50).
+  const std::vector<double> own = log_likelihoods(0.1);
+  EXPECT_GT(own[0] - own[1], 50.0);
 }
 
 }  // namespace

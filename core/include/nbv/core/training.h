@@ -13,6 +13,7 @@
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_set.h"
 #include "nbv/core/stereo_feature_extractor.h"
+#include "nbv/core/synthetic_world.h"  // LookAt
 #include "nbv/core/training_stage.h"
 #include "nbv/core/view_table.h"
 
@@ -49,13 +50,40 @@ struct TrainingOptions {
   /// ... and their descriptors closer than this (L2, OpenCV SIFT scale), > 0.
   double merge_descriptor_distance = 250.0;
   /// A model feature must be seen in at least this many views, >= 1: drops one-off
-  /// noise features.
+  /// noise features. A feature learned jointly by several models counts the distinct
+  /// viewpoints it was seen from in any of them.
   int min_views_per_feature = 2;
+  /// Features that several models have -- the same place in O (merge_distance_m) and the
+  /// same look (merge_descriptor_distance), as on the box set's shared faces -- are learned
+  /// jointly: one point, one descriptor and one set of view-table statistics pooled over
+  /// the views of every model that has them, written identically into each of those
+  /// models. Then models that share the faces seen so far explain the data alike (up to
+  /// descriptor matching), and stay equally likely until a distinguishing face is seen
+  /// (paper Fig. 2); trained separately, training noise alone makes them differ by tens
+  /// of nats per frame. false: every model is learned on its own views only.
+  bool share_features_across_models = true;
 
-  ViewTableGrid view_table_grid;  ///< how the view tables catalogue relative poses
+  /// How the view tables catalogue relative poses. The default suits the default views:
+  /// 36 azimuth bins (10 degrees, one per azimuth), one elevation bin (a ring camera at
+  /// one height sees the object from one elevation) and one distance bin over
+  /// [0.7, 1.3] m, so each bin holds the 3 views of the 3 rings and its detection
+  /// probabilities are estimated from 3 looks (with independent pixel noise) instead of 1.
+  /// Bins that no training view falls in copy the nearest trained bin, so a grid finer than
+  /// the views only makes the database bigger; add elevation bins along with heights_m.
+  ViewTableGrid view_table_grid = DefaultTrainingGrid();
   /// Noise given to a view-table entry whose feature was seen only once in a bin, per axis
   /// of C (m), > 0. Otherwise the RMS training residual is used.
   Eigen::Vector3d default_sigma_C = Eigen::Vector3d::Constant(0.005);
+
+  static ViewTableGrid DefaultTrainingGrid() {
+    ViewTableGrid g;
+    g.num_azimuth = 36;
+    g.num_elevation = 1;
+    g.num_distance = 1;
+    g.min_distance_m = 0.7;
+    g.max_distance_m = 1.3;
+    return g;
+  }
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;
@@ -65,13 +93,9 @@ struct TrainingOptions {
 };
 
 /// The camera poses X_OC (left optical frame C in O) of the training views, in the order
-/// they are taken: distance-major, then height, then azimuth.
+/// they are taken: distance-major, then height, then azimuth. Each is LookAt (declared in
+/// synthetic_world.h: optical z to the target, image y as close to -z_O as possible).
 std::vector<Eigen::Isometry3d> TrainingViewpoints(const TrainingOptions& options);
-
-/// A camera pose X_OC at p_OC looking towards the point `target_O`, optical y axis as close
-/// to -z_O (down) as the direction allows (image upright). Throws std::invalid_argument when
-/// the camera would look straight up or down.
-Eigen::Isometry3d LookAt(const Eigen::Vector3d& p_OC, const Eigen::Vector3d& target_O);
 
 /// One stereo feature of one training view, brought into the object frame.
 struct TrainingObservation {
@@ -108,7 +132,7 @@ struct TrainingProgress {
   int view = 0;            ///< views done for this model (1..num_views)
   int num_views = 0;
   int view_features = 0;   ///< stereo features on the model in the last view
-  bool model_done = false; ///< true once per model, after merging
+  bool model_done = false; ///< true once per model, after all models' views were merged
   int model_features = 0;  ///< merged features of the model (when model_done)
 };
 using TrainingProgressCallback = std::function<void(const TrainingProgress&)>;
@@ -119,15 +143,19 @@ struct TrainingModelSummary {
   int views = 0;
   int observations = 0;     ///< stereo features inside the bounding box, over all views
   int merged_features = 0;  ///< features written to the database
+  int shared_features = 0;  ///< of which learned jointly with other models
   double median_views_per_feature = 0.0;
 };
 
 /// The training phase: for each model of `set`, shows it at options.X_WO on `stage`,
 /// moves the camera to every training viewpoint (X_WC = X_WO * X_OC, using the pose the
-/// stage reports it reached), extracts stereo features, brings them into O, merges them
-/// across views and builds the view table from the same views (relative pose X_CO of each
-/// view, which merged features were detected there, their residuals). The database records
-/// set.Fingerprint(). Deterministic: the same stage output gives the same database.
+/// stage reports it reached), extracts stereo features, brings them into O and merges them
+/// across views; then (share_features_across_models) groups features common to several
+/// models; and builds each model's view table from the training views (per bin of the
+/// relative pose X_CO: detection probability = detections / views, noise = RMS residual of
+/// the measured p_C against X_CO * p_O, pooled over the models sharing a feature). The
+/// database records set.Fingerprint(). Deterministic: the same stage output gives the same
+/// database.
 /// Throws std::invalid_argument for bad options or a set that fails Validate(), and
 /// std::runtime_error when a model yields no features (naming it).
 ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
