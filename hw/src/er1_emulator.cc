@@ -126,6 +126,11 @@ void Er1Emulator::DropReplyBytes(int count) {
   drop_bytes_ += count;
 }
 
+void Er1Emulator::DropCommandBytes(int count) {
+  std::lock_guard lock(mutex_);
+  drop_command_bytes_ += count;
+}
+
 void Er1Emulator::CorruptReplies(int count) {
   std::lock_guard lock(mutex_);
   corrupt_replies_ += count;
@@ -271,6 +276,10 @@ void Er1Emulator::Run() {
     }
     now = Clock::now();
     std::lock_guard lock(mutex_);
+    while (drop_command_bytes_ > 0 && !buffer.empty()) {
+      buffer.erase(buffer.begin());
+      --drop_command_bytes_;
+    }
     // Parse every complete packet; resynchronise byte by byte on garbage.
     while (buffer.size() >= 4) {
       if (buffer[2] != 0x00 || !IsKnownEr1Opcode(buffer[3])) {

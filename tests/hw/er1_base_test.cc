@@ -154,6 +154,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         WatchdogCase{"CorruptChecksum", [](Er1Emulator& e) { e.CorruptReplies(1); }, 0.0},
         WatchdogCase{"DroppedBytes", [](Er1Emulator& e) { e.DropReplyBytes(1); }, 0.0},
+        WatchdogCase{"DroppedCommandBytes", [](Er1Emulator& e) { e.DropCommandBytes(1); }, 0.0},
         WatchdogCase{"Stall", [](Er1Emulator& e) { e.Stall(0.6); }, 0.6},
         WatchdogCase{"DisconnectAndReplug", [](Er1Emulator& e) { e.Disconnect(0.3); }, 0.3}),
     [](const ::testing::TestParamInfo<WatchdogCase>& p) { return p.param.name; });

@@ -251,6 +251,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         FaultCase{"CorruptChecksum", Er1Fault::kChecksum, [](Er1Emulator& e) { e.CorruptReplies(1); }},
         FaultCase{"DroppedBytes", Er1Fault::kShortReply, [](Er1Emulator& e) { e.DropReplyBytes(3); }},
+        FaultCase{"DroppedCommandBytes", Er1Fault::kTimeout,
+                  [](Er1Emulator& e) { e.DropCommandBytes(1); }},
         FaultCase{"Stall", Er1Fault::kTimeout, [](Er1Emulator& e) { e.Stall(0.5); }},
         FaultCase{"Disconnect", Er1Fault::kDisconnected,
                   [](Er1Emulator& e) {

@@ -85,6 +85,9 @@ class Er1Emulator {
   // Fault injection.
   /// Drops the last `count` bytes of the next replies (a reply comes back short).
   void DropReplyBytes(int count);
+  /// Loses the next `count` bytes the driver sends (a command arrives mangled: the RCM
+  /// discards it and never replies).
+  void DropCommandBytes(int count);
   /// Corrupts the checksum byte of the next `count` replies.
   void CorruptReplies(int count);
   /// Stops reading and replying for `seconds`; commands sent meanwhile are executed
@@ -117,6 +120,7 @@ class Er1Emulator {
   std::vector<LoggedCommand> log_;
   int rejected_ = 0;
   int drop_bytes_ = 0;
+  int drop_command_bytes_ = 0;
   int corrupt_replies_ = 0;
   std::chrono::steady_clock::time_point stall_until_;
   bool disconnect_requested_ = false;
