@@ -158,6 +158,16 @@ class Bumblebee2Camera final : public StereoCamera {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+    // The DMA ring hands out the oldest frame: skip to the newest so a moving robot
+    // perceives where it is now.
+    while (frame->frames_behind > 0) {
+      dc1394_capture_enqueue(camera_, frame);
+      frame = nullptr;
+      if (dc1394_capture_dequeue(camera_, DC1394_CAPTURE_POLICY_WAIT, &frame) != DC1394_SUCCESS ||
+          frame == nullptr) {
+        Fail("dc1394_capture_dequeue failed");
+      }
+    }
     const double stamp = clock_->Now();
     StereoImagePair pair;
     try {
