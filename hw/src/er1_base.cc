@@ -123,6 +123,7 @@ void Er1Base::Fault(const std::string& message) noexcept {
   }
   follower_.Cancel();
   busy_ = false;
+  driver_.InhibitMotion();
   const std::string errors = driver_.StopNoThrow();
   stop_confirmed_ = errors.empty();
   if (stop_confirmed_) fault_->stop_sent = SteadyClock::now();
@@ -184,8 +185,11 @@ void Er1Base::WatchdogLoop() {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (sigint_installed_ && g_sigint.exchange(false)) {
-      // Stop without waiting for the state lock (the control loop may be mid-step).
+      // Stop without waiting for the state lock (the control loop may be mid-step: the
+      // inhibit keeps its next velocity command from overtaking this stop).
       const auto detected = SteadyClock::now();
+      fault_flag_ = true;
+      driver_.InhibitMotion();
       const std::string errors = driver_.StopNoThrow();
       {
         std::lock_guard lock(mutex_);
@@ -208,6 +212,8 @@ void Er1Base::WatchdogLoop() {
     }
     if (!fault_flag_ && NowNs() - heartbeat_ns_.load() > stall_ns) {
       const auto detected = SteadyClock::now();
+      fault_flag_ = true;
+      driver_.InhibitMotion();
       const std::string errors = driver_.StopNoThrow();
       std::lock_guard lock(mutex_);
       if (!fault_) {

@@ -110,6 +110,10 @@ void Er1Driver::SetWheelSpeeds(double left_mps, double right_mps) {
     right_mps *= limit / fastest;
   }
   std::lock_guard lock(mutex_);
+  if (inhibited_ && (left_mps != 0.0 || right_mps != 0.0)) {
+    throw Er1Error(Er1Fault::kProtocol, "ER-1 on '" + options_.serial.path +
+                                            "': motion inhibited after a safety stop");
+  }
   const struct {
     std::uint8_t axis;
     double speed;

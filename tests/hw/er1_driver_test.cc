@@ -184,6 +184,19 @@ TEST(Er1Driver, DriveLatchesSignedVelocitiesAndOdometryMatchesTheEmulatorsTicks)
   EXPECT_EQ(tail[7], (Er1Command{1, Er1Opcode::kReset, 0}));
 }
 
+TEST(Er1Driver, InhibitedMotionRefusesSpeedsButStillStops) {
+  Er1Emulator emulator;
+  Er1Driver driver(TestOptions(emulator));
+  driver.Initialize();
+  driver.SetWheelSpeeds(0.1, 0.1);
+  driver.InhibitMotion();
+  EXPECT_THROW(driver.SetWheelSpeeds(0.2, 0.2), Er1Error);
+  EXPECT_EQ(emulator.axis(1).active_velocity, driver.VelocityUnits(0.1, 1));  // unchanged
+  EXPECT_EQ(driver.StopNoThrow(), "");
+  EXPECT_TRUE(emulator.motors_stopped());
+  EXPECT_NO_THROW(driver.SetWheelSpeeds(0.0, 0.0));
+}
+
 TEST(Er1Driver, WheelSpeedsAreScaledTogetherToTheLimit) {
   Er1Emulator emulator;
   const Er1Options options = TestOptions(emulator);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -55,6 +56,11 @@ class Er1Driver {
   /// rest SETMOTORCMD and SETPROFILEMODE 1), SETVEL speed/metres_per_tick*sign, SETACCEL,
   /// then UPDATE both (Player's SetVelocity).
   void SetWheelSpeeds(double left_mps, double right_mps);
+  /// Latches a safety stop: from now on SetWheelSpeeds refuses non-zero speeds (throws
+  /// Er1Error(kProtocol)). Checked under the driver's lock, so a watchdog that calls this
+  /// and then StopNoThrow() cannot be overtaken by a control step already in flight.
+  void InhibitMotion() { inhibited_ = true; }
+  bool motion_inhibited() const { return inhibited_; }
   /// Player's stop: per axis RESETEVENTSTATUS, SETVEL 0, UPDATE, RESET. Throws on failure.
   void Stop();
   /// Best-effort stop that never throws: sends SETVEL 0 and UPDATE to both axes first (so a
@@ -81,6 +87,7 @@ class Er1Driver {
   mutable std::mutex mutex_;
   std::unique_ptr<SerialPort> port_;
   bool stopped_ = true;
+  std::atomic<bool> inhibited_{false};
 };
 
 }  // namespace nbv::hw
