@@ -197,6 +197,34 @@ TEST(Er1Watchdog, ExceptionInTheCallerStopsTheMotorsOnUnwind) {
   EXPECT_LT(latency_s, kStopDeadlineS);
 }
 
+// A clock that can be made to fail: an exception inside the control loop.
+class FailingClock final : public Clock {
+ public:
+  std::atomic<bool> fail{false};
+
+ private:
+  double DoNow() const override {
+    if (fail) throw std::runtime_error("test clock failed");
+    return 0.0;
+  }
+};
+
+TEST(Er1Watchdog, ExceptionInTheControlLoopStopsTheMotors) {
+  Er1Emulator emulator;
+  FailingClock clock;
+  Er1Base base(TestOptions(emulator), &clock);
+  base.Execute(LongAction());
+  ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 1.0));
+  clock.fail = true;
+  ASSERT_TRUE(WaitFor([&] { return base.fault().has_value(); }, 1.0));
+  ASSERT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 1.0));
+  const double latency_s = Seconds(*emulator.stopped_at() - base.fault()->detected);
+  std::cout << "[ latency ] control-loop exception: motors stopped " << latency_s * 1e3
+            << " ms after detection\n";
+  EXPECT_LT(latency_s, kStopDeadlineS);
+  EXPECT_EQ(base.fault()->message, "test clock failed");
+}
+
 TEST(Er1Watchdog, ReportedFaultStopsTheMotorsAndIsSticky) {
   Er1Emulator emulator;
   Er1Base base(TestOptions(emulator));
