@@ -92,6 +92,10 @@ Er1Base::~Er1Base() {
     busy_ = false;
   }
   wake_.notify_all();
+  // Stop at once (an exception may be unwinding past us); the inhibit keeps a control step
+  // in flight from restarting the motors before its thread is joined.
+  driver_.InhibitMotion();
+  driver_.StopNoThrow();
   if (control_.joinable()) control_.join();
   if (watchdog_.joinable()) watchdog_.join();
   // Shutting down always leaves the motors stopped (Player's Shutdown does the same).

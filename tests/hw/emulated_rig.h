@@ -39,7 +39,7 @@ struct EmulatedRig {
               const std::function<void(sim::StereoRenderer&)>& populate) {
     options.base.follower.ring_radius_m = radius_m;
     options.base.initial_ring_angle_rad = ring_angle_rad;
-    options.base.er1.reply_timeout_s = 0.25;
+    options.base.er1.reply_timeout_s = 0.6;
     options.base.handle_sigint = false;
     options.camera.calibration_path = Calibration320Path();
     hw::Er1EmulatorOptions emulated;

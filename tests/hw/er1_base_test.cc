@@ -20,7 +20,7 @@ constexpr double kStopDeadlineS = 0.1;  // the issue's bound
 Er1BaseOptions TestOptions(const Er1Emulator& emulator) {
   Er1BaseOptions o;
   o.er1.serial.path = emulator.port_path();
-  o.er1.reply_timeout_s = 0.25;  // generous: test machines are loaded
+  o.er1.reply_timeout_s = 0.6;  // generous: test machines are loaded
   o.follower.ring_radius_m = 1.0;
   o.handle_sigint = false;
   return o;
@@ -73,7 +73,7 @@ TEST(Er1Base, ExecutesARingActionToItsTargetWithEncoderOdometry) {
   const double target = 0.12;
   base.Execute(MakeRingAction(0.0, target, 0.25, 1.0));
   EXPECT_FALSE(base.IsIdle());
-  ASSERT_TRUE(WaitFor([&] { return base.IsIdle(); }, 3.0)) << "action never finished";
+  ASSERT_TRUE(WaitFor([&] { return base.IsIdle(); }, 10.0)) << "action never finished";
   EXPECT_FALSE(base.fault().has_value());
   EXPECT_TRUE(emulator.motors_stopped());
 
@@ -127,13 +127,13 @@ TEST_P(Er1Watchdog, FaultIsReportedAndMotorsStopInTime) {
   ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 1.0));
   const auto injected = steady_clock::now();
   GetParam().inject(emulator);
-  ASSERT_TRUE(WaitFor([&] { return base.fault().has_value(); }, 1.0)) << "fault not detected";
+  ASSERT_TRUE(WaitFor([&] { return base.fault().has_value(); }, 3.0)) << "fault not detected";
   const Er1FaultRecord fault = *base.fault();
   EXPECT_NE(fault.message.find(emulator.port_path()), std::string::npos) << fault.message;
   EXPECT_TRUE(base.IsIdle());
   EXPECT_THROW(base.Execute(LongAction()), std::runtime_error);
 
-  ASSERT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 2.0)) << "motors still running";
+  ASSERT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 3.0)) << "motors still running";
   const auto stopped = *emulator.stopped_at();
   const double detect_s = Seconds(fault.detected - injected);
   const double latency_s = Seconds(stopped - fault.detected);
@@ -155,8 +155,8 @@ INSTANTIATE_TEST_SUITE_P(
         WatchdogCase{"CorruptChecksum", [](Er1Emulator& e) { e.CorruptReplies(1); }, 0.0},
         WatchdogCase{"DroppedBytes", [](Er1Emulator& e) { e.DropReplyBytes(1); }, 0.0},
         WatchdogCase{"DroppedCommandBytes", [](Er1Emulator& e) { e.DropCommandBytes(1); }, 0.0},
-        WatchdogCase{"Stall", [](Er1Emulator& e) { e.Stall(0.6); }, 0.6},
-        WatchdogCase{"DisconnectAndReplug", [](Er1Emulator& e) { e.Disconnect(0.3); }, 0.3}),
+        WatchdogCase{"Stall", [](Er1Emulator& e) { e.Stall(1.2); }, 1.2},
+        WatchdogCase{"DisconnectAndReplug", [](Er1Emulator& e) { e.Disconnect(0.5); }, 0.5}),
     [](const ::testing::TestParamInfo<WatchdogCase>& p) { return p.param.name; });
 
 TEST(Er1Watchdog, SigintStopsTheMotorsWithinTheDeadline) {

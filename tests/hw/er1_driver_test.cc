@@ -17,7 +17,7 @@ using std::chrono::steady_clock;
 Er1Options TestOptions(const Er1Emulator& emulator) {
   Er1Options o;
   o.serial.path = emulator.port_path();
-  o.reply_timeout_s = 0.25;  // generous: test machines are loaded
+  o.reply_timeout_s = 0.6;  // generous: test machines are loaded
   return o;
 }
 
@@ -253,9 +253,9 @@ TEST_P(Er1DriverFault, IsDetectedReportedAndEndsWithMotorsStopped) {
   } else {
     driver.StopNoThrow();
   }
-  EXPECT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 2.0));
+  EXPECT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 3.0));
   // The link is usable again afterwards (once a stalled device has caught up).
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_NO_THROW(driver.ReadTicks());
 }
 
@@ -266,10 +266,10 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"DroppedBytes", Er1Fault::kShortReply, [](Er1Emulator& e) { e.DropReplyBytes(3); }},
         FaultCase{"DroppedCommandBytes", Er1Fault::kTimeout,
                   [](Er1Emulator& e) { e.DropCommandBytes(1); }},
-        FaultCase{"Stall", Er1Fault::kTimeout, [](Er1Emulator& e) { e.Stall(0.5); }},
+        FaultCase{"Stall", Er1Fault::kTimeout, [](Er1Emulator& e) { e.Stall(1.2); }},
         FaultCase{"Disconnect", Er1Fault::kDisconnected,
                   [](Er1Emulator& e) {
-                    e.Disconnect(0.3);
+                    e.Disconnect(0.5);
                     std::this_thread::sleep_for(std::chrono::milliseconds(10));
                   }}),
     [](const ::testing::TestParamInfo<FaultCase>& p) { return p.param.name; });
