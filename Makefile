@@ -33,8 +33,12 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The paper's first trial (experiments/configs/paper_box4.yaml) in simulation, headless;
+# trains the model database first when it is missing. Results and figures: runs/demo/.
 demo: build
 	$(NBV) doctor
+	rm -rf runs/demo
+	$(NBV) run experiments/configs/paper_box4.yaml --out runs/demo
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

@@ -6,7 +6,7 @@ models: ../../assets/models/box4/models.yaml
 database: ../../build/databases/box4.nbvdb   # built by `nbv train` (or `nbv run`) if missing
 true_model: box2
 seed: 1
-duration_s: 300
+duration_s: 120   # the paper's trial ran ~250 s; --set duration_s=300 for that
 backend: sim
 
 camera:

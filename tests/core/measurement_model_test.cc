@@ -33,6 +33,9 @@ MeasurementModelOptions Options() {
   o.outlier_probability = 0.1;
   o.clutter_density_per_m3 = 2.0;
   o.min_detect_probability = 0.02;
+  // The hand computations below are of the asymmetric outlier model; the symmetric one
+  // (the default) has its own test.
+  o.symmetric_outliers = false;
   return o;
 }
 
@@ -74,6 +77,28 @@ TEST(MeasurementModel, LogLikelihoodMatchesHandComputation) {
   const MeasurementModel plain(c.db.model(0), no_negative);
   EXPECT_NEAR(plain.LogLikelihood(plain.Prepare(c.m, {{0, 0, 0.0f}}), c.X_CO),
               std::log(0.9 * gauss + 0.2) + std::log(2.0), kFloatTol);
+}
+
+TEST(MeasurementModel, SymmetricOutliersMatchHandComputationAndMakeWrongMatchesFree) {
+  Case c;
+  MeasurementModelOptions o = Options();
+  o.symmetric_outliers = true;
+  const MeasurementModel mm(c.db.model(0), o);
+  const double det = 2e-4 * 5e-4 * 1e-3;
+  const double gauss = std::exp(-0.45) / std::sqrt(std::pow(2 * M_PI, 3) * det);
+  // matched: log((1 - eps) (P/(1-P)) N + eps c) with P = 0.8; unmatched: log(eps c).
+  const double expected = std::log(0.9 * (0.8 / 0.2) * gauss + 0.1 * 2.0) +
+                          std::log(0.2) + std::log(0.5)  // misses of f0 and f1
+                          + std::log(0.1 * 2.0);         // the clutter point
+  EXPECT_NEAR(mm.LogLikelihood(mm.Prepare(c.m, {{0, 0, 0.0f}}), c.X_CO), expected, kFloatTol);
+  // A wrong match (5 m off) scores what no match scores: it cannot tell models apart.
+  c.m.features[0].p_C += Eigen::Vector3d(5.0, 0, 0);
+  const double wrong = mm.LogLikelihood(mm.Prepare(c.m, {{0, 0, 0.0f}}), c.X_CO);
+  const double none = mm.LogLikelihood(mm.Prepare(c.m, {}), c.X_CO);
+  EXPECT_NEAR(wrong, none, 1e-9);
+  EXPECT_NEAR(mm.ClutterOnlyLogLikelihood(mm.Prepare(c.m, {})), 2 * std::log(0.2), 1e-12);
+  o.outlier_probability = 0.0;
+  EXPECT_THROW(MeasurementModel(c.db.model(0), o), std::invalid_argument);
 }
 
 TEST(MeasurementModel, NegativeInformationPenalisesPredictedButUnseenFeatures) {

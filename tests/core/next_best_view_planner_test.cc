@@ -64,6 +64,8 @@ std::unique_ptr<NextBestViewPlanner> MakePlanner(const ModelDatabase& db, Mode m
   MultiModelTrackerOptions to;
   to.filter.num_particles = particles;
   to.seed = 3;
+  // The outlier model the fast path's tolerances were established with (see notes).
+  to.measurement.symmetric_outliers = false;
   return std::make_unique<NextBestViewPlanner>(db, std::make_unique<RingActionSpace>(ring), po, to);
 }
 

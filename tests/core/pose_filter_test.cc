@@ -116,7 +116,8 @@ TEST(PoseFilter, InitialisesItselfFromTheFirstMeasurement) {
   Measurement nothing = m;
   const double ll = g.Update(nothing, {}, Camera());
   EXPECT_FALSE(g.initialized());
-  EXPECT_NEAR(ll, m.features.size() * std::log(MeasurementModelOptions{}.clutter_density_per_m3),
+  const MeasurementModelOptions mo;  // symmetric outliers: an unmatched point is eps * c
+  EXPECT_NEAR(ll, m.features.size() * std::log(mo.outlier_probability * mo.clutter_density_per_m3),
               1e-9);
 }
 
