@@ -1,8 +1,8 @@
 // nbv train: the training phase (paper Sec. IV-A) on the simulator's training stage.
 //
-// Until the experiment-config loader lands, `nbv train` takes the model set and the
-// training viewpoints as flags; `nbv train CONFIG` (an experiment YAML) is to be wired by
-// the integrator to the same TrainingOptions.
+// `nbv train CONFIG [--set k=v]... [--out DB]` trains from an experiment config (its model
+// set, `training:` viewpoints and `sim:` scene) into its `database:` (or --out);
+// `nbv train --models M.yaml --out DB [flags]` takes the model set and viewpoints as flags.
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +18,8 @@
 
 #include "commands.h"
 #include "nbv/core/training.h"
+#include "nbv/experiments/experiment_config.h"
+#include "nbv/experiments/experiment_runner.h"
 #include "nbv/experiments/model_set_yaml.h"
 #include "nbv/sim/sim_backend.h"
 #include "nbv/sim/sim_options.h"
@@ -26,6 +28,8 @@ namespace nbv::cli {
 namespace {
 
 struct TrainArgs {
+  std::string config_path;
+  std::vector<std::string> overrides;
   std::string models_path;
   std::string out_path;
   std::string calib_path;
@@ -108,9 +112,13 @@ void AddTrainCommand(CLI::App& app, int& status) {
       "Training phase: show each model of a model set to the simulated stereo camera from "
       "many viewpoints and write the model database (features + view tables)");
   auto args = std::make_shared<TrainArgs>();
-  sub->add_option("--models", args->models_path, "Model-set YAML (e.g. assets/models/box4/models.yaml)")
-      ->required();
-  sub->add_option("--out", args->out_path, "Model database file to write")->required();
+  sub->add_option("config", args->config_path,
+                  "Experiment config (YAML): train its model set into its database")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--set", args->overrides, "With CONFIG: override a key, dotted.key=value");
+  auto* models = sub->add_option("--models", args->models_path,
+                                 "Model-set YAML (e.g. assets/models/box4/models.yaml)");
+  sub->add_option("--out", args->out_path, "Model database file to write (CONFIG: default its database)");
   sub->add_option("--calib", args->calib_path,
                   "Stereo calibration YAML (default: the BumbleBee2 at 320x240)");
   sub->add_option("--azimuths", args->options.num_azimuths, "Views round the object per ring")
@@ -131,7 +139,25 @@ void AddTrainCommand(CLI::App& app, int& status) {
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "Seed of the rendering noise")->capture_default_str();
   sub->add_flag("--quiet", args->quiet, "No progress on stderr");
-  sub->callback([args, &status] { status = RunTrain(*args); });
+  sub->callback([args, models, &status] {
+    if (args->config_path.empty() == models->empty()) {
+      throw std::runtime_error("nbv train: give either an experiment CONFIG or --models (with --out)");
+    }
+    if (args->config_path.empty()) {
+      if (args->out_path.empty()) throw std::runtime_error("nbv train: --models needs --out DB");
+      status = RunTrain(*args);
+      return;
+    }
+    const experiments::ExperimentConfig c =
+        experiments::LoadExperimentConfig(args->config_path, args->overrides);
+    const std::string out = args->out_path.empty() ? c.database_path : args->out_path;
+    const ModelDatabase db = experiments::TrainDatabase(c, out, !args->quiet);
+    int features = 0;
+    for (const ModelEntry& m : db.models()) features += m.num_features();
+    std::cout << "nbv train: " << db.num_models() << " models, " << features
+              << " features written to " << out << "\n";
+    status = 0;
+  });
 }
 
 }  // namespace nbv::cli

@@ -67,11 +67,6 @@ class RunRecorder final : public AgentObserver {
   std::vector<DecisionRecord> decisions_;
 };
 
-TrainingOptions TrainingOptionsFor(const ExperimentConfig& config) {
-  TrainingOptions t = config.training;
-  return t;
-}
-
 }  // namespace
 
 std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config) {
@@ -86,17 +81,8 @@ std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config) {
   throw std::runtime_error("unknown backend");
 }
 
-ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose) {
-  const std::string stale = DatabaseStaleReason(config.database_path, config.model_set);
-  if (!stale.empty() && verbose) {
-    std::cerr << "nbv: training the model database (" << stale << ")\n";
-  }
-  if (!stale.empty() && config.backend != BackendKind::kSim) {
-    throw std::runtime_error("model database '" + config.database_path + "': " + stale +
-                             "; train it first (nbv train) — automatic training runs in "
-                             "simulation only");
-  }
-  fs::create_directories(fs::absolute(config.database_path).parent_path());
+ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& out_path,
+                            bool verbose) {
   auto progress = [verbose](const TrainingProgress& p) {
     if (!verbose) return;
     if (p.model_done) {
@@ -108,17 +94,30 @@ ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose) {
                 << p.view_features << " features" << std::flush;
     }
   };
-  ModelDatabase database = LoadOrTrainModelDatabase(
-      config.database_path, config.model_set,
-      [&config] {
-        // Training views without pixel noise: shared faces then render identically for
-        // every model and train to the same features.
-        sim::SimOptions clean = config.sim;
-        clean.pixel_noise_sigma = 0.0;
-        return sim::MakeSimTrainingStage(clean);
-      },
-      TrainingOptionsFor(config),
-      progress);
+  // Training views without pixel noise: shared faces then render identically for every
+  // model and train to the same features.
+  sim::SimOptions clean = config.sim;
+  clean.pixel_noise_sigma = 0.0;
+  std::unique_ptr<TrainingStage> stage = sim::MakeSimTrainingStage(clean);
+  ModelDatabase database = TrainModelDatabase(config.model_set, *stage, config.training, progress);
+  const fs::path parent = fs::absolute(out_path).parent_path();
+  fs::create_directories(parent);
+  database.Save(out_path);
+  return database;
+}
+
+ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose) {
+  const std::string stale = DatabaseStaleReason(config.database_path, config.model_set);
+  if (!stale.empty() && verbose) {
+    std::cerr << "nbv: training the model database (" << stale << ")\n";
+  }
+  if (!stale.empty() && config.backend != BackendKind::kSim) {
+    throw std::runtime_error("model database '" + config.database_path + "': " + stale +
+                             "; train it first (nbv train) — automatic training runs in "
+                             "simulation only");
+  }
+  ModelDatabase database = stale.empty() ? ModelDatabase::Load(config.database_path)
+                                         : TrainDatabase(config, config.database_path, verbose);
   // Faces shared between models were trained separately: give them identical view-table
   // statistics before any filter copies them, so that sampling noise of the training views
   // cannot favour one model when only shared faces are seen.

@@ -1,5 +1,6 @@
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -111,3 +112,28 @@ TEST(NbvCli, UnknownSubcommandIsAnError) {
 }  // namespace
 }  // namespace nbv
 
+
+namespace nbv {
+namespace {
+
+TEST(NbvCli, TrainFromAnExperimentConfigWritesItsDatabase) {
+  const std::string db = std::string(NBV_BINARY_DIR) + "/test_runs/train_from_config.nbvdb";
+  std::remove(db.c_str());
+  const auto r = test::RunCommand(std::string(NBV_EXE) + " train " + NBV_SOURCE_DIR +
+                                  "/experiments/configs/paper_box4.yaml --quiet --set training.views=4"
+                                  " --set training.distances_m=[1.0] --out " + db);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("4 models"), std::string::npos) << r.output;
+  FILE* f = std::fopen(db.c_str(), "rb");
+  ASSERT_NE(f, nullptr) << db;
+  std::fclose(f);
+}
+
+TEST(NbvCli, TrainNeedsAConfigOrAModelSet) {
+  const auto r = test::RunCommand(std::string(NBV_EXE) + " train --out /tmp/x.nbvdb");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("CONFIG or --models"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace nbv

@@ -31,6 +31,12 @@ struct RunOutcome {
 /// Throws std::runtime_error naming the backend when it cannot be created.
 std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config);
 
+/// The training phase for the config's model set, on the simulator's training stage with
+/// noise-free views and config.training's viewpoints; saved to `out_path`. Progress on
+/// stderr when `verbose`.
+ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& out_path,
+                            bool verbose);
+
 /// The trained model database for the config's model set: loaded from
 /// config.database_path when it was built from this model set, otherwise trained on the
 /// config's backend (the simulator's training stage) and saved there first.
