@@ -22,6 +22,8 @@ planner:
   particles: 500
 
 sim:
+  object:
+    yaw_rad: 3.14159   # the distinguishing (+x) face looks away from the robot at the start
   operator:
     policy: adversarial
     max_turn_rate_radps: 0.15
