@@ -138,13 +138,24 @@ void ReadTraining(ConfigReader r, ExperimentConfig& c) {
   }
 }
 
-void ReadHw(ConfigReader r, HwConfig& h) {
-  h.er1_port = r.String("er1_port", h.er1_port);
-  h.er1_baud = r.Integer("er1_baud", h.er1_baud, 1200, 4000000);
-  h.metres_per_tick = r.Number("metres_per_tick", h.metres_per_tick, 1e-9, 1e-3);
-  h.camera_calibration = r.Path("camera_calibration", h.camera_calibration);
-  h.left_is_first_half = r.Bool("left_is_first_half", h.left_is_first_half);
-  h.camera_index = r.Integer("camera_index", h.camera_index, 0, 63);
+void ReadHw(ConfigReader r, ExperimentConfig& c) {
+  hw::HwBackendOptions& h = c.hw;
+  hw::Er1Options& er1 = h.base.er1;
+  er1.serial.path = r.String("er1_port", er1.serial.path);
+  er1.serial.baud = r.Integer("er1_baud", er1.serial.baud, 1200, 4000000);
+  er1.serial.toggle_dtr = r.Bool("er1_toggle_dtr", er1.serial.toggle_dtr);
+  er1.metres_per_tick = r.Number("metres_per_tick", er1.metres_per_tick, 1e-9, 1e-3);
+  er1.left_sign = r.Integer("left_sign", er1.left_sign, -1, 1);
+  er1.right_sign = r.Integer("right_sign", er1.right_sign, -1, 1);
+  er1.reply_timeout_s = r.Number("reply_timeout_s", er1.reply_timeout_s, 1e-3, 10.0);
+  h.base.initial_ring_angle_rad = r.Number("start_angle_rad", h.base.initial_ring_angle_rad, -1e6, 1e6);
+  h.base.follower.ring_radius_m = c.ring_radius_m;
+  h.camera.calibration_path = r.Path("camera_calibration", c.calibration_path);
+  h.camera.first_half_is_left = r.Bool("first_half_is_left", h.camera.first_half_is_left);
+  h.camera.bayer_tile = r.Choice("bayer_tile", h.camera.bayer_tile,
+                                 {"auto", "RGGB", "GBRG", "GRBG", "BGGR", "mono"});
+  h.camera_height_m = r.Number("camera_height_m", h.camera_height_m, 0.05, 3.0);
+  h.camera_pitch_down_rad = r.Number("camera_pitch_down_rad", h.camera_pitch_down_rad, -1.2, 1.2);
   r.Finish();
 }
 
@@ -211,7 +222,7 @@ ExperimentConfig LoadExperimentConfig(const std::string& path,
   c.sim.camera_rate_hz = c.camera_rate_hz;
   ReadSim(r.Sub("sim"), c.sim);
   ReadTraining(r.Sub("training"), c);
-  ReadHw(r.Sub("hw"), c.hw);
+  ReadHw(r.Sub("hw"), c);
   {
     ConfigReader rep = r.Sub("replay");
     c.replay_dir = rep.Path("dir", "");
@@ -236,6 +247,13 @@ ExperimentConfig LoadExperimentConfig(const std::string& path,
       c.sim.Validate();
     } catch (const std::invalid_argument& e) {
       r.Fail("sim", e.what());
+    }
+  }
+  if (c.backend == BackendKind::kHw) {
+    try {
+      c.hw.Validate();
+    } catch (const std::invalid_argument& e) {
+      r.Fail("hw", e.what());
     }
   }
   if (c.backend == BackendKind::kReplay && c.replay_dir.empty()) {

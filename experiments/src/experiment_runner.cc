@@ -13,6 +13,7 @@
 #include "nbv/core/stereo_feature_extractor.h"
 #include "nbv/core/training.h"
 #include "nbv/experiments/run_directory.h"
+#include "nbv/hw/hw_backend.h"
 #include "nbv/sim/sim_backend.h"
 
 namespace nbv::experiments {
@@ -74,7 +75,7 @@ std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config) {
     case BackendKind::kSim:
       return sim::MakeSimBackend(config.sim);
     case BackendKind::kHw:
-      throw std::runtime_error("backend 'hw' is not wired into nbv run yet (issue 7)");
+      return hw::MakeHwBackend(config.hw);
     case BackendKind::kReplay:
       throw std::runtime_error("backend 'replay' is not wired into nbv run yet (issue 7)");
   }

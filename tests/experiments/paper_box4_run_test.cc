@@ -96,3 +96,23 @@ TEST(PaperBox4, BadOverrideIsAnErrorNamingTheKey) {
 
 }  // namespace
 }  // namespace nbv
+
+namespace nbv {
+namespace {
+
+// The same config on the hardware backend, on a machine without a BumbleBee2: a clear
+// error naming the camera, no run left half-written as finished.
+TEST(PaperBox4, HardwareBackendWithoutACameraFailsNamingTheCamera) {
+  const fs::path out = fs::path(NBV_BINARY_DIR) / "test_runs" / "paper_box4_hw";
+  fs::remove_all(out);
+  const auto r = test::RunCommand(std::string(NBV_EXE) + " run " + Config() +
+                                  " --backend hw --quiet --no-figures --out " + out.string() +
+                                  " --set database=" + Database() +
+                                  " --set hw.er1_port=/nonexistent/ttyUSB9");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("camera"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+}  // namespace
+}  // namespace nbv

@@ -11,6 +11,7 @@
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/stereo_calibration.h"
 #include "nbv/core/training.h"
+#include "nbv/hw/hw_backend.h"
 #include "nbv/sim/sim_options.h"
 
 namespace nbv::experiments {
@@ -34,16 +35,6 @@ struct PlannerConfig {
   MultiModelTrackerOptions tracker;  ///< particles, noise, matcher, probability floor
 };
 
-/// hw: — the hardware backend (read only when running on hardware).
-struct HwConfig {
-  std::string er1_port = "/dev/ttyUSB0";
-  int er1_baud = 230400;
-  double metres_per_tick = 5.8351e-6;
-  std::string camera_calibration;  ///< stereo calibration written by `nbv calibrate`
-  bool left_is_first_half = true;  ///< which deinterlaced half is the left camera
-  int camera_index = 0;            ///< which 1394 camera when several are on the bus
-};
-
 /// A whole experiment, loaded from one YAML file (experiments/configs/*.yaml). The same
 /// file runs on every backend: `sim:` is read only in simulation, `hw:` only on hardware.
 struct ExperimentConfig {
@@ -63,7 +54,7 @@ struct ExperimentConfig {
   PlannerConfig planner;
   TrainingOptions training;   ///< the training phase (when the database must be built)
   sim::SimOptions sim;        ///< complete simulator options (model set, seed, ring, camera)
-  HwConfig hw;
+  hw::HwBackendOptions hw;   ///< the robot and camera on hardware (hw: section)
 };
 
 /// Loads `path`, applying each "dotted.key=value" of `overrides` first (as `nbv run --set`),
