@@ -51,6 +51,7 @@ void ReadPlanner(ConfigReader r, PlannerConfig& p) {
   MeasurementModelOptions& m = p.tracker.measurement;
   m.outlier_probability = r.Number("outlier_probability", m.outlier_probability, 0.0, 0.99);
   m.model_point_sigma_m = r.Number("model_point_sigma_m", m.model_point_sigma_m, 0.0, 1.0);
+  m.negative_information = r.Bool("negative_information", m.negative_information);
   const std::string matcher = r.Choice("matcher", "best_bin_first", {"best_bin_first", "brute_force"});
   p.tracker.matcher.method = matcher == "best_bin_first" ? ModelMatcherOptions::Method::kBestBinFirst
                                                         : ModelMatcherOptions::Method::kBruteForce;

@@ -44,12 +44,13 @@ class ExperimentConfigTest : public ::testing::Test {
 
 TEST_F(ExperimentConfigTest, DefaultsAndValuesReachTheSimOptions) {
   const ExperimentConfig c = LoadExperimentConfig(Write(
-      "true_model: b\nseed: 7\nring: {radius_m: 1.2}\nplanner: {particles: 50}\n"
+      "true_model: b\nseed: 7\nring: {radius_m: 1.2}\nplanner: {particles: 50, negative_information: false}\n"
       "sim: {operator: {policy: random_walk}, object: {position: [0.1, 0.0, 0]}}\n"));
   EXPECT_EQ(c.true_model, 1);
   EXPECT_EQ(c.seed, 7u);
   EXPECT_EQ(c.planner.tracker.filter.num_particles, 50);
   EXPECT_EQ(c.planner.nbv.seed, 7u);
+  EXPECT_FALSE(c.planner.tracker.measurement.negative_information);
   EXPECT_EQ(c.planner.kind, "information_gain");
   EXPECT_EQ(c.sim.seed, 7u);
   EXPECT_EQ(c.sim.true_model_index, 1);
