@@ -45,6 +45,27 @@ std::mutex& FlannSeedMutex() {
   static std::mutex m;
   return m;
 }
+// A Best-Bin-First (or brute-force) matcher over `descriptors`, trained reproducibly.
+cv::Ptr<cv::DescriptorMatcher> MakeTrainedMatcher(const ModelMatcherOptions& options,
+                                                  const cv::Mat& descriptors, unsigned seed) {
+  cv::Ptr<cv::DescriptorMatcher> matcher;
+  if (options.method == ModelMatcherOptions::Method::kBruteForce) {
+    matcher = cv::makePtr<cv::BFMatcher>(cv::NORM_L2, false);
+  } else {
+    matcher = cv::makePtr<cv::FlannBasedMatcher>(
+        cv::makePtr<cv::flann::KDTreeIndexParams>(1),
+        cv::makePtr<cv::flann::SearchParams>(options.max_checks, 0.0f, true));
+  }
+  if (descriptors.rows > 0) {
+    matcher->add(std::vector<cv::Mat>{descriptors});
+    std::lock_guard<std::mutex> lock(FlannSeedMutex());
+    std::srand(seed);
+    cv::theRNG().state = seed;
+    matcher->train();
+  }
+  return matcher;
+}
+
 }  // namespace
 
 ModelMatcher::ModelMatcher(const ModelDatabase& database, const ModelMatcherOptions& options)
@@ -54,21 +75,8 @@ ModelMatcher::ModelMatcher(const ModelDatabase& database, const ModelMatcherOpti
   for (int i = 0; i < database.num_models(); ++i) {
     const ModelEntry& m = database.model(i);
     impl_->num_features.push_back(m.num_features());
-    cv::Ptr<cv::DescriptorMatcher> matcher;
-    if (options_.method == ModelMatcherOptions::Method::kBruteForce) {
-      matcher = cv::makePtr<cv::BFMatcher>(cv::NORM_L2, false);
-    } else {
-      matcher = cv::makePtr<cv::FlannBasedMatcher>(
-          cv::makePtr<cv::flann::KDTreeIndexParams>(1),
-          cv::makePtr<cv::flann::SearchParams>(options_.max_checks, 0.0f, true));
-    }
-    if (m.num_features() > 0) {
-      matcher->add(std::vector<cv::Mat>{m.descriptors});
-      std::lock_guard<std::mutex> lock(FlannSeedMutex());
-      std::srand(options_.seed + static_cast<unsigned>(i));
-      cv::theRNG().state = options_.seed + static_cast<unsigned>(i);
-      matcher->train();
-    }
+    cv::Ptr<cv::DescriptorMatcher> matcher =
+        MakeTrainedMatcher(options_, m.descriptors, options_.seed + static_cast<unsigned>(i));
     impl_->matchers.push_back(matcher);
   }
 }
@@ -159,21 +167,8 @@ void ModelMatcher::UseIdentities(const std::vector<std::vector<int>>& identity) 
       }
     }
   }
-  cv::Ptr<cv::DescriptorMatcher> matcher;
-  if (options_.method == ModelMatcherOptions::Method::kBruteForce) {
-    matcher = cv::makePtr<cv::BFMatcher>(cv::NORM_L2, false);
-  } else {
-    matcher = cv::makePtr<cv::FlannBasedMatcher>(
-        cv::makePtr<cv::flann::KDTreeIndexParams>(1),
-        cv::makePtr<cv::flann::SearchParams>(options_.max_checks, 0.0f, true));
-  }
-  matcher->add(std::vector<cv::Mat>{representatives});
-  {
-    std::lock_guard<std::mutex> lock(FlannSeedMutex());
-    std::srand(options_.seed + 7919u);
-    cv::theRNG().state = options_.seed + 7919u;
-    matcher->train();
-  }
+  cv::Ptr<cv::DescriptorMatcher> matcher =
+      MakeTrainedMatcher(options_, representatives, options_.seed + 7919u);
   impl_->identity_matcher = matcher;
   impl_->num_identities = n;
 }

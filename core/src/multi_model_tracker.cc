@@ -230,16 +230,7 @@ void MultiModelTracker::SharedResample() {
   for (double v : q) sum_sq += v * v;
   if (1.0 / sum_sq >= options_.filter.resample_ess_fraction * static_cast<double>(n)) return;
   // Systematic resampling from q; each model's weights become bel_i / q at the draws.
-  std::uniform_real_distribution<double> u(0.0, 1.0 / static_cast<double>(n));
-  double pointer = u(shared_rng_);
-  double cumulative = q[0];
-  size_t j = 0;
-  std::vector<size_t> index(n);
-  for (size_t k = 0; k < n; ++k) {
-    while (pointer > cumulative && j < n - 1) cumulative += q[++j];
-    index[k] = j;
-    pointer += 1.0 / static_cast<double>(n);
-  }
+  const std::vector<int> index = PoseFilter::SystematicResample(q, static_cast<int>(n), shared_rng_);
   std::vector<Pose6> support(n);
   for (size_t k = 0; k < n; ++k) support[k] = filters_[0].particles()[index[k]];
   for (int i = 0; i < n_models; ++i) {

@@ -193,19 +193,28 @@ bool PoseFilter::CheckLostAndReinitialize(const Measurement& measurement,
   return true;
 }
 
-void PoseFilter::Resample() {
-  // Systematic resampling: one uniform draw, n evenly spaced pointers.
-  const int n = static_cast<int>(particles_.size());
+std::vector<int> PoseFilter::SystematicResample(const std::vector<double>& weights, int n,
+                                                std::mt19937_64& rng) {
+  NBV_DEMAND(!weights.empty() && n > 0, "SystematicResample needs weights and n > 0");
   std::uniform_real_distribution<double> u(0.0, 1.0 / n);
-  double pointer = u(rng_);
-  double cumulative = weights_[0];
+  double pointer = u(rng);
+  double cumulative = weights[0];
+  const int last = static_cast<int>(weights.size()) - 1;
   int j = 0;
-  std::vector<Pose6> out(n);
+  std::vector<int> index(n);
   for (int i = 0; i < n; ++i) {
-    while (pointer > cumulative && j < n - 1) cumulative += weights_[++j];
-    out[i] = particles_[j];
+    while (pointer > cumulative && j < last) cumulative += weights[++j];
+    index[i] = j;
     pointer += 1.0 / n;
   }
+  return index;
+}
+
+void PoseFilter::Resample() {
+  const int n = static_cast<int>(particles_.size());
+  std::vector<Pose6> out(n);
+  const std::vector<int> index = SystematicResample(weights_, n, rng_);
+  for (int i = 0; i < n; ++i) out[i] = particles_[index[i]];
   particles_ = std::move(out);
   weights_.assign(n, 1.0 / n);
 }

@@ -99,6 +99,11 @@ class PoseFilter {
   const PoseFilterOptions& options() const { return options_; }
   std::mt19937_64& rng() { return rng_; }
 
+  /// Systematic resampling: n indices drawn from the normalised `weights` with one uniform
+  /// draw and n evenly spaced pointers (low variance; used by every resampler here).
+  static std::vector<int> SystematicResample(const std::vector<double>& weights, int n,
+                                             std::mt19937_64& rng);
+
   /// One random-walk step of `dt_s` applied to `pose` (the motion model of Predict).
   static Pose6 RandomWalk(const Pose6& pose, double dt_s, const PoseFilterOptions& options,
                           std::mt19937_64& rng);
