@@ -32,6 +32,23 @@ def value(row, key):
     return float(text) if text not in ("", None) else math.nan
 
 
+def wrap(a):
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+def unwrap(values):
+    out, offset, prev = [], 0.0, None
+    for v in values:
+        if math.isnan(v):
+            out.append(v)
+            continue
+        if prev is not None:
+            offset -= 2 * math.pi * round((v + offset - prev) / (2 * math.pi))
+        prev = v + offset
+        out.append(prev)
+    return out
+
+
 def model_names(header):
     return [k[2:] for k in header if k.startswith("p_")]
 
@@ -54,6 +71,10 @@ def fig2(run_dir, frames, decisions, summary):
         ax = axes[i // 3][i % 3]
         est = [value(r, f"{true_model}_{key}") for r in frames]
         ref = [value(r, f"true_{key}") for r in frames]
+        if i >= 3:  # angles: plot continuously, not wrapped at +-pi
+            ref = unwrap(ref)
+            est = [e if math.isnan(e) or math.isnan(r) else r + wrap(e - r)
+                   for e, r in zip(est, ref)] if not all(math.isnan(v) for v in ref) else unwrap(est)
         ax.plot(t, est, "b-", lw=1.2, label="estimate")
         if not all(math.isnan(v) for v in ref):
             ax.plot(t, ref, "r:", lw=1.5, label="reference")
