@@ -1,5 +1,7 @@
 #include "nbv/core/model_set.h"
 
+#include "binary_io.h"
+
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -11,31 +13,17 @@
 namespace nbv {
 namespace {
 
-// FNV-1a, 64 bit: stable across runs and machines (std::hash is not).
-class Fnv1a {
- public:
-  void Add(const void* data, size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i) {
-      hash_ ^= p[i];
-      hash_ *= 1099511628211ull;
-    }
-  }
-  void Add(const std::string& s) { Add(s.data(), s.size() + 1); }
-  void Add(double d) {
-    std::ostringstream os;
-    os << std::setprecision(17) << d;
-    Add(os.str());
-  }
-  std::string Hex() const {
-    std::ostringstream os;
-    os << std::hex << std::setw(16) << std::setfill('0') << hash_;
-    return os.str();
-  }
+// The fingerprint's input: each field as text with a terminating NUL, in order.
+void Append(std::string& bytes, const std::string& text) {
+  bytes.append(text);
+  bytes.push_back('\0');
+}
 
- private:
-  std::uint64_t hash_ = 1469598103934665603ull;
-};
+void Append(std::string& bytes, double value) {
+  std::ostringstream os;
+  os << std::setprecision(17) << value;
+  Append(bytes, os.str());
+}
 
 }  // namespace
 
@@ -73,16 +61,19 @@ void ModelSet::Validate() const {
 }
 
 std::string ModelSet::Fingerprint() const {
-  Fnv1a h;
+  // FNV-1a (internal::Fnv1a64): stable across runs and machines, unlike std::hash.
+  std::string bytes;
   for (const ModelSpec& m : models) {
-    h.Add(m.name);
-    for (int k = 0; k < 3; ++k) h.Add(m.size_m[k]);
-    h.Add(m.prior);
+    Append(bytes, m.name);
+    for (int k = 0; k < 3; ++k) Append(bytes, m.size_m[k]);
+    Append(bytes, m.prior);
     std::ifstream in(m.mesh_path, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    h.Add(bytes);
+    Append(bytes, std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
   }
-  return h.Hex();
+  std::ostringstream os;
+  os << std::hex << std::setw(16) << std::setfill('0')
+     << internal::Fnv1a64(bytes.data(), bytes.size());
+  return os.str();
 }
 
 }  // namespace nbv
