@@ -79,6 +79,8 @@ FrameRecord Agent::MakeFrameRecord(const Measurement& measurement,
 
 bool Agent::Step(AgentObserver* observer) {
   MobileBase& base = backend_.base();
+  // Stop before grabbing a frame past the end (a recording has none to give).
+  if (frames_ > 0 && backend_.clock().Now() >= options_.duration_s - 1e-9) return false;
   const StereoFrame frame = backend_.camera().Grab();
   if (frame.stamp_s > options_.duration_s) return false;
   const Measurement measurement = extractor_.Extract(frame, backend_.camera().calibration());

@@ -29,6 +29,7 @@ void AddRunCommand(CLI::App& app, int& status) {
   auto out = std::make_shared<std::string>();
   auto no_figures = std::make_shared<bool>(false);
   auto quiet = std::make_shared<bool>(false);
+  auto record = std::make_shared<std::string>();
   sub->add_option("config", *config, "experiment config (YAML)")->required()->check(CLI::ExistingFile);
   sub->add_option("--backend", *backend, "override the config's backend")
       ->check(CLI::IsMember({"sim", "hw", "replay"}));
@@ -36,6 +37,8 @@ void AddRunCommand(CLI::App& app, int& status) {
   sub->add_option("--out", *out, "run directory (default runs/<config>-seed<seed>-<time>)");
   sub->add_flag("--no-figures", *no_figures, "do not draw the figures");
   sub->add_flag("--quiet", *quiet, "no progress line");
+  sub->add_option("--record", *record,
+                  "record frames, odometry and commands here, for --backend replay");
   sub->callback([=, &status] {
     std::vector<std::string> sets = *overrides;
     if (!backend->empty()) sets.push_back("backend=" + *backend);
@@ -44,6 +47,7 @@ void AddRunCommand(CLI::App& app, int& status) {
     options.out_dir = out->empty() ? DefaultRunDir(c) : *out;
     options.figures = !*no_figures;
     options.progress = !*quiet;
+    options.record_dir = *record;
     StopSignal stop;
     const experiments::RunOutcome o = experiments::RunExperiment(c, options, &stop.flag());
     const auto& s = o.summary;

@@ -1,5 +1,6 @@
 #include "nbv/experiments/experiment_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "nbv/core/training.h"
 #include "nbv/experiments/run_directory.h"
 #include "nbv/hw/hw_backend.h"
+#include "nbv/hw/recording.h"
 #include "nbv/sim/sim_backend.h"
 
 namespace nbv::experiments {
@@ -77,7 +79,7 @@ std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config) {
     case BackendKind::kHw:
       return hw::MakeHwBackend(config.hw);
     case BackendKind::kReplay:
-      throw std::runtime_error("backend 'replay' is not wired into nbv run yet (issue 7)");
+      return hw::MakeReplayBackend(config.replay_dir);
   }
   throw std::runtime_error("unknown backend");
 }
@@ -183,6 +185,9 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   dir.WriteConfig(config.resolved_yaml);
 
   std::unique_ptr<Backend> backend = MakeBackend(config);
+  if (!options.record_dir.empty()) {
+    backend = hw::MakeRecordingBackend(std::move(backend), options.record_dir);
+  }
   RingActionSpaceOptions ring = config.planner.ring;
   ring.X_BC = backend->X_BC();
   NextBestViewPlanner recognizer(database, std::make_unique<RingActionSpace>(ring),
@@ -193,6 +198,9 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
 
   AgentOptions agent_options;
   agent_options.duration_s = config.duration_s;
+  if (config.backend == BackendKind::kReplay) {
+    agent_options.duration_s = std::min(config.duration_s, hw::RecordingDuration(config.replay_dir));
+  }
   agent_options.settle_frames = config.planner.settle_frames;
   Agent agent(*backend, extractor, recognizer, planner, agent_options);
   RunRecorder recorder(dir, config, options.progress);

@@ -116,3 +116,41 @@ TEST(PaperBox4, HardwareBackendWithoutACameraFailsNamingTheCamera) {
 
 }  // namespace
 }  // namespace nbv
+
+namespace nbv {
+namespace {
+
+// `--record` keeps what the agent read; `--backend replay` reruns the planner on it. Two
+// replays decide identically, and as the recorded live run did.
+TEST(PaperBox4, ReplayOfARecordingTwiceGivesIdenticalDecisions) {
+  const fs::path base = fs::path(NBV_BINARY_DIR) / "test_runs" / "record_replay";
+  fs::remove_all(base);
+  const std::string run = std::string(NBV_EXE) + " run " + Config() +
+                          " --quiet --no-figures --set database=" + Database();
+  auto r = test::RunCommand(run + " --set duration_s=6 --record " + (base / "rec").string() +
+                            " --out " + (base / "live").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::string decisions[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = base / ("replay" + std::to_string(k));
+    r = test::RunCommand(run + " --backend replay --set replay.dir=" + (base / "rec").string() +
+                         " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    decisions[k] = ReadFile(out / "decisions.csv");
+  }
+  EXPECT_GT(CountLines(base / "live" / "decisions.csv"), 1);
+  EXPECT_EQ(decisions[0], decisions[1]);
+  EXPECT_EQ(decisions[0], ReadFile(base / "live" / "decisions.csv"));
+  EXPECT_EQ(ReadFile(base / "replay0" / "frames.csv"), ReadFile(base / "live" / "frames.csv"));
+}
+
+TEST(PaperBox4, ReplayOfAMissingRecordingNamesIt) {
+  const auto r = test::RunCommand(std::string(NBV_EXE) + " run " + Config() +
+                                  " --quiet --backend replay --set replay.dir=/nonexistent/rec"
+                                  " --set database=" + Database() + " --out /tmp/nbv_replay_never");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("/nonexistent/rec"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace nbv

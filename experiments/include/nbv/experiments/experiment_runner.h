@@ -18,6 +18,9 @@ struct RunOptions {
   std::string out_dir;          ///< the run directory (created; must not hold a finished run)
   bool figures = true;          ///< draw fig2.png and fig3.png with experiments/plot/nbv_figures.py
   bool progress = true;         ///< a progress line on stderr
+  /// Record what the agent reads from the backend into this folder (hw/recording.h), so
+  /// that `--backend replay --set replay.dir=...` reruns the planner on it. Empty: no.
+  std::string record_dir;
 };
 
 /// What a finished (or interrupted) run produced.
