@@ -176,6 +176,11 @@ std::vector<std::string> DrawFigures(const std::string& mode, const std::string&
 
 RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
                          const std::atomic<bool>* stop) {
+  return RunExperiment(config, options, nullptr, stop);
+}
+
+RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
+                         std::unique_ptr<Backend> backend, const std::atomic<bool>* stop) {
   const auto wall_start = std::chrono::steady_clock::now();
   const ModelDatabase database = PrepareDatabase(config, options.progress);
 
@@ -184,7 +189,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   RunDirectory dir(options.out_dir, names);
   dir.WriteConfig(config.resolved_yaml);
 
-  std::unique_ptr<Backend> backend = MakeBackend(config);
+  if (!backend) backend = MakeBackend(config);
   if (!options.record_dir.empty()) {
     backend = hw::MakeRecordingBackend(std::move(backend), options.record_dir);
   }

@@ -13,3 +13,11 @@ nbv_add_test(NAME sweep_test SOURCES sweep_test.cc LIBS nbv::experiments LABELS 
 nbv_add_test(NAME paper_box4_run_test SOURCES paper_box4_run_test.cc LIBS nbv_test_common
              LABELS integration TIMEOUT 900)
 add_dependencies(paper_box4_run_test nbv)
+# The box4 database is trained once, by this fixture, for every test that runs the paper's
+# experiment (so that parallel tests never train the same file at once).
+add_test(NAME train_box4_database
+         COMMAND nbv train ${NBV_SOURCE_DIR}/experiments/configs/paper_box4.yaml --quiet
+                 --out ${CMAKE_BINARY_DIR}/databases/box4.nbvdb)
+set_tests_properties(train_box4_database PROPERTIES LABELS integration TIMEOUT 600
+                     FIXTURES_SETUP box4_database)
+set_tests_properties(paper_box4_run_test PROPERTIES FIXTURES_REQUIRED box4_database)

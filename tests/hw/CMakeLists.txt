@@ -14,3 +14,9 @@ nbv_add_test(NAME hw_backend_test SOURCES hw_backend_test.cc LIBS nbv::hw nbv_te
              LABELS hw TIMEOUT 60)
 nbv_add_test(NAME emulated_rig_test SOURCES emulated_rig_test.cc LIBS nbv::sim nbv::hw
              LABELS hw render TIMEOUT 60)
+# End to end on the hardware code path: nbv's experiment runner on paper_box4.yaml with the
+# ER-1 emulator and a simulator-fed BumbleBee2 (tests/hw/emulated_rig.h).
+nbv_add_test(NAME hw_paper_box4_test SOURCES hw_paper_box4_test.cc
+             LIBS nbv::experiments nbv::sim nbv::hw nbv_test_common LABELS hw integration
+             TIMEOUT 600)
+set_tests_properties(hw_paper_box4_test PROPERTIES FIXTURES_REQUIRED box4_database)

@@ -57,6 +57,9 @@ std::unique_ptr<ActionPlanner> MakeBaselinePlanner(const ExperimentConfig& confi
 /// figures. The robot is stopped on every way out.
 RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
                          const std::atomic<bool>* stop = nullptr);
+/// The same on a backend the caller made (an emulated rig, a custom robot).
+RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
+                         std::unique_ptr<Backend> backend, const std::atomic<bool>* stop);
 
 /// Draws a run's (mode "run") or a sweep's (mode "sweep") figures with Debian's python3 and
 /// matplotlib; returns the PNG paths it printed. Throws std::runtime_error when the
