@@ -7,19 +7,15 @@
 
 #include "expected_entropy.h"
 #include "nbv/core/check.h"
+#include "splitmix64.h"
 
 namespace nbv {
 namespace {
 
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
+using internal::SplitMix64;
 
 std::mt19937_64 StreamFor(std::uint64_t seed, std::uint64_t decision, std::uint64_t candidate) {
-  return std::mt19937_64(Mix(Mix(Mix(seed) ^ decision) ^ (candidate + 0x51ed27)));
+  return std::mt19937_64(SplitMix64(SplitMix64(SplitMix64(seed) ^ decision) ^ (candidate + 0x51ed27)));
 }
 
 }  // namespace

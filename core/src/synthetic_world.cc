@@ -5,24 +5,19 @@
 #include <stdexcept>
 
 #include "nbv/core/check.h"
+#include "splitmix64.h"
 
 namespace nbv {
 namespace {
 
-// splitmix64: a well-mixed seed for the engine of one identity.
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
+using internal::SplitMix64;
 
 // Features of one lateral face of a box centred on the z axis with its bottom at z = 0.
 // `side` 0: +x, 1: +y, 2: -x, 3: -y. Positions come from an engine seeded by the face
 // identity, so a face shared between models has identical points.
 std::vector<SyntheticFeature> FaceFeatures(int side, int face_id, int features_per_face,
                                            const Eigen::Vector3d& size, std::uint64_t seed) {
-  std::mt19937_64 rng(Mix(seed ^ Mix(0xface0000ull + static_cast<std::uint64_t>(face_id))));
+  std::mt19937_64 rng(SplitMix64(seed ^ SplitMix64(0xface0000ull + static_cast<std::uint64_t>(face_id))));
   std::uniform_real_distribution<double> u(0.08, 0.92);
   const double hx = size.x() / 2, hy = size.y() / 2;
   Eigen::Vector3d normal, origin, a_axis;
@@ -124,7 +119,7 @@ const SyntheticModel& SyntheticWorld::model(int i) const {
 }
 
 cv::Mat SyntheticWorld::Descriptor(int identity) const {
-  std::mt19937_64 rng(Mix(options_.seed ^ Mix(static_cast<std::uint64_t>(identity) + 17)));
+  std::mt19937_64 rng(SplitMix64(options_.seed ^ SplitMix64(static_cast<std::uint64_t>(identity) + 17)));
   std::normal_distribution<float> n(0.0f, 1.0f);
   cv::Mat d(1, options_.descriptor_size, CV_32F);
   for (int k = 0; k < options_.descriptor_size; ++k) d.at<float>(0, k) = n(rng);

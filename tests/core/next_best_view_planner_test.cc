@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_view_grid.h"
+
 #include "nbv/core/action_space.h"
 #include "nbv/core/synthetic_world.h"
 
@@ -21,17 +23,7 @@ using Mode = NextBestViewPlannerOptions::Mode;
 
 constexpr double kRingRadius = 1.0;
 
-ViewTableGrid Grid() {
-  ViewTableGrid g;
-  g.num_azimuth = 36;
-  g.num_elevation = 5;
-  g.min_elevation_rad = -0.7;
-  g.max_elevation_rad = 0.7;
-  g.num_distance = 2;
-  g.min_distance_m = 0.5;
-  g.max_distance_m = 2.0;
-  return g;
-}
+ViewTableGrid Grid() { return test::TestViewGrid(); }
 
 struct World {
   SyntheticWorld world = SyntheticWorld::PaperBoxes(SyntheticWorldOptions{}, 15);
