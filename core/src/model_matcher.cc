@@ -227,7 +227,12 @@ std::vector<FeatureMatch> ModelMatcher::MatchDescriptors(const cv::Mat& descript
 }
 
 std::vector<std::vector<int>> MatchFeatureIdentities(const ModelDatabase& db,
-                                                     const ModelMatcher& matcher) {
+                                                     const ModelMatcher& matcher,
+                                                     double max_point_distance_m) {
+  if (!(max_point_distance_m > 0.0)) {
+    throw std::invalid_argument("MatchFeatureIdentities: max_point_distance_m = " +
+                                std::to_string(max_point_distance_m) + ": must be > 0");
+  }
   std::vector<int> offset(db.num_models() + 1, 0);
   for (int i = 0; i < db.num_models(); ++i) offset[i + 1] = offset[i] + db.model(i).num_features();
   std::vector<int> parent(offset.back());
@@ -239,6 +244,9 @@ std::vector<std::vector<int>> MatchFeatureIdentities(const ModelDatabase& db,
   for (int i = 0; i < db.num_models(); ++i) {
     for (int j = i + 1; j < db.num_models(); ++j) {
       for (const FeatureMatch& m : matcher.MatchDescriptors(db.model(i).descriptors, j)) {
+        const double apart =
+            (db.model(i).points_O[m.measured] - db.model(j).points_O[m.model_feature]).norm();
+        if (!(apart <= max_point_distance_m)) continue;  // alike, but not the same place
         const int a = find(offset[i] + m.measured), b = find(offset[j] + m.model_feature);
         if (a != b) parent[std::max(a, b)] = std::min(a, b);
       }

@@ -128,6 +128,33 @@ TEST(ModelMatcher, RatioTestRejectsAmbiguousMatches) {
   }
 }
 
+TEST(ModelMatcher, IdentitiesJoinFeaturesThatLookAlikeOnlyAtTheSamePlace) {
+  // Two models; feature 0 is one physical feature (same point, same look); feature 1 looks
+  // the same in both but sits 3 cm apart (a corner patch of each model's own face); feature
+  // 2 differs in look.
+  ModelDatabase db;
+  auto descriptor = [](int k, float v) {
+    cv::Mat d = cv::Mat::zeros(1, 8, CV_32F);
+    d.at<float>(0, k) = v;
+    return d;
+  };
+  for (int m = 0; m < 2; ++m) {
+    const int i = db.AddModel(m == 0 ? "a" : "b", 0.5);
+    db.AddFeature(i, Eigen::Vector3d(0.1, 0.0, 0.2), descriptor(0, 10.0f));
+    db.AddFeature(i, Eigen::Vector3d(0.15, -0.15 + 0.03 * m, 0.3), descriptor(3, 10.0f));
+    db.AddFeature(i, Eigen::Vector3d(0.0, 0.1, 0.1), descriptor(5 + m, 10.0f));
+  }
+  const ModelMatcher matcher(db, Options(ModelMatcherOptions::Method::kBruteForce));
+  const auto id = MatchFeatureIdentities(db, matcher);  // default gate: 1.5 cm
+  ASSERT_EQ(id.size(), 2u);
+  EXPECT_EQ(id[0][0], id[1][0]) << "the same feature in both models";
+  EXPECT_NE(id[0][1], id[1][1]) << "alike, but 3 cm apart: two features";
+  EXPECT_NE(id[0][2], id[1][2]) << "different look";
+  const auto loose = MatchFeatureIdentities(db, matcher, 0.05);
+  EXPECT_EQ(loose[0][1], loose[1][1]) << "within a 5 cm gate they are joined";
+  EXPECT_THROW(MatchFeatureIdentities(db, matcher, 0.0), std::invalid_argument);
+}
+
 TEST(ModelMatcher, BadInputThrows) {
   const Fixture f;
   const ModelMatcher matcher(f.db, ModelMatcherOptions{});

@@ -76,9 +76,15 @@ class ModelMatcher {
 /// Global feature identities across models: identity[i][f] is equal for features of
 /// different models that are one physical feature (a face shared between models), found by
 /// matching every model's descriptors against every other model's with `matcher` and
-/// joining the matches (union-find); O(models^2) matchings. Identities are 0, 1, ... in
-/// order of first appearance (model 0's features first).
+/// joining the matches (union-find) whose object-frame points are at most
+/// `max_point_distance_m` apart; O(models^2) matchings. The distance gate matters: two
+/// features that look alike at different places -- a corner patch of one model's
+/// distinguishing face and a shared face's feature next to it -- are different features,
+/// and joined they would hand one measured point to each model at a different place, so
+/// that a shared view favours one model. Identities are 0, 1, ... in order of first
+/// appearance (model 0's features first). Throws std::invalid_argument for a distance <= 0.
 std::vector<std::vector<int>> MatchFeatureIdentities(const ModelDatabase& database,
-                                                     const ModelMatcher& matcher);
+                                                     const ModelMatcher& matcher,
+                                                     double max_point_distance_m = 0.015);
 
 }  // namespace nbv
