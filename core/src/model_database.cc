@@ -202,7 +202,8 @@ void ModelDatabase::CheckBuiltFrom(const ModelSet& set) const {
     }
   }
   const std::string fp = set.Fingerprint();
-  if (fp != fingerprint_) {
+  // The stored fingerprint is the model set's, then (after '/') the training options'.
+  if (fp != fingerprint_.substr(0, fingerprint_.find('/'))) {
     throw std::runtime_error("model database fingerprint '" + fingerprint_ + "' differs from " +
                              what + "'s '" + fp +
                              "' (names, sizes, priors or meshes changed): retrain the database");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <set>
@@ -10,6 +11,7 @@
 #include <stdexcept>
 
 #include "nbv/core/check.h"
+#include "binary_io.h"
 
 namespace nbv {
 namespace {
@@ -114,6 +116,60 @@ std::vector<SharedFeature> GroupAcrossModels(const std::vector<ModelViews>& mode
   return groups;
 }
 
+// Which training observations are twins of an observation of another model that went to a
+// different database feature: found in the same view at the same place with the same look
+// (renders of faces two models share are the same image), yet assigned differently -- a
+// silhouette patch merged into one model's distinguishing-face feature and into another
+// model's shared-face feature, say. Such a detection is evidence about an appearance both
+// models have; counted for one model's own feature only, it would make a view of shared
+// faces favour the other model (negative information on every frame). ambiguous[m][i] for
+// model m's observation i; feature_of[m][i] is its database group, -1 when not kept.
+std::vector<std::vector<char>> AmbiguousObservations(const std::vector<ModelViews>& models,
+                                                     const std::vector<std::vector<int>>& group_of,
+                                                     const std::vector<std::vector<int>>& kept,
+                                                     const TrainingOptions& options) {
+  const size_t num_models = models.size();
+  std::vector<std::vector<int>> feature_of(num_models);
+  for (size_t m = 0; m < num_models; ++m) {
+    feature_of[m].assign(models[m].observations.size(), -1);
+    for (int f : kept[m]) {
+      for (int i : models[m].merged[f].observations) feature_of[m][i] = group_of[m][f];
+    }
+  }
+  // Observations are in view order: the index range of each view per model.
+  auto view_range = [&](size_t m, int v) {
+    const auto& obs = models[m].observations;
+    auto lo = std::lower_bound(obs.begin(), obs.end(), v,
+                               [](const TrainingObservation& o, int view) { return o.view < view; });
+    auto hi = std::upper_bound(obs.begin(), obs.end(), v,
+                               [](int view, const TrainingObservation& o) { return view < o.view; });
+    return std::make_pair(static_cast<int>(lo - obs.begin()), static_cast<int>(hi - obs.begin()));
+  };
+  const double r = 0.25 * options.merge_distance_m;
+  const double max_desc = 0.25 * options.merge_descriptor_distance;
+  std::vector<std::vector<char>> ambiguous(num_models);
+  for (size_t m = 0; m < num_models; ++m) ambiguous[m].assign(models[m].observations.size(), 0);
+  const int num_views = models.empty() ? 0 : static_cast<int>(models[0].X_CO_of_view.size());
+  for (int v = 0; v < num_views; ++v) {
+    for (size_t a = 0; a < num_models; ++a) {
+      const auto [a_lo, a_hi] = view_range(a, v);
+      for (size_t b = a + 1; b < num_models; ++b) {
+        const auto [b_lo, b_hi] = view_range(b, v);
+        for (int i = a_lo; i < a_hi; ++i) {
+          const TrainingObservation& oa = models[a].observations[i];
+          for (int j = b_lo; j < b_hi; ++j) {
+            const TrainingObservation& ob = models[b].observations[j];
+            if ((oa.p_O - ob.p_O).squaredNorm() > r * r) continue;
+            if (cv::norm(oa.descriptor, ob.descriptor, cv::NORM_L2) > max_desc) continue;
+            if (feature_of[a][i] != feature_of[b][j]) ambiguous[a][i] = ambiguous[b][j] = 1;
+          }
+        }
+      }
+    }
+  }
+  return ambiguous;
+}
+
 // Per-bin detection statistics of one database feature, pooled over its members' views.
 struct BinStats {
   double views = 0.0;
@@ -191,6 +247,12 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
         kept[m].push_back(static_cast<int>(f));
       }
     }
+  }
+  const std::vector<std::vector<char>> ambiguous =
+      options.share_features_across_models
+          ? AmbiguousObservations(models, group_of, kept, options)
+          : std::vector<std::vector<char>>(num_models);
+  for (int m = 0; m < num_models; ++m) {
     const ModelSpec& spec = set.models[m];
     if (kept[m].empty()) {
       throw std::runtime_error("training model '" + spec.name + "' (mesh '" + spec.mesh_path +
@@ -215,7 +277,7 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
   // are pooled over every model that has the feature (so shared features get identical
   // entries in every model that shares them).
   ModelDatabase db;
-  db.set_model_set_fingerprint(set.Fingerprint());
+  db.set_model_set_fingerprint(set.Fingerprint() + "/" + TrainingFingerprint(options));
   if (summary != nullptr) summary->clear();
   std::vector<std::map<int, double>> views_per_bin(num_models);
   for (int m = 0; m < num_models; ++m) {
@@ -240,6 +302,7 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
       for (const auto& [k, member] : g.members) {
         for (const auto& [bin, n] : views_per_bin[k]) stats[bin].views += n;
         for (int i : models[k].merged[member].observations) {
+          if (!ambiguous[k].empty() && ambiguous[k][i]) continue;  // not this feature's evidence
           const TrainingObservation& o = models[k].observations[i];
           BinStats& s = stats[models[k].bin_of_view[o.view]];
           s.detections += 1.0;
@@ -284,6 +347,55 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
   return db;
 }
 
+std::string TrainingFingerprint(const TrainingOptions& o) {
+  std::ostringstream text;
+  text.precision(17);
+  text << "v" << kTrainingAlgorithmVersion;
+  for (double d : o.distances_m) text << " d" << d;
+  for (double h : o.heights_m) text << " h" << h;
+  text << " a" << o.num_azimuths << " " << o.first_azimuth_rad << " p" << o.pitch_down_rad;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) text << " " << o.X_WO.matrix()(r, c);
+  }
+  const StereoFeatureOptions& f = o.features;
+  text << " sift" << f.sift_max_features << " " << f.sift_octave_layers << " "
+       << f.sift_contrast_threshold << " " << f.sift_edge_threshold << " " << f.sift_sigma
+       << " st" << f.row_tolerance_px << " " << f.min_disparity_px << " " << f.max_disparity_px
+       << " " << f.ratio << " " << f.max_descriptor_distance << " " << f.max_scale_ratio << " "
+       << f.left_right_check << " sp" << static_cast<int>(f.subpixel) << " "
+       << f.correlation_half_window_px << " " << f.correlation_search_px << " "
+       << f.min_correlation << " n" << f.pixel_sigma_px << " " << f.disparity_sigma_px;
+  text << " m" << o.bounding_box_margin_m << " " << o.merge_distance_m << " "
+       << o.merge_descriptor_distance << " " << o.min_views_per_feature << " "
+       << o.share_features_across_models;
+  const ViewTableGrid& g = o.view_table_grid;
+  text << " g" << g.num_azimuth << " " << g.num_elevation << " " << g.min_elevation_rad << " "
+       << g.max_elevation_rad << " " << g.num_distance << " " << g.min_distance_m << " "
+       << g.max_distance_m;
+  for (int k = 0; k < 3; ++k) text << " s" << o.default_sigma_C[k];
+  const std::string bytes = text.str();
+  std::ostringstream hex;
+  hex << std::hex << std::setw(16) << std::setfill('0')
+      << internal::Fnv1a64(bytes.data(), bytes.size());
+  return hex.str();
+}
+
+std::string DatabaseStaleReason(const std::string& path, const ModelSet& set,
+                                const TrainingOptions& options) {
+  const std::string reason = DatabaseStaleReason(path, set);
+  if (!reason.empty()) return reason;
+  const std::string fingerprint = ModelDatabase::Load(path).model_set_fingerprint();
+  const std::string wanted = TrainingFingerprint(options);
+  const size_t slash = fingerprint.find('/');
+  const std::string trained = slash == std::string::npos ? "" : fingerprint.substr(slash + 1);
+  if (trained != wanted) {
+    return "model database '" + path + "' was trained with other training options or an " +
+           "older training procedure (training fingerprint '" + trained + "', now '" + wanted +
+           "'): retrain it";
+  }
+  return "";
+}
+
 std::string DatabaseStaleReason(const std::string& path, const ModelSet& set) {
   if (!std::filesystem::exists(path)) return "model database '" + path + "' does not exist";
   try {
@@ -299,7 +411,7 @@ ModelDatabase LoadOrTrainModelDatabase(
     const std::string& path, const ModelSet& set,
     const std::function<std::unique_ptr<TrainingStage>()>& make_stage,
     const TrainingOptions& options, const TrainingProgressCallback& progress, bool* retrained) {
-  const std::string reason = DatabaseStaleReason(path, set);
+  const std::string reason = DatabaseStaleReason(path, set, options);
   if (reason.empty()) {
     if (retrained != nullptr) *retrained = false;
     return ModelDatabase::Load(path);

@@ -73,7 +73,7 @@ TEST_F(Training, FeaturesLieOnTheModelAndViewTablesCoverTheViews) {
   std::vector<TrainingProgress> progress;
   const ModelDatabase db = Train(set, QuickTraining(), &summary, &progress);
   ASSERT_EQ(db.num_models(), 1);
-  EXPECT_EQ(db.model_set_fingerprint(), set.Fingerprint());
+  EXPECT_EQ(db.model_set_fingerprint(), set.Fingerprint() + "/" + TrainingFingerprint(QuickTraining()));
   const ModelEntry& m = db.model(0);
   EXPECT_EQ(m.name, "box1");
   ASSERT_GT(m.num_features(), 200) << "a feature-rich box seen from 12 views";
@@ -122,6 +122,13 @@ TEST_F(Training, StaleCorruptOrForeignDatabasesAreNamed) {
   const std::string good = Path("good.nbvdb");
   Train(set, QuickTraining()).Save(good);
   EXPECT_EQ(DatabaseStaleReason(good, set), "");
+  EXPECT_EQ(DatabaseStaleReason(good, set, QuickTraining()), "");
+  // Trained with other options (or by an older procedure): stale, and said so.
+  TrainingOptions denser = QuickTraining();
+  denser.num_azimuths += 1;
+  const std::string why_options = DatabaseStaleReason(good, set, denser);
+  EXPECT_NE(why_options.find("training options"), std::string::npos) << why_options;
+  EXPECT_NE(TrainingFingerprint(denser), TrainingFingerprint(QuickTraining()));
 
   const std::string missing = Path("missing.nbvdb");
   fs::remove(missing);

@@ -163,10 +163,25 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
                                  const TrainingProgressCallback& progress = {},
                                  std::vector<TrainingModelSummary>* summary = nullptr);
 
+/// Bumped whenever the training procedure changes what it writes for the same inputs, so
+/// that databases trained by an older procedure are retrained. 2: observations that are
+/// twins of another model's observation in the same view but went to another feature are
+/// not counted as detections (AmbiguousObservations in training.cc).
+inline constexpr int kTrainingAlgorithmVersion = 2;
+
+/// A hash of everything in `options` that decides the trained database, and of
+/// kTrainingAlgorithmVersion. TrainModelDatabase stores it in the database's fingerprint,
+/// after the model set's: "<ModelSet::Fingerprint()>/<TrainingFingerprint(options)>".
+std::string TrainingFingerprint(const TrainingOptions& options);
+
 /// Why a database at `path` cannot be used for `set`, or "" when it can: missing file,
 /// unreadable / corrupt / truncated (ModelDatabase::Load's message), or built from another
 /// model set (CheckBuiltFrom's message). `nbv run` retrains when this is not empty.
 std::string DatabaseStaleReason(const std::string& path, const ModelSet& set);
+/// As above, and also when the database was trained with other training options or an
+/// older training procedure (its fingerprint does not end in TrainingFingerprint(options)).
+std::string DatabaseStaleReason(const std::string& path, const ModelSet& set,
+                                const TrainingOptions& options);
 
 /// Loads the database at `path` when it is usable for `set`; otherwise trains one on the
 /// stage `make_stage()` creates, saves it to `path` and returns it. `retrained` (optional)
