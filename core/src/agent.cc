@@ -53,10 +53,17 @@ FrameRecord Agent::MakeFrameRecord(const Measurement& measurement,
   r.stamp_s = measurement.stamp_s;
   r.features = static_cast<int>(measurement.features.size());
   r.ring_angle_rad = odometry.ring_angle_rad;
-  if (const auto X_WO = backend_.TrueX_WO()) r.true_X_WO = Pose6::FromIsometry(*X_WO).ToVector();
+  const auto X_WO = backend_.TrueX_WO();
+  if (X_WO) r.true_X_WO = Pose6::FromIsometry(*X_WO).ToVector();
   if (const auto X_WB = backend_.TrueX_WB()) {
-    r.true_X_WC = Pose6::FromIsometry(*X_WB * backend_.X_BC()).ToVector();
+    const Eigen::Isometry3d true_X_WC = *X_WB * backend_.X_BC();
+    r.true_X_WC = Pose6::FromIsometry(true_X_WC).ToVector();
     r.true_ring_angle_rad = RingFollower::RingAngle(*X_WB, odometry.ring_angle_rad);
+    if (X_WO) {
+      const Eigen::Isometry3d odometry_X_WC = odometry.X_WB * backend_.X_BC();
+      r.reference_X_WO =
+          Pose6::FromIsometry(odometry_X_WC * true_X_WC.inverse() * *X_WO).ToVector();
+    }
   }
   const MultiModelTracker& tracker = recognizer_.tracker();
   r.entropy_bits = tracker.entropy_bits();

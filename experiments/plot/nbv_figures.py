@@ -70,14 +70,17 @@ def fig2(run_dir, frames, decisions, summary):
     for i, (key, label) in enumerate(zip(POSE, POSE_LABEL)):
         ax = axes[i // 3][i % 3]
         est = [value(r, f"{true_model}_{key}") for r in frames]
-        ref = [value(r, f"true_{key}") for r in frames]
+        # The paper's reference: the object pose as wheel odometry places it (ref_*);
+        # recordings from before it existed have only the ground truth (true_*).
+        ref_key = f"ref_{key}" if f"ref_{key}" in frames[0] else f"true_{key}"
+        ref = [value(r, ref_key) for r in frames]
         if i >= 3:  # angles: plot continuously, not wrapped at +-pi
             ref = unwrap(ref)
             est = [e if math.isnan(e) or math.isnan(r) else r + wrap(e - r)
                    for e, r in zip(est, ref)] if not all(math.isnan(v) for v in ref) else unwrap(est)
         ax.plot(t, est, "b-", lw=1.2, label="estimate")
         if not all(math.isnan(v) for v in ref):
-            ax.plot(t, ref, "r:", lw=1.5, label="reference")
+            ax.plot(t, ref, "r:", lw=1.5, label="reference (odometry)")
         ax.set_ylabel(label)
         ax.set_xlabel("t (s)")
         ax.grid(alpha=0.3)

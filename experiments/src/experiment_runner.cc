@@ -110,7 +110,8 @@ ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& o
 }
 
 ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose) {
-  const std::string stale = DatabaseStaleReason(config.database_path, config.model_set);
+  const std::string stale =
+      DatabaseStaleReason(config.database_path, config.model_set, config.training);
   if (!stale.empty() && verbose) {
     std::cerr << "nbv: training the model database (" << stale << ")\n";
   }

@@ -45,6 +45,7 @@ RunDirectory::RunDirectory(const std::string& dir, const std::vector<std::string
   }
   frames_ << "frame,t";
   for (const char* p : kPoseNames) frames_ << ",true_" << p;
+  for (const char* p : kPoseNames) frames_ << ",ref_" << p;
   frames_ << ",ring_angle,true_ring_angle,features,entropy_bits,robot_idle";
   for (const std::string& m : model_names_) {
     frames_ << ",p_" << m << ",matches_" << m;
@@ -64,6 +65,9 @@ void RunDirectory::WriteConfig(const std::string& resolved_yaml) {
 void RunDirectory::WriteFrame(const FrameRecord& f) {
   frames_ << f.frame << "," << Num(f.stamp_s);
   for (int i = 0; i < 6; ++i) frames_ << "," << (f.true_X_WO ? Num((*f.true_X_WO)[i]) : "");
+  for (int i = 0; i < 6; ++i) {
+    frames_ << "," << (f.reference_X_WO ? Num((*f.reference_X_WO)[i]) : "");
+  }
   frames_ << "," << Num(f.ring_angle_rad) << ","
           << (f.true_ring_angle_rad ? Num(*f.true_ring_angle_rad) : "") << "," << f.features
           << "," << Num(f.entropy_bits) << "," << (f.robot_idle ? 1 : 0);

@@ -60,7 +60,7 @@ bool FaceFacesCamera(const ModelSpec& model, const Eigen::Vector3d& normal_O,
   Eigen::Vector3d c_O(n.x() * half.x(), n.y() * half.y(), half.z() + n.z() * half.z());
   const Eigen::Vector3d c_W = R_WO * c_O + X_WO.head<3>();
   const Eigen::Vector3d to_camera = (p_WC - c_W).normalized();
-  return (R_WO * n).dot(to_camera) > std::cos(60.0 * M_PI / 180.0);
+  return (R_WO * n).dot(to_camera) > std::cos(kFaceInViewDeg * M_PI / 180.0);
 }
 
 RunSummary Summarize(const ModelSet& models, int true_model,
@@ -109,10 +109,14 @@ RunSummary Summarize(const ModelSet& models, int true_model,
       s.decisions_to_identify = count;
     }
   }
+  const PoseVector& est = last.models[true_model].mean_X_WO;
   if (last.true_X_WO) {
-    const PoseVector& est = last.models[true_model].mean_X_WO;
-    s.position_error_m = (est.head<3>() - last.true_X_WO->head<3>()).norm();
-    s.orientation_error_rad = OrientationError(est, *last.true_X_WO);
+    s.world_position_error_m = (est.head<3>() - last.true_X_WO->head<3>()).norm();
+    s.world_orientation_error_rad = OrientationError(est, *last.true_X_WO);
+  }
+  if (const auto& ref = last.reference_X_WO ? last.reference_X_WO : last.true_X_WO) {
+    s.position_error_m = (est.head<3>() - ref->head<3>()).norm();
+    s.orientation_error_rad = OrientationError(est, *ref);
   }
   return s;
 }
@@ -133,6 +137,9 @@ std::string ToJson(const RunSummary& s) {
      << Number(s.max_deviation_before_distinguishing_view) << ",\n"
      << "  \"position_error_m\": " << Optional(s.position_error_m) << ",\n"
      << "  \"orientation_error_rad\": " << Optional(s.orientation_error_rad) << ",\n"
+     << "  \"world_position_error_m\": " << Optional(s.world_position_error_m) << ",\n"
+     << "  \"world_orientation_error_rad\": " << Optional(s.world_orientation_error_rad)
+     << ",\n"
      << "  \"simulated_duration_s\": " << Number(s.simulated_duration_s) << ",\n"
      << "  \"wall_time_s\": " << Number(s.wall_time_s) << ",\n"
      << "  \"real_time_factor\": "

@@ -70,7 +70,11 @@ TEST(MultiModelTracker, CommonRandomNumbersKeepSharedFaceEvidenceExactlyEqual) {
   for (int k = 0; k < 5; ++k) {
     t.Update(w.world.Observe(1, Eigen::Isometry3d::Identity(), X_WC, 0.3 * k, rng), X_WC);
   }
-  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(t.belief().probability(i), 0.25);
+  // Bit-identical to each other; 0.25 up to the rounding of five normalisations.
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(t.belief().probability(i), t.belief().probability(0));
+    EXPECT_NEAR(t.belief().probability(i), 0.25, 1e-12);
+  }
 }
 
 // A database trained the way the training phase does it: from noisy simulated views of

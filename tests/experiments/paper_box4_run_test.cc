@@ -43,31 +43,36 @@ int CountLines(const fs::path& p) {
 std::string Config() { return std::string(NBV_SOURCE_DIR) + "/experiments/configs/paper_box4.yaml"; }
 std::string Database() { return std::string(NBV_BINARY_DIR) + "/databases/box4.nbvdb"; }
 
-// The object stands still (static operator) with its distinguishing face turned away from
-// the robot: the planner must move the robot to where that face is seen. (With the
-// paper's adversarial operator the shared-face evidence still drifts; see issue notes.)
+// The paper's first trial, shortened: the operator turns the object to keep its
+// distinguishing face away from the robot (adversarial, 0.15 rad/s); the planner must get
+// the robot round to where that face shows. Until it does, every probability stays at the
+// prior; then box2 is identified and tracked.
 TEST(PaperBox4, ShortenedTrialIdentifiesTheTrueModel) {
   const fs::path out = fs::path(NBV_BINARY_DIR) / "test_runs" / "paper_box4_short";
   fs::remove_all(out);
   const auto r = test::RunCommand(std::string(NBV_EXE) + " run " + Config() + " --quiet --out " +
                                   out.string() + " --set database=" + Database() +
-                                  " --set duration_s=30 --set sim.operator.policy=static");
+                                  " --set duration_s=40");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string summary = ReadFile(out / "summary.json");
   EXPECT_EQ(JsonValue(summary, "true_model"), "box2") << summary;
   EXPECT_EQ(JsonValue(summary, "identified_model"), "box2") << summary;
-  EXPECT_GE(std::stod(JsonValue(summary, "p_true_final")), 0.95) << summary;
+  EXPECT_GE(std::stod(JsonValue(summary, "p_true_final")), 0.99) << summary;
   EXPECT_NE(JsonValue(summary, "time_to_identify_s"), "null") << summary;
+  ASSERT_NE(JsonValue(summary, "first_distinguishing_view_s"), "null") << summary;
+  EXPECT_LE(std::stod(JsonValue(summary, "max_deviation_before_distinguishing_view")), 0.1)
+      << summary;
   // The run directory DESIGN promises.
   for (const char* f : {"config.yaml", "version.txt", "frames.csv", "decisions.csv",
                         "decision_000.png", "fig2.png", "fig3.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f << "\n" << r.output;
   }
-  EXPECT_GT(CountLines(out / "frames.csv"), 140);  // 5 Hz for 30 s, plus the header
-  EXPECT_NE(ReadFile(out / "config.yaml").find("duration_s: 30"), std::string::npos);
-  // The true model's pose at the end (the paper's Fig. 2 accuracy).
-  EXPECT_LT(std::stod(JsonValue(summary, "position_error_m")), 0.03) << summary;
+  EXPECT_GT(CountLines(out / "frames.csv"), 190);  // 5 Hz for 40 s, plus the header
+  EXPECT_NE(ReadFile(out / "config.yaml").find("duration_s: 40"), std::string::npos);
+  // The true model's pose at the end against the odometry reference (the paper's Fig. 2).
+  EXPECT_LT(std::stod(JsonValue(summary, "position_error_m")), 0.02) << summary;
   EXPECT_LT(std::stod(JsonValue(summary, "orientation_error_rad")), 3.0 * M_PI / 180.0) << summary;
+  EXPECT_NE(JsonValue(summary, "world_position_error_m"), "null") << summary;
 }
 
 TEST(PaperBox4, SameSeedReproducesTheRunExactly) {

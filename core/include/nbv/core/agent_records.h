@@ -28,6 +28,11 @@ struct FrameRecord {
   double stamp_s = 0.0;
   std::optional<PoseVector> true_X_WO;  ///< ground truth where the backend has it
   std::optional<PoseVector> true_X_WC;  ///< true left-camera pose, where known
+  /// The object pose as wheel odometry places it -- the paper's Fig. 2 reference: the true
+  /// camera-to-object pose put at the odometry camera pose, X_WC,odo X_WC,true^-1 X_WO,true.
+  /// The estimate lives in the odometry frame, so its error against this is the estimator's
+  /// own; against true_X_WO it also holds the odometry drift. Where both truths are known.
+  std::optional<PoseVector> reference_X_WO;
   double ring_angle_rad = 0.0;          ///< from odometry
   std::optional<double> true_ring_angle_rad;
   std::vector<ModelEstimateRecord> models;  ///< index i is model M_i

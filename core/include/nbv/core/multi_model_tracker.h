@@ -18,7 +18,13 @@ struct MultiModelTrackerOptions {
   PoseFilterOptions filter;
   MeasurementModelOptions measurement;
   ModelMatcherOptions matcher;
-  double probability_floor = 1e-9;  ///< ModelBelief floor, in [0, 1 / num_models)
+  /// ModelBelief floor, in [0, 1 / num_models). 0 (default): Eq. (7) as written. A floor
+  /// lets a model come back after evidence against it turned out wrong, but it also caps
+  /// what an identification is worth: with 1e-9 (20.7 nats) single grazing views of the
+  /// distinguishing face, each worth 12-60 nats against the true model (a corner feature
+  /// that looks alike on two models' faces), flipped paper_box4's identified box2 to
+  /// box3 and back several times a run.
+  double probability_floor = 0.0;
   std::uint64_t seed = 1;           ///< seeds every filter's engine
   /// Common random numbers: every model's filter gets the same seed, so models that see
   /// identical evidence (shared faces) draw identical particles and stay exactly equally

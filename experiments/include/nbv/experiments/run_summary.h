@@ -18,13 +18,20 @@ struct RunSummary {
   double p_true_final = 0.0;                ///< P(true model) at the last frame
   std::optional<double> time_to_identify_s; ///< first time P(true) >= threshold
   std::optional<int> decisions_to_identify; ///< decisions made before that time
-  /// First time the true model's distinguishing face faced the camera (ground truth:
-  /// its outward normal within 60 degrees of the direction to the camera).
+  /// First time the true model's distinguishing face was in view (ground truth: its
+  /// outward normal within kFaceInViewDeg of the direction to the camera).
   std::optional<double> first_distinguishing_view_s;
   /// max |p_i - prior_i| over all models and frames before that time.
   double max_deviation_before_distinguishing_view = 0.0;
-  std::optional<double> position_error_m;      ///< final, true model, vs ground truth
-  std::optional<double> orientation_error_rad; ///< final, true model: angle of R_est^T R_true
+  /// Final pose error of the true model's estimate against the paper's Fig. 2 reference,
+  /// the object pose as wheel odometry places it (FrameRecord::reference_X_WO): the
+  /// estimator's own error. Falls back to the ground truth where there is no reference.
+  std::optional<double> position_error_m;
+  std::optional<double> orientation_error_rad; ///< angle of R_est^T R_ref (rad)
+  /// The same against the ground-truth pose in W: adds the drift of the wheel odometry the
+  /// estimate is expressed in.
+  std::optional<double> world_position_error_m;
+  std::optional<double> world_orientation_error_rad;
   double simulated_duration_s = 0.0;
   double wall_time_s = 0.0;
   int frames = 0;
@@ -40,9 +47,16 @@ RunSummary Summarize(const ModelSet& models, int true_model,
                      const std::vector<FrameRecord>& frames,
                      const std::vector<DecisionRecord>& decisions, double identify_threshold);
 
+/// A face counts as in view when the angle between its outward normal and the direction
+/// from its centre to the camera is below this. 90: the camera is in front of the face's
+/// plane, so part of it shows (a box is convex; nothing else hides it). Measured on
+/// paper_box4: the first features of the distinguishing face are matched when that angle
+/// is 80-85 degrees, since the face's near edge is closer to the camera than its centre.
+inline constexpr double kFaceInViewDeg = 90.0;
+
 /// Whether the face of `model` with outward normal n_O (its centre on the box surface)
-/// faces a camera at p_WC: angle between the world normal and the direction to the camera
-/// below 60 degrees.
+/// is in view of a camera at p_WC: angle between the world normal and the direction to the
+/// camera below kFaceInViewDeg.
 bool FaceFacesCamera(const ModelSpec& model, const Eigen::Vector3d& normal_O,
                      const PoseVector& X_WO, const Eigen::Vector3d& p_WC);
 
