@@ -122,7 +122,13 @@ void ReadTraining(ConfigReader r, ExperimentConfig& c) {
   TrainingOptions& t = c.training;
   const double R = c.ring_radius_m;
   t.distances_m = r.Numbers("distances_m", 0.2, 20.0);
-  if (t.distances_m.empty()) t.distances_m = r.Record("distances_m", std::vector<double>{R - 0.15, R, R + 0.15});
+  if (t.distances_m.empty()) {
+    // Three rings in simulation, where the camera flies; on hardware the robot cannot
+    // leave its ring.
+    t.distances_m = r.Record("distances_m", c.backend == BackendKind::kHw
+                                                ? std::vector<double>{R}
+                                                : std::vector<double>{R - 0.15, R, R + 0.15});
+  }
   t.heights_m = r.Numbers("heights_m", -3.0, 3.0);
   if (t.heights_m.empty()) {
     t.heights_m = r.Record("heights_m", std::vector<double>{c.sim.camera_height_m - c.sim.base_height_m});
@@ -157,6 +163,14 @@ void ReadHw(ConfigReader r, ExperimentConfig& c) {
                                  {"auto", "RGGB", "GBRG", "GRBG", "BGGR", "mono"});
   h.camera_height_m = r.Number("camera_height_m", h.camera_height_m, 0.05, 3.0);
   h.camera_pitch_down_rad = r.Number("camera_pitch_down_rad", h.camera_pitch_down_rad, -1.2, 1.2);
+  {
+    ConfigReader t = r.Sub("training");
+    auto& ht = c.hw_training;
+    ht.object_height_m = t.Number("object_height_m", ht.object_height_m, 0.0, 3.0);
+    ht.speed_mps = t.Number("speed_mps", ht.speed_mps, 0.01, 0.5);
+    ht.settle_frames = t.Integer("settle_frames", ht.settle_frames, 0, 1000);
+    t.Finish();
+  }
   r.Finish();
 }
 

@@ -11,6 +11,7 @@
 #include "nbv/core/agent.h"
 #include "nbv/core/baseline_planners.h"
 #include "nbv/core/model_matcher.h"
+#include "nbv/core/ring_training_stage.h"
 #include "nbv/core/stereo_feature_extractor.h"
 #include "nbv/core/training.h"
 #include "nbv/experiments/run_directory.h"
@@ -84,9 +85,10 @@ std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config) {
   throw std::runtime_error("unknown backend");
 }
 
-ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& out_path,
-                            bool verbose) {
-  auto progress = [verbose](const TrainingProgress& p) {
+namespace {
+
+TrainingProgressCallback TrainingProgressPrinter(bool verbose) {
+  return [verbose](const TrainingProgress& p) {
     if (!verbose) return;
     if (p.model_done) {
       std::cerr << "\rnbv train: " << p.model_name << " done, " << p.model_features
@@ -97,21 +99,79 @@ ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& o
                 << p.view_features << " features" << std::flush;
     }
   };
+}
+
+ModelDatabase SaveDatabase(ModelDatabase database, const std::string& out_path) {
+  fs::create_directories(fs::absolute(out_path).parent_path());
+  database.Save(out_path);
+  return database;
+}
+
+}  // namespace
+
+ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& out_path,
+                            bool verbose) {
+  if (config.backend == BackendKind::kHw) {
+    std::unique_ptr<Backend> robot = MakeBackend(config);
+    return TrainDatabaseOnRing(config, out_path, verbose, *robot, StdinOperatorPrompt());
+  }
+  if (config.backend != BackendKind::kSim) {
+    throw std::runtime_error("nbv train: backend '" + ToString(config.backend) +
+                             "' cannot train (use sim or hw)");
+  }
   // Training views without pixel noise: shared faces then render identically for every
   // model and train to the same features.
   sim::SimOptions clean = config.sim;
   clean.pixel_noise_sigma = 0.0;
   std::unique_ptr<TrainingStage> stage = sim::MakeSimTrainingStage(clean);
-  ModelDatabase database = TrainModelDatabase(config.model_set, *stage, config.training, progress);
-  const fs::path parent = fs::absolute(out_path).parent_path();
-  fs::create_directories(parent);
-  database.Save(out_path);
-  return database;
+  return SaveDatabase(TrainModelDatabase(config.model_set, *stage, config.training,
+                                         TrainingProgressPrinter(verbose)),
+                      out_path);
+}
+
+TrainingOptions RingTrainingOptions(const ExperimentConfig& config) {
+  TrainingOptions training = config.training;
+  training.X_WO = Eigen::Isometry3d::Identity();
+  training.X_WO.translation().z() = config.hw_training.object_height_m;
+  return training;
+}
+
+ModelDatabase TrainDatabaseOnRing(const ExperimentConfig& config, const std::string& out_path,
+                                  bool verbose, Backend& backend, const OperatorPrompt& prompt) {
+  const TrainingOptions training = RingTrainingOptions(config);
+  RingTrainingStageOptions ring;
+  ring.ring_radius_m = config.ring_radius_m;
+  ring.speed_mps = config.hw_training.speed_mps;
+  ring.settle_frames = config.hw_training.settle_frames;
+  for (const ModelSpec& m : config.model_set.models) ring.model_names.push_back(m.name);
+  // Every view must be one the ring reaches: find out before the operator places a model.
+  for (const Eigen::Isometry3d& view : TrainingViewpoints(training)) {
+    CheckRingTrainingView(training.X_WO * view, backend.X_BC(), ring);
+  }
+  std::unique_ptr<TrainingStage> stage = MakeRingTrainingStage(backend, ring, prompt);
+  return SaveDatabase(
+      TrainModelDatabase(config.model_set, *stage, training, TrainingProgressPrinter(verbose)),
+      out_path);
+}
+
+OperatorPrompt StdinOperatorPrompt() {
+  return [](const std::string& instruction) {
+    std::cerr << "\nnbv train: " << instruction << "; press Enter when done" << std::endl;
+    std::string line;
+    if (!std::getline(std::cin, line)) {
+      throw std::runtime_error("nbv train: standard input closed while waiting for the "
+                               "operator (" + instruction + ")");
+    }
+  };
 }
 
 ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose) {
+  // In simulation a database trained with other training options is retrained; a robot
+  // uses whatever database was trained for its model set (in simulation or on the ring).
   const std::string stale =
-      DatabaseStaleReason(config.database_path, config.model_set, config.training);
+      config.backend == BackendKind::kSim
+          ? DatabaseStaleReason(config.database_path, config.model_set, config.training)
+          : DatabaseStaleReason(config.database_path, config.model_set);
   if (!stale.empty() && verbose) {
     std::cerr << "nbv: training the model database (" << stale << ")\n";
   }

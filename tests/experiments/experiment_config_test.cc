@@ -111,6 +111,23 @@ TEST_F(ExperimentConfigTest, TyposInTheOtherBackendsSectionAreCaughtToo) {
   EXPECT_NE(e.find("hw.er1_prot"), std::string::npos) << e;
 }
 
+TEST_F(ExperimentConfigTest, HardwareTrainingKeysAndTheirDefaults) {
+  // On hardware the robot cannot leave its ring: one training distance, the ring radius.
+  const ExperimentConfig hw = LoadExperimentConfig(
+      Write("backend: hw\nring: {radius_m: 1.2}\nhw: {training: {speed_mps: 0.2, settle_frames: 5}}\n"));
+  ASSERT_EQ(hw.training.distances_m.size(), 1u);
+  EXPECT_DOUBLE_EQ(hw.training.distances_m[0], 1.2);
+  EXPECT_DOUBLE_EQ(hw.hw_training.speed_mps, 0.2);
+  EXPECT_EQ(hw.hw_training.settle_frames, 5);
+  EXPECT_DOUBLE_EQ(hw.hw_training.object_height_m, 0.10);
+  const ExperimentConfig sim = LoadExperimentConfig(Write("true_model: a\n"));
+  EXPECT_EQ(sim.training.distances_m.size(), 3u);
+  const std::string e = Error("backend: hw\nhw: {training: {speed_mps: 3}}\n");
+  EXPECT_NE(e.find("hw.training.speed_mps"), std::string::npos) << e;
+  EXPECT_NE(Error("backend: hw\nhw: {training: {sped_mps: 3}}\n").find("hw.training.sped_mps"),
+            std::string::npos);
+}
+
 TEST_F(ExperimentConfigTest, BadModelSetIsReportedThroughTheConfig) {
   std::ofstream(dir_ / "m" / "set.yaml") << "models:\n  - {name: a, mesh: nope.obj, size: [1,1,1], prior: 1}\n";
   const std::string e = Error("true_model: a\n");

@@ -20,3 +20,8 @@ nbv_add_test(NAME hw_paper_box4_test SOURCES hw_paper_box4_test.cc
              LIBS nbv::experiments nbv::sim nbv::hw nbv_test_common LABELS hw integration
              TIMEOUT 600)
 set_tests_properties(hw_paper_box4_test PROPERTIES FIXTURES_REQUIRED box4_database)
+# `nbv train` on the hardware code path: the robot drives round the ring to the training
+# views (operator callback places each model on the emulated turntable).
+nbv_add_test(NAME ring_training_test SOURCES ring_training_test.cc
+             LIBS nbv::experiments nbv::sim nbv::hw nbv_test_common LABELS hw integration
+             TIMEOUT 600)

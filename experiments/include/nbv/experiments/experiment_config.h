@@ -55,6 +55,13 @@ struct ExperimentConfig {
   TrainingOptions training;   ///< the training phase (when the database must be built)
   sim::SimOptions sim;        ///< complete simulator options (model set, seed, ring, camera)
   hw::HwBackendOptions hw;   ///< the robot and camera on hardware (hw: section)
+  /// `nbv train` on hardware (hw.training): the operator places each model at the ring
+  /// centre, the robot drives round to the training views.
+  struct HwTraining {
+    double object_height_m = 0.10;  ///< O above the floor on the real rig (turntable top, m)
+    double speed_mps = 0.15;        ///< along the ring between training views (m/s)
+    int settle_frames = 3;          ///< frames grabbed after each drive before the view
+  } hw_training;
 };
 
 /// Loads `path`, applying each "dotted.key=value" of `overrides` first (as `nbv run --set`),

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "nbv/core/backend.h"
+#include "nbv/core/ring_training_stage.h"
 #include "nbv/core/model_database.h"
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/experiments/experiment_config.h"
@@ -34,11 +35,27 @@ struct RunOutcome {
 /// Throws std::runtime_error naming the backend when it cannot be created.
 std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config);
 
-/// The training phase for the config's model set, on the simulator's training stage with
-/// noise-free views and config.training's viewpoints; saved to `out_path`. Progress on
-/// stderr when `verbose`.
+/// The training phase for the config's model set with config.training's viewpoints, saved
+/// to `out_path`; progress on stderr when `verbose`. Backend sim: the simulator's training
+/// stage with noise-free views. Backend hw: the robot on its ring (TrainDatabaseOnRing on
+/// MakeBackend(config), the operator prompted on stderr and confirming with Enter).
+/// Throws std::runtime_error for the replay backend.
 ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& out_path,
                             bool verbose);
+
+/// config.training with the object where the operator puts it on the real rig: O at the
+/// ring centre, hw.training.object_height_m above the floor, unturned.
+TrainingOptions RingTrainingOptions(const ExperimentConfig& config);
+
+/// Training on a robot confined to the ring (MakeRingTrainingStage on `backend`): every
+/// view of RingTrainingOptions(config) is checked to be reachable first (std::invalid_argument
+/// naming the keys to set otherwise), then `prompt` asks the operator to place each model.
+ModelDatabase TrainDatabaseOnRing(const ExperimentConfig& config, const std::string& out_path,
+                                  bool verbose, Backend& backend, const OperatorPrompt& prompt);
+
+/// Prints the instruction on stderr and waits for a line on stdin; throws
+/// std::runtime_error when stdin is closed.
+OperatorPrompt StdinOperatorPrompt();
 
 /// The trained model database for the config's model set: loaded from
 /// config.database_path when it was built from this model set, otherwise trained on the
