@@ -1,5 +1,7 @@
 #include "nbv/hw/er1_base.h"
 
+#include "nbv/core/action_space.h"
+
 #include <csignal>
 #include <cmath>
 #include <sstream>
@@ -51,14 +53,6 @@ void Er1BaseOptions::Validate() const {
   }
 }
 
-Eigen::Isometry3d RingPose(double radius_m, double angle_rad) {
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  X_WB.translation() = Eigen::Vector3d(radius_m * std::cos(angle_rad),
-                                       radius_m * std::sin(angle_rad), 0.0);
-  X_WB.linear() = Eigen::AngleAxisd(angle_rad + M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return X_WB;
-}
-
 Er1Base::Er1Base(const Er1BaseOptions& options, const Clock* clock)
     : options_((options.Validate(), options)),
       own_clock_(clock == nullptr ? MakeWallClock() : nullptr),
@@ -66,7 +60,7 @@ Er1Base::Er1Base(const Er1BaseOptions& options, const Clock* clock)
       driver_(options_.er1),
       follower_(options_.follower) {
   driver_.Initialize();
-  odometry_.X_WB = RingPose(options_.follower.ring_radius_m, options_.initial_ring_angle_rad);
+  odometry_.X_WB = RingBasePose(options_.initial_ring_angle_rad, options_.follower.ring_radius_m);
   odometry_.ring_angle_rad = options_.initial_ring_angle_rad;
   odometry_.stamp_s = clock_->Now();
   last_ticks_ = driver_.ReadTicks();
@@ -189,25 +183,7 @@ void Er1Base::WatchdogLoop() {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (sigint_installed_ && g_sigint.exchange(false)) {
-      // Stop without waiting for the state lock (the control loop may be mid-step: the
-      // inhibit keeps its next velocity command from overtaking this stop).
-      const auto detected = SteadyClock::now();
-      fault_flag_ = true;
-      driver_.InhibitMotion();
-      const std::string errors = driver_.StopNoThrow();
-      {
-        std::lock_guard lock(mutex_);
-        if (!fault_) {
-          fault_ = Er1FaultRecord{"ER-1 on '" + options_.er1.serial.path +
-                                      "': interrupted by SIGINT, motors stopped",
-                                  detected, std::nullopt};
-          if (errors.empty()) fault_->stop_sent = SteadyClock::now();
-          stop_confirmed_ = errors.empty();
-        }
-        fault_flag_ = true;
-        follower_.Cancel();
-        busy_ = false;
-      }
+      EmergencyStop("interrupted by SIGINT");
       if (options_.reraise_sigint) {
         sigaction(SIGINT, &g_previous_sigint, nullptr);
         std::raise(SIGINT);
@@ -215,21 +191,33 @@ void Er1Base::WatchdogLoop() {
       continue;
     }
     if (!fault_flag_ && NowNs() - heartbeat_ns_.load() > stall_ns) {
-      const auto detected = SteadyClock::now();
-      fault_flag_ = true;
-      driver_.InhibitMotion();
-      const std::string errors = driver_.StopNoThrow();
-      std::lock_guard lock(mutex_);
-      if (!fault_) {
-        fault_ = Er1FaultRecord{"ER-1 on '" + options_.er1.serial.path +
-                                    "': control loop stalled, motors stopped",
-                                detected, std::nullopt};
-        if (errors.empty()) fault_->stop_sent = SteadyClock::now();
-        stop_confirmed_ = errors.empty();
-      }
-      fault_flag_ = true;
+      EmergencyStop("control loop stalled");
     }
   }
+}
+
+// The watchdog's stop: sent without waiting for the state lock (the control loop may be
+// mid-step or stuck in it; the inhibit keeps its next velocity command from overtaking
+// this stop), recorded afterwards.
+void Er1Base::EmergencyStop(const std::string& cause) noexcept {
+  const auto detected = SteadyClock::now();
+  fault_flag_ = true;
+  driver_.InhibitMotion();
+  const std::string errors = driver_.StopNoThrow();
+  std::lock_guard lock(mutex_);
+  if (!fault_) {
+    try {
+      fault_ = Er1FaultRecord{
+          "ER-1 on '" + options_.er1.serial.path + "': " + cause + ", motors stopped", detected,
+          std::nullopt};
+    } catch (...) {
+      fault_ = Er1FaultRecord{};
+    }
+    if (errors.empty()) fault_->stop_sent = SteadyClock::now();
+    stop_confirmed_ = errors.empty();
+  }
+  follower_.Cancel();
+  busy_ = false;
 }
 
 void Er1Base::IntegrateLocked(const Er1Ticks& ticks) {

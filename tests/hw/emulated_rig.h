@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "nbv/core/action_space.h"
 #include "nbv/core/backend.h"
 #include "nbv/hw/er1_emulator.h"
 #include "nbv/hw/hw_backend.h"
@@ -43,7 +44,7 @@ struct EmulatedRig {
     options.base.handle_sigint = false;
     options.camera.calibration_path = Calibration320Path();
     hw::Er1EmulatorOptions emulated;
-    emulated.initial_X_WB = hw::RingPose(radius_m, ring_angle_rad);
+    emulated.initial_X_WB = RingBasePose(ring_angle_rad, radius_m);
     emulator = std::make_unique<hw::Er1Emulator>(emulated);
     options.base.er1.serial.path = emulator->port_path();
     renderer = std::make_unique<sim::StereoRenderer>(

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "nbv/core/action_space.h"
 #include "nbv/hw/er1_emulator.h"
 
 namespace nbv::hw {
@@ -56,7 +57,7 @@ TEST(Er1BaseOptions, ValidateNamesTheBadField) {
 }
 
 TEST(Er1Base, RingPoseFacesTheCounterClockwiseTangent) {
-  const Eigen::Isometry3d X_WB = RingPose(2.0, M_PI / 2);
+  const Eigen::Isometry3d X_WB = RingBasePose(M_PI / 2, 2.0);
   EXPECT_NEAR(X_WB.translation().x(), 0.0, 1e-12);
   EXPECT_NEAR(X_WB.translation().y(), 2.0, 1e-12);
   // x_B points along -x_W at the top of the ring (counter-clockwise).
@@ -65,7 +66,7 @@ TEST(Er1Base, RingPoseFacesTheCounterClockwiseTangent) {
 
 TEST(Er1Base, ExecutesARingActionToItsTargetWithEncoderOdometry) {
   Er1EmulatorOptions emulated;
-  emulated.initial_X_WB = RingPose(1.0, 0.0);
+  emulated.initial_X_WB = RingBasePose(0.0, 1.0);
   Er1Emulator emulator(emulated);
   const Er1BaseOptions options = TestOptions(emulator);
   Er1Base base(options);

@@ -35,10 +35,6 @@ struct Er1BaseOptions {
   void Validate() const;
 };
 
-/// X_WB of a base on the ring of `radius_m` at `angle_rad`, heading along the
-/// counter-clockwise tangent (so a positive speed with turn rate v/R follows the ring).
-Eigen::Isometry3d RingPose(double radius_m, double angle_rad);
-
 /// What the watchdog saw and did about a fault (times on std::chrono::steady_clock).
 struct Er1FaultRecord {
   std::string message;                                   ///< names the port and cause
@@ -82,6 +78,7 @@ class Er1Base final : public MobileBase {
   void HaltLocked();
   void Fault(const std::string& message) noexcept;
   void RetryStop() noexcept;
+  void EmergencyStop(const std::string& cause) noexcept;
 
   Er1BaseOptions options_;
   std::unique_ptr<Clock> own_clock_;
