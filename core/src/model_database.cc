@@ -388,7 +388,11 @@ int ModelDatabase::DropInconsistentlySharedFeatures(const std::vector<std::vecto
     kept.prior = m.prior;
     cv::Mat descriptors;
     for (int f = 0; f < m.num_features(); ++f) {
-      if (owners[identity[i][f]] != mode[label_of(f)]) {
+      const std::set<int>& owned_by = owners[identity[i][f]];
+      // A feature every model has explains a view the same under every model: always kept.
+      // (On a face with few features the mode is noise: the top face of box1 had two
+      // box1-only features and one shared one, which alone was dropped -- from box1 only.)
+      if (static_cast<int>(owned_by.size()) != num_models() && owned_by != mode[label_of(f)]) {
         ++removed;
         continue;
       }

@@ -200,7 +200,7 @@ std::string WriteSweepSummary(const std::string& out_dir) {
   }
   const std::vector<std::string> columns = {
       "trial", "planner", "true_model", "identified_model", "seed", "p_true_final",
-      "decisions_to_identify", "time_to_identify_s", "position_error_m",
+      "decisions_to_identify", "time_to_identify_s", "decisions", "position_error_m",
       "orientation_error_rad", "simulated_duration_s", "wall_time_s"};
   {
     std::ofstream csv(fs::path(out_dir) / "summary.csv");
@@ -217,29 +217,35 @@ std::string WriteSweepSummary(const std::string& out_dir) {
   std::map<std::string, std::vector<std::map<std::string, std::string>>> by_planner;
   for (auto& row : rows) by_planner[row["planner"]].push_back(row);
   std::ostringstream md;
-  md << "| planner | trials | identified | mean decisions | median decisions | mean time (s) "
-        "| median time (s) | mean position error (m) | mean orientation error (rad) |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
+  md << "| planner | trials | identified | mean decisions | median decisions "
+        "| mean decisions, all trials | mean time (s) | median time (s) "
+        "| mean position error (m) | mean orientation error (rad) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (auto& [planner, list] : by_planner) {
     int identified = 0;
-    std::vector<double> decisions, times, pos, ori;
+    std::vector<double> decisions, all_decisions, times, pos, ori;
     for (auto& row : list) {
       const bool ok = row["identified_model"] == row["true_model"] &&
                       row["decisions_to_identify"] != "null";
       identified += ok ? 1 : 0;
       if (row["decisions_to_identify"] != "null") decisions.push_back(std::stod(row["decisions_to_identify"]));
+      // A trial that never identified counts with every decision it made: a lower bound.
+      const std::string& made = ok ? row["decisions_to_identify"] : row["decisions"];
+      if (!made.empty() && made != "null") all_decisions.push_back(std::stod(made));
       if (row["time_to_identify_s"] != "null") times.push_back(std::stod(row["time_to_identify_s"]));
       if (row["position_error_m"] != "null" && !row["position_error_m"].empty()) pos.push_back(std::stod(row["position_error_m"]));
       if (row["orientation_error_rad"] != "null" && !row["orientation_error_rad"].empty()) ori.push_back(std::stod(row["orientation_error_rad"]));
     }
     md << "| " << planner << " | " << list.size() << " | " << identified << "/" << list.size()
        << " (" << Fmt(100.0 * identified / list.size(), 0) << "%) | " << Fmt(Mean(decisions), 2)
-       << " | " << Fmt(Median(decisions), 1) << " | " << Fmt(Mean(times), 1) << " | "
+       << " | " << Fmt(Median(decisions), 1) << " | " << Fmt(Mean(all_decisions), 2) << " | "
+       << Fmt(Mean(times), 1) << " | "
        << Fmt(Median(times), 1) << " | " << Fmt(Mean(pos), 4) << " | " << Fmt(Mean(ori), 4)
        << " |\n";
   }
   md << "\nDecisions and times are to the first frame with P(true) >= the identification "
-        "threshold, over the trials that reached it.\n";
+        "threshold, over the trials that reached it; \"all trials\" counts a trial that never "
+        "did with all the decisions it made (a lower bound on what it needed).\n";
   std::ofstream(fs::path(out_dir) / "summary.md") << md.str();
   return md.str();
 }

@@ -131,6 +131,52 @@ TEST(ModelDatabase, CheckBuiltFromDetectsAnotherModelSet) {
   EXPECT_THROW(db.CheckBuiltFrom(other), std::runtime_error);
 }
 
+TEST(ModelDatabase, DropInconsistentlySharedFeaturesKeepsEachFacesOwnersAndFeaturesEveryModelHas) {
+  // Three models. Face 1 is shared (most of its features are owned by all three); face 0
+  // is each model's own, with few features. Feature k of every model has the x coordinate
+  // k, so the survivors can be read off; identities are given directly.
+  ModelDatabase db;
+  struct F {
+    int label;
+    std::vector<int> identity;  // per model; -1: the model lacks it
+  };
+  const std::vector<F> features = {
+      {1, {10, 10, 10}},  // x=0: shared face, every model: kept
+      {1, {11, 11, 11}},  // x=1: kept
+      {1, {12, 12, -1}},  // x=2: shared face but only models 0 and 1 learned it: dropped
+      {1, {13, -1, -1}},  // x=3: one model's feature on a shared face: dropped
+      {0, {20, 30, 40}},  // x=4: each model's own face: kept
+      {0, {21, 31, 41}},  // x=5: kept
+      {0, {22, 22, 22}},  // x=6: on an own face, but every model has it: kept
+      {0, {23, -1, 23}},  // x=7: an own-face feature resembling model 2's: dropped
+  };
+  std::vector<std::vector<int>> identity(3);
+  for (int m = 0; m < 3; ++m) {
+    const int i = db.AddModel("m" + std::to_string(m), m == 2 ? 0.34 : 0.33);
+    std::vector<std::vector<ViewEntry>> bins(Grid().num_bins());
+    for (size_t k = 0; k < features.size(); ++k) {
+      if (features[k].identity[m] < 0) continue;
+      const int f = db.AddFeature(i, Eigen::Vector3d(static_cast<double>(k), 0, 0),
+                                  cv::Mat::ones(1, 4, CV_32F) * static_cast<float>(k),
+                                  features[k].label);
+      identity[m].push_back(features[k].identity[m]);
+      bins[0].push_back(ViewEntry{f, 0.5f, Eigen::Vector3f::Constant(0.005f)});
+    }
+    db.SetViewTable(i, ViewTable::FromBins(Grid(), db.model(i).num_features(), std::move(bins)));
+  }
+  // Model 0 loses x = 2, 3, 7; model 1 x = 2; model 2 x = 7.
+  EXPECT_EQ(db.DropInconsistentlySharedFeatures(identity), 3 + 1 + 1);
+  const std::vector<std::vector<double>> kept = {{0, 1, 4, 5, 6}, {0, 1, 4, 5, 6}, {0, 1, 4, 5, 6}};
+  for (int m = 0; m < 3; ++m) {
+    std::vector<double> xs;
+    for (const Eigen::Vector3d& p : db.model(m).points_O) xs.push_back(p.x());
+    EXPECT_EQ(xs, kept[m]) << db.model(m).name;
+    // The view table follows the new feature indices.
+    ASSERT_EQ(db.model(m).view_table.Entries(0).size(), kept[m].size());
+    EXPECT_EQ(db.model(m).descriptors.at<float>(4, 0), 6.0f);
+  }
+}
+
 TEST(ModelDatabase, BuilderRejectsBadInput) {
   ModelDatabase db;
   EXPECT_THROW(db.AddModel("", 0.5), std::invalid_argument);

@@ -43,16 +43,18 @@ int CountLines(const fs::path& p) {
 std::string Config() { return std::string(NBV_SOURCE_DIR) + "/experiments/configs/paper_box4.yaml"; }
 std::string Database() { return std::string(NBV_BINARY_DIR) + "/databases/box4.nbvdb"; }
 
-// The paper's first trial, shortened: the operator turns the object to keep its
-// distinguishing face away from the robot (adversarial, 0.15 rad/s); the planner must get
-// the robot round to where that face shows. Until it does, every probability stays at the
-// prior; then box2 is identified and tracked.
-TEST(PaperBox4, ShortenedTrialIdentifiesTheTrueModel) {
-  const fs::path out = fs::path(NBV_BINARY_DIR) / "test_runs" / "paper_box4_short";
+// The paper's first trial as shipped (120 s simulated): the operator turns the object to
+// keep its distinguishing face away from the robot (adversarial, 0.15 rad/s); the planner
+// must get the robot round to where that face shows. Until it does, every probability
+// stays at the prior; by the end box2 is identified and its pose tracked (issue 6's
+// acceptance numbers). Grazing views of the face can swing the probabilities for a few
+// seconds after the first sight (one stray match is worth ~12 nats), so only the end is
+// asserted.
+TEST(PaperBox4, ShippedTrialIdentifiesTheTrueModel) {
+  const fs::path out = fs::path(NBV_BINARY_DIR) / "test_runs" / "paper_box4";
   fs::remove_all(out);
   const auto r = test::RunCommand(std::string(NBV_EXE) + " run " + Config() + " --quiet --out " +
-                                  out.string() + " --set database=" + Database() +
-                                  " --set duration_s=40");
+                                  out.string() + " --set database=" + Database());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string summary = ReadFile(out / "summary.json");
   EXPECT_EQ(JsonValue(summary, "true_model"), "box2") << summary;
@@ -67,8 +69,8 @@ TEST(PaperBox4, ShortenedTrialIdentifiesTheTrueModel) {
                         "decision_000.png", "fig2.png", "fig3.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f << "\n" << r.output;
   }
-  EXPECT_GT(CountLines(out / "frames.csv"), 190);  // 5 Hz for 40 s, plus the header
-  EXPECT_NE(ReadFile(out / "config.yaml").find("duration_s: 40"), std::string::npos);
+  EXPECT_GT(CountLines(out / "frames.csv"), 590);  // 5 Hz for 120 s, plus the header
+  EXPECT_NE(ReadFile(out / "config.yaml").find("duration_s: 120"), std::string::npos);
   // The true model's pose at the end against the odometry reference (the paper's Fig. 2).
   EXPECT_LT(std::stod(JsonValue(summary, "position_error_m")), 0.02) << summary;
   EXPECT_LT(std::stod(JsonValue(summary, "orientation_error_rad")), 3.0 * M_PI / 180.0) << summary;

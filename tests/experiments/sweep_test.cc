@@ -122,11 +122,27 @@ TEST_F(RunSweepTest, SummaryTableCountsIdentificationsPerPlanner) {
   const auto trials = PlanTrials({"a", "b"}, {"information_gain"}, 3, 1);
   RunSweep(Options(), trials);
   const std::string md = WriteSweepSummary(Options().out_dir);
-  EXPECT_NE(md.find("| information_gain | 6 | 6/6 (100%) | 2.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| information_gain | 6 | 6/6 (100%) | 2.00 | 2.0 | 2.00 |"), std::string::npos)
+      << md;
+  // Two random trials: one identified after 4 decisions, one never (12 decisions made).
+  const fs::path trials_dir = fs::path(Options().out_dir) / "trials";
+  for (const auto& [name, body] : std::vector<std::pair<std::string, std::string>>{
+           {"a__random__s1", "{\n  \"true_model\": \"a\",\n  \"identified_model\": \"a\",\n"
+                             "  \"planner\": \"random\",\n  \"decisions_to_identify\": 4,\n"
+                             "  \"time_to_identify_s\": 20,\n  \"decisions\": 9\n}"},
+           {"a__random__s2", "{\n  \"true_model\": \"a\",\n  \"identified_model\": \"b\",\n"
+                             "  \"planner\": \"random\",\n  \"decisions_to_identify\": null,\n"
+                             "  \"time_to_identify_s\": null,\n  \"decisions\": 12\n}"}}) {
+    fs::create_directories(trials_dir / name);
+    std::ofstream(trials_dir / name / "summary.json") << body << "\n";
+  }
+  const std::string mixed = WriteSweepSummary(Options().out_dir);
+  EXPECT_NE(mixed.find("| random | 2 | 1/2 (50%) | 4.00 | 4.0 | 8.00 |"), std::string::npos)
+      << mixed;
   std::ifstream csv(fs::path(Options().out_dir) / "summary.csv");
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  EXPECT_EQ(rows, 7);  // header + 6 trials
+  EXPECT_EQ(rows, 9);  // header + 6 + 2 trials
 }
 
 TEST_F(RunSweepTest, FailingTrialIsCountedAndNotMarkedFinished) {

@@ -67,6 +67,7 @@ class ModelDatabase {
   /// most common owner set among the features of the same model and face label (labels[f];
   /// -1 counts as one face): a feature that training found on one copy of a shared face but
   /// not on another, or a distinct-face feature that happens to resemble another model's.
+  /// Features that every model owns are always kept (they cannot favour a model).
   /// Such features would make seeing a shared face favour whichever models happened to keep
   /// them. View tables are reindexed. Returns the number of features removed. Throws
   /// std::invalid_argument when `identity` does not fit the models.
