@@ -55,7 +55,8 @@ void AddRunCommand(CLI::App& app, int& status) {
               << s.simulated_duration_s << " s simulated (" << s.wall_time_s << " s wall), "
               << s.decisions << " decisions\n"
               << "  true model " << (s.true_model.empty() ? "(unknown)" : s.true_model)
-              << ", identified " << s.identified_model;
+              << ", identified "
+              << (s.identified_model.empty() ? "none (a tie)" : s.identified_model);
     if (!s.true_model.empty()) std::cout << ", P(true) = " << s.p_true_final;
     std::cout << "\n  results: " << o.out_dir << "/summary.json\n";
     for (const std::string& f : o.figures) std::cout << "  figure:  " << f << "\n";

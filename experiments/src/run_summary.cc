@@ -82,7 +82,16 @@ RunSummary Summarize(const ModelSet& models, int true_model,
   for (size_t i = 0; i < last.models.size(); ++i) {
     if (last.models[i].probability > last.models[best].probability) best = static_cast<int>(i);
   }
-  if (best < static_cast<int>(model_names.size())) s.identified_model = model_names[best];
+  // A model is named only if it is ahead of every other (not at a tie up to rounding, as
+  // when nothing but shared faces was ever seen and every model is at its prior).
+  bool ahead = true;
+  for (size_t i = 0; i < last.models.size(); ++i) {
+    if (static_cast<int>(i) != best &&
+        last.models[best].probability - last.models[i].probability < kTieProbability) {
+      ahead = false;
+    }
+  }
+  if (ahead && best < static_cast<int>(model_names.size())) s.identified_model = model_names[best];
   if (s.true_model.empty()) return s;
 
   const ModelSpec& truth = models.models[true_model];
@@ -125,7 +134,8 @@ std::string ToJson(const RunSummary& s) {
   std::ostringstream os;
   os << "{\n"
      << "  \"true_model\": " << (s.true_model.empty() ? "null" : Quote(s.true_model)) << ",\n"
-     << "  \"identified_model\": " << Quote(s.identified_model) << ",\n"
+     << "  \"identified_model\": "
+     << (s.identified_model.empty() ? "null" : Quote(s.identified_model)) << ",\n"
      << "  \"planner\": " << Quote(s.planner) << ",\n"
      << "  \"seed\": " << s.seed << ",\n"
      << "  \"p_true_final\": " << (s.true_model.empty() ? "null" : Number(s.p_true_final)) << ",\n"

@@ -66,6 +66,28 @@ TEST(Summarize, NeverIdentifiedGivesNull) {
   EXPECT_NE(ToJson(s).find("\"time_to_identify_s\": null"), std::string::npos);
 }
 
+TEST(Summarize, ATieIdentifiesNoModel) {
+  // Both models at 0.5 (up to rounding): nothing told them apart.
+  const RunSummary s =
+      Summarize(TwoBoxes(), 0, {Frame(0, 0.5, M_PI), Frame(1, 0.5 + 1e-12, M_PI)}, {}, 0.95);
+  EXPECT_EQ(s.identified_model, "");
+  EXPECT_NE(ToJson(s).find("\"identified_model\": null"), std::string::npos) << ToJson(s);
+}
+
+TEST(Summarize, PoseErrorsAreAgainstTheOdometryReferenceAndInTheWorld) {
+  FrameRecord f = Frame(0, 0.99, 0.0);
+  // Odometry places the object 3 cm off in x and turned 0.2 rad about z; the estimate
+  // (0.03, 0.04, yaw 0.1 -- see Frame) is then 4 cm and 0.1 rad from that reference.
+  PoseVector ref = PoseVector::Zero();
+  ref << 0.03, 0.0, 0.0, 0.0, 0.0, 0.2;
+  f.reference_X_WO = ref;
+  const RunSummary s = Summarize(TwoBoxes(), 1, {f}, {}, 0.95);
+  EXPECT_NEAR(*s.position_error_m, 0.04, 1e-12);
+  EXPECT_NEAR(*s.orientation_error_rad, 0.1, 1e-12);
+  EXPECT_NEAR(*s.world_position_error_m, 0.05, 1e-12);
+  EXPECT_NEAR(*s.world_orientation_error_rad, 0.1, 1e-12);
+}
+
 TEST(OrientationError, IsTheAngleOfTheRelativeRotation) {
   PoseVector a = PoseVector::Zero(), b = PoseVector::Zero();
   a[3] = 0.3;  // roll

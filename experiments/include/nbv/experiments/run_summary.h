@@ -9,10 +9,15 @@
 
 namespace nbv::experiments {
 
+/// Probabilities closer than this are a tie for RunSummary::identified_model.
+inline constexpr double kTieProbability = 1e-6;
+
 /// The numbers `summary.json` reports for one run.
 struct RunSummary {
   std::string true_model;                   ///< empty when unknown (hardware)
-  std::string identified_model;             ///< most probable model at the end
+  /// Most probable model at the end; empty (null in JSON) when it leads no other model by
+  /// kTieProbability, e.g. every model still at 0.25 because the face was never seen.
+  std::string identified_model;
   std::string planner;
   unsigned long long seed = 0;
   double p_true_final = 0.0;                ///< P(true model) at the last frame
