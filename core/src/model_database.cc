@@ -1,5 +1,7 @@
 #include "nbv/core/model_database.h"
 
+#include "prior_checks.h"
+
 #include <algorithm>
 #include <map>
 #include <cmath>
@@ -171,19 +173,10 @@ void ModelDatabase::Validate() const {
                                   std::to_string(m.view_table.num_features()) +
                                   " features, the model " + std::to_string(m.num_features()));
     }
-    if (!(m.prior >= 0.0) || !std::isfinite(m.prior)) {
-      std::ostringstream os;
-      os << id << ": prior = " << m.prior << ", must be >= 0";
-      throw std::invalid_argument(os.str());
-    }
+    internal::CheckPrior(id, m.prior);
     sum += m.prior;
   }
-  if (std::abs(sum - 1.0) > 1e-6) {
-    std::ostringstream os;
-    os << std::setprecision(10) << "ModelDatabase: priors sum to " << sum
-       << ", must sum to 1 (within 1e-6)";
-    throw std::invalid_argument(os.str());
-  }
+  internal::CheckPriorSum("ModelDatabase", sum);
 }
 
 void ModelDatabase::CheckBuiltFrom(const ModelSet& set) const {

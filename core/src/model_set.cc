@@ -1,5 +1,7 @@
 #include "nbv/core/model_set.h"
 
+#include "prior_checks.h"
+
 #include "binary_io.h"
 
 #include <cmath>
@@ -45,19 +47,10 @@ void ModelSet::Validate() const {
         throw std::invalid_argument(os.str());
       }
     }
-    if (!(m.prior >= 0) || !std::isfinite(m.prior)) {
-      std::ostringstream os;
-      os << id << ": prior = " << m.prior << ", must be >= 0";
-      throw std::invalid_argument(os.str());
-    }
+    internal::CheckPrior(id, m.prior);
     sum += m.prior;
   }
-  if (std::abs(sum - 1.0) > 1e-6) {
-    std::ostringstream os;
-    os << std::setprecision(10) << where << ": priors sum to " << sum
-       << ", must sum to 1 (within 1e-6)";
-    throw std::invalid_argument(os.str());
-  }
+  internal::CheckPriorSum(where, sum);
 }
 
 std::string ModelSet::Fingerprint() const {

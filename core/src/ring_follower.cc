@@ -1,5 +1,7 @@
 #include "nbv/core/ring_follower.h"
 
+#include "nbv/core/pose6.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -9,12 +11,6 @@ namespace nbv {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-double WrapToPi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
-}
 
 void RequirePositive(const char* field, double value) {
   if (!(value > 0) || !std::isfinite(value)) {
@@ -61,7 +57,7 @@ void RingFollower::Cancel() { active_ = false; }
 double RingFollower::RingAngle(const Eigen::Isometry3d& X_WB, double near_angle_rad) {
   const Eigen::Vector3d p = X_WB.translation();
   const double a = std::atan2(p.y(), p.x());
-  return near_angle_rad + WrapToPi(a - near_angle_rad);
+  return near_angle_rad + WrapAngle(a - near_angle_rad);
 }
 
 WheelCommand RingFollower::Step(const Eigen::Isometry3d& X_WB) {
@@ -109,7 +105,7 @@ WheelCommand RingFollower::Step(const Eigen::Isometry3d& X_WB) {
   const double desired_heading = ring_angle + kPi / 2.0 + correction;
   const Eigen::Vector3d x_B = X_WB.linear().col(0);
   const double heading = std::atan2(x_B.y(), x_B.x());
-  w += options_.heading_gain * WrapToPi(desired_heading - heading);
+  w += options_.heading_gain * WrapAngle(desired_heading - heading);
   command.left_mps = v - w * options_.axle_length_m / 2.0;
   command.right_mps = v + w * options_.axle_length_m / 2.0;
   const double peak = std::max(std::abs(command.left_mps), std::abs(command.right_mps));
@@ -126,7 +122,7 @@ RingAction MakeRingAction(double from_rad, double to_rad, double speed_mps,
   RingAction action;
   action.target_angle_rad = to_rad;
   if (speed_mps == 0.0 || from_rad == to_rad) return action;
-  const double delta = WrapToPi(to_rad - from_rad);
+  const double delta = WrapAngle(to_rad - from_rad);
   if (delta == 0.0) return action;
   const double v = (delta > 0 ? 1.0 : -1.0) * std::abs(speed_mps);
   action.linear_speed_mps = v;

@@ -75,7 +75,7 @@ class RingTrainingStage final : public TrainingStage {
     const double theta = std::atan2(X_WC.translation().y(), X_WC.translation().x());
     try {
       const Odometry start = base.GetOdometry();
-      const double delta = std::remainder(theta - start.ring_angle_rad, 2.0 * M_PI);
+      const double delta = AngleDifference(theta, start.ring_angle_rad);
       if (std::abs(delta) > 1e-3) {
         RingAction action;
         action.target_angle_rad = start.ring_angle_rad + delta;

@@ -1,5 +1,7 @@
 #include "operator_policy.h"
 
+#include "nbv/core/pose6.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -7,17 +9,6 @@
 #include <stdexcept>
 
 namespace nbv::sim::internal {
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-double WrapToPi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
-}
-
-}  // namespace
 
 std::vector<Waypoint> LoadWaypoints(const std::string& path) {
   std::ifstream in(path);
@@ -106,7 +97,7 @@ void OperatorPolicy::Step(double t_s, double dt_s, const Eigen::Vector2d& robot_
       if (away.norm() < 1e-9) return;
       const double aim = std::atan2(away.y(), away.x());
       const double face = pose_.yaw + std::atan2(n_T_.y(), n_T_.x());
-      const double error = WrapToPi(aim - face);
+      const double error = WrapAngle(aim - face);
       if (std::abs(error) <= options_.dead_band_rad) return;
       const double max_step = options_.max_turn_rate_radps * dt_s;
       pose_.yaw += std::clamp(error, -max_step, max_step);

@@ -1,5 +1,7 @@
 #include "sim_world.h"
 
+#include "nbv/core/pose6.h"
+
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -17,12 +19,6 @@ constexpr double kRobotLength = 0.425, kRobotWidth = 0.25, kRobotHeight = 0.25;
 constexpr double kRobotClearance = 0.01;
 constexpr double kRobotMass = 15.0;
 constexpr double kWheelAccel = 1.0;  // m/s^2, motor acceleration limit
-
-double WrapToPi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
-}
 
 btTransform ToBt(const Eigen::Isometry3d& X) {
   const Eigen::Matrix3d R = X.linear();
@@ -268,7 +264,7 @@ void SimWorld::Step() {
   const double mid = odo_yaw_ + dyaw / 2.0;
   odo_x_ += ds * std::cos(mid);
   odo_y_ += ds * std::sin(mid);
-  odo_yaw_ = WrapToPi(odo_yaw_ + dyaw);
+  odo_yaw_ = WrapAngle(odo_yaw_ + dyaw);
   odo_ring_angle_ = RingFollower::RingAngle(PlanarToX(odo_x_, odo_y_, 0, 0), odo_ring_angle_);
 }
 
