@@ -7,6 +7,7 @@
 
 #include "nbv/core/action_space.h"
 #include "nbv/core/pose6.h"
+#include "nbv/core/ring_follower.h"
 
 namespace nbv {
 
@@ -77,10 +78,9 @@ class RingTrainingStage final : public TrainingStage {
       const Odometry start = base.GetOdometry();
       const double delta = AngleDifference(theta, start.ring_angle_rad);
       if (std::abs(delta) > 1e-3) {
-        RingAction action;
-        action.target_angle_rad = start.ring_angle_rad + delta;
-        action.linear_speed_mps = delta > 0 ? options_.speed_mps : -options_.speed_mps;
-        action.turn_rate_radps = action.linear_speed_mps / options_.ring_radius_m;
+        const RingAction action =
+            MakeRingAction(start.ring_angle_rad, start.ring_angle_rad + delta, options_.speed_mps,
+                           options_.ring_radius_m);
         base.Execute(action);
         const double nominal_s = std::abs(delta) * options_.ring_radius_m / options_.speed_mps;
         const double deadline = backend_.clock().Now() + options_.timeout_factor * nominal_s + 10.0;
