@@ -380,12 +380,23 @@ std::string TrainingFingerprint(const TrainingOptions& o) {
   return hex.str();
 }
 
-std::string DatabaseStaleReason(const std::string& path, const ModelSet& set,
-                                const TrainingOptions& options) {
-  const std::string reason = DatabaseStaleReason(path, set);
-  if (!reason.empty()) return reason;
-  const std::string fingerprint = ModelDatabase::Load(path).model_set_fingerprint();
-  const std::string wanted = TrainingFingerprint(options);
+namespace {
+
+// The database at `path` loaded once and checked against `set` and, when given, the
+// training options; "" when it is usable.
+std::string StaleReason(const std::string& path, const ModelSet& set,
+                        const TrainingOptions* options) {
+  if (!std::filesystem::exists(path)) return "model database '" + path + "' does not exist";
+  std::string fingerprint;
+  try {
+    const ModelDatabase db = ModelDatabase::Load(path);
+    db.CheckBuiltFrom(set);
+    fingerprint = db.model_set_fingerprint();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  if (options == nullptr) return "";
+  const std::string wanted = TrainingFingerprint(*options);
   const size_t slash = fingerprint.find('/');
   const std::string trained = slash == std::string::npos ? "" : fingerprint.substr(slash + 1);
   if (trained != wanted) {
@@ -396,15 +407,15 @@ std::string DatabaseStaleReason(const std::string& path, const ModelSet& set,
   return "";
 }
 
+}  // namespace
+
+std::string DatabaseStaleReason(const std::string& path, const ModelSet& set,
+                                const TrainingOptions& options) {
+  return StaleReason(path, set, &options);
+}
+
 std::string DatabaseStaleReason(const std::string& path, const ModelSet& set) {
-  if (!std::filesystem::exists(path)) return "model database '" + path + "' does not exist";
-  try {
-    const ModelDatabase db = ModelDatabase::Load(path);
-    db.CheckBuiltFrom(set);
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
+  return StaleReason(path, set, nullptr);
 }
 
 ModelDatabase LoadOrTrainModelDatabase(
