@@ -1,5 +1,7 @@
 #include "nbv/core/model_belief.h"
 
+#include "prior_checks.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -24,20 +26,10 @@ ModelBelief::ModelBelief(const std::vector<double>& priors, double floor) : floo
   if (priors.empty()) throw std::invalid_argument("ModelBelief: no models (empty prior list)");
   double sum = 0.0;
   for (size_t i = 0; i < priors.size(); ++i) {
-    if (!(priors[i] >= 0.0) || !std::isfinite(priors[i])) {
-      std::ostringstream os;
-      os << "ModelBelief: prior of model " << i << " = " << priors[i]
-         << ", must be finite and >= 0";
-      throw std::invalid_argument(os.str());
-    }
+    internal::CheckPrior("ModelBelief: model " + std::to_string(i), priors[i]);
     sum += priors[i];
   }
-  if (std::abs(sum - 1.0) > 1e-6) {
-    std::ostringstream os;
-    os << std::setprecision(12) << "ModelBelief: priors sum to " << sum
-       << ", must sum to 1 (within 1e-6)";
-    throw std::invalid_argument(os.str());
-  }
+  internal::CheckPriorSum("ModelBelief", sum);
   if (!(floor >= 0.0 && floor * static_cast<double>(priors.size()) < 1.0)) {
     std::ostringstream os;
     os << "ModelBelief: floor = " << floor << ", must be in [0, 1/" << priors.size() << ")";

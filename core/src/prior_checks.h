@@ -1,5 +1,5 @@
 #pragma once
-// The checks every list of model priors gets (ModelSet, ModelDatabase): each prior finite
+// The checks every list of model priors gets (ModelSet, ModelDatabase, ModelBelief): each prior finite
 // and >= 0, all summing to 1 within 1e-6. Internal to core.
 
 #include <cmath>
