@@ -9,5 +9,6 @@ foreach(source IN LISTS NBV_BENCH_SOURCES)
                     LIBS nbv::experiments nbv::sim nbv::hw nbv::core PkgConfig::OSMESA)
   # Internal headers (the GL context) for benchmarks of implementation pieces.
   target_include_directories(nbv_bench_${name} PRIVATE ${NBV_SOURCE_DIR}/sim/src
-                                                       ${NBV_SOURCE_DIR}/hw/src)
+                                                       ${NBV_SOURCE_DIR}/hw/src
+                                                       ${NBV_SOURCE_DIR}/tests/common)
 endforeach()

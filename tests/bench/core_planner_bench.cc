@@ -12,6 +12,7 @@
 #include "nbv/core/action_space.h"
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/synthetic_world.h"
+#include "test_view_grid.h"
 
 namespace nbv {
 namespace {
@@ -19,24 +20,12 @@ namespace {
 constexpr double kRingRadius = 1.0;
 constexpr int kFeaturesPerFace = 30;
 
-ViewTableGrid BenchGrid() {
-  ViewTableGrid grid;
-  grid.num_azimuth = 36;
-  grid.num_elevation = 5;
-  grid.min_elevation_rad = -0.7;
-  grid.max_elevation_rad = 0.7;
-  grid.num_distance = 2;
-  grid.min_distance_m = 0.5;
-  grid.max_distance_m = 2.0;
-  return grid;
-}
-
 // A world of `num_models` shared-face boxes and its database, built once per size.
 struct World {
   explicit World(int num_models)
       : world(SyntheticWorld::SharedFaceBoxes(num_models, SyntheticWorldOptions{},
                                               kFeaturesPerFace)),
-        db(world.BuildDatabase(BenchGrid(), 2)) {}
+        db(world.BuildDatabase(test::TestViewGrid(), 2)) {}
   SyntheticWorld world;
   ModelDatabase db;
 };

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "paper_box_world.h"
 #include "test_view_grid.h"
 
 #include "nbv/core/action_space.h"
@@ -17,15 +18,8 @@ namespace {
 
 ViewTableGrid Grid() { return test::TestViewGrid(); }
 
-struct World {
-  SyntheticWorld world = SyntheticWorld::PaperBoxes(SyntheticWorldOptions{}, 15);
-  ModelDatabase db = world.BuildDatabase(Grid(), 2);
-};
-
-const World& GetWorld() {
-  static const World w;
-  return w;
-}
+using World = test::PaperBoxWorld;
+const World& GetWorld() { return test::SharedPaperBoxWorld(); }
 
 MultiModelTrackerOptions Options() {
   MultiModelTrackerOptions o;

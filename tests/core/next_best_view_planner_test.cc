@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "paper_box_world.h"
 #include "test_view_grid.h"
 
 #include "nbv/core/action_space.h"
@@ -25,15 +26,8 @@ constexpr double kRingRadius = 1.0;
 
 ViewTableGrid Grid() { return test::TestViewGrid(); }
 
-struct World {
-  SyntheticWorld world = SyntheticWorld::PaperBoxes(SyntheticWorldOptions{}, 15);
-  ModelDatabase db = world.BuildDatabase(Grid(), 2);
-};
-
-const World& GetWorld() {
-  static const World w;
-  return w;
-}
+using World = test::PaperBoxWorld;
+const World& GetWorld() { return test::SharedPaperBoxWorld(); }
 
 Odometry AtRingAngle(double angle) {
   Odometry o;

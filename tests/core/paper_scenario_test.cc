@@ -9,6 +9,7 @@
 #include "nbv/core/action_space.h"
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/synthetic_world.h"
+#include "test_view_grid.h"
 
 namespace nbv {
 namespace {
@@ -18,17 +19,7 @@ constexpr double kRingRadius = 1.0;
 struct Scenario {
   SyntheticWorld world = SyntheticWorld::PaperBoxes(SyntheticWorldOptions{}, 20);
   ModelDatabase db;
-  Scenario() {
-    ViewTableGrid grid;
-    grid.num_azimuth = 36;
-    grid.num_elevation = 5;
-    grid.min_elevation_rad = -0.7;
-    grid.max_elevation_rad = 0.7;
-    grid.num_distance = 2;
-    grid.min_distance_m = 0.5;
-    grid.max_distance_m = 2.0;
-    db = world.BuildDatabase(grid, 2);
-  }
+  Scenario() { db = world.BuildDatabase(test::TestViewGrid(), 2); }
 };
 
 MultiModelTrackerOptions TrackerOptions() {
