@@ -2,7 +2,9 @@
 // section and writes, per frame, the left/right PNGs (with pixel noise, as the agent sees
 // them), the true depth and segmentation of the left view, and the true poses.
 //
-// CONFIG (YAML; other top-level sections are ignored, so an experiment config works):
+// CONFIG (YAML; other top-level sections are ignored). Its `sim:` schema is this command's
+// own, not the experiment config's (`nbv run`), so an experiment config is refused
+// (missing 'sim.model_set'); reading both with one loader is left open (issue #6 notes):
 //
 //   sim:
 //     model_set: ../assets/models/box4/models.yaml   # relative to CONFIG, required
