@@ -11,6 +11,7 @@ nbv_add_test(NAME experiment_config_test SOURCES experiment_config_test.cc
              LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME sweep_test SOURCES sweep_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME chi_square_test SOURCES chi_square_test.cc LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME nees_test SOURCES nees_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME paper_box4_run_test SOURCES paper_box4_run_test.cc LIBS nbv_test_common
              LABELS integration TIMEOUT 900)
 add_dependencies(paper_box4_run_test nbv)
