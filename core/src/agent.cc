@@ -1,8 +1,11 @@
 #include "nbv/core/agent.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "nbv/core/pose6.h"
 #include "nbv/core/ring_follower.h"
@@ -21,6 +24,15 @@ class StopOnExit {
  private:
   MobileBase& base_;
 };
+
+// Number of different poses among the particles (exact equality: resampling copies).
+int DistinctPoses(const std::vector<Pose6>& particles) {
+  std::vector<std::array<double, 6>> poses;
+  poses.reserve(particles.size());
+  for (const Pose6& p : particles) poses.push_back({p.x, p.y, p.z, p.alpha, p.beta, p.gamma});
+  std::sort(poses.begin(), poses.end());
+  return static_cast<int>(std::unique(poses.begin(), poses.end()) - poses.begin());
+}
 
 }  // namespace
 
@@ -75,9 +87,16 @@ FrameRecord Agent::MakeFrameRecord(const Measurement& measurement,
     if (e.initialized) {
       m.mean_X_WO = e.mean_X_WO.ToVector();
       m.stddev_X_WO = e.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+      m.covariance_X_WO = e.covariance;
+      const PoseFilter& filter = tracker.filter(i);
+      m.effective_sample_size = filter.EffectiveSampleSize();
+      m.particles = static_cast<int>(filter.particles().size());
+      m.distinct_particles = DistinctPoses(filter.particles());
     } else {
       m.mean_X_WO.setConstant(std::nan(""));
       m.stddev_X_WO.setConstant(std::nan(""));
+      m.covariance_X_WO.setConstant(std::nan(""));
+      m.effective_sample_size = std::nan("");
     }
     r.models.push_back(m);
   }

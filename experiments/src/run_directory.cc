@@ -51,6 +51,10 @@ RunDirectory::RunDirectory(const std::string& dir, const std::vector<std::string
     frames_ << ",p_" << m << ",matches_" << m;
     for (const char* p : kPoseNames) frames_ << "," << m << "_" << p;
     for (const char* p : kPoseNames) frames_ << "," << m << "_sd_" << p;
+    frames_ << "," << m << "_ess," << m << "_particles," << m << "_distinct_particles";
+    for (int i = 0; i < 6; ++i) {
+      for (int j = i; j < 6; ++j) frames_ << "," << m << "_cov_" << kPoseNames[i] << "_" << kPoseNames[j];
+    }
   }
   frames_ << "\n" << std::flush;
   decisions_ << "decision,frame,t,planner,ring_angle,entropy_bits,candidate,target_angle,"
@@ -76,6 +80,11 @@ void RunDirectory::WriteFrame(const FrameRecord& f) {
     frames_ << "," << Num(e.probability) << "," << e.matches;
     for (int i = 0; i < 6; ++i) frames_ << "," << Num(e.mean_X_WO[i]);
     for (int i = 0; i < 6; ++i) frames_ << "," << Num(e.stddev_X_WO[i]);
+    frames_ << "," << Num(e.effective_sample_size) << "," << e.particles << ","
+            << e.distinct_particles;
+    for (int i = 0; i < 6; ++i) {
+      for (int j = i; j < 6; ++j) frames_ << "," << Num(e.covariance_X_WO(i, j));
+    }
   }
   frames_ << "\n" << std::flush;
 }

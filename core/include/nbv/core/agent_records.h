@@ -13,13 +13,26 @@ namespace nbv {
 /// A pose as the paper plots it: (x, y, z, alpha, beta, gamma) in metres and radians,
 /// R = Rz(gamma) Ry(beta) Rx(alpha).
 using PoseVector = Eigen::Matrix<double, 6, 1>;
+/// A covariance of a PoseVector: (x, y, z, alpha, beta, gamma), angle residuals wrapped.
+using PoseCovariance = Eigen::Matrix<double, 6, 6>;
 
 /// One model's state estimate and probability after a frame (paper Fig. 2).
 struct ModelEstimateRecord {
   PoseVector mean_X_WO = PoseVector::Zero();    ///< filter mean of the object pose in W
   PoseVector stddev_X_WO = PoseVector::Zero();  ///< square roots of the covariance diagonal
-  double probability = 0.0;                     ///< p_k,i (Eq. 7)
-  int matches = 0;                              ///< features matched to this model
+  /// The filter's own covariance of mean_X_WO (PoseFilter::Covariance: weighted particle
+  /// covariance, angle residuals wrapped), as it reports it: no floor, so a collapsed
+  /// particle set shows as a singular matrix. NaN while the filter is uninitialised.
+  PoseCovariance covariance_X_WO = PoseCovariance::Zero();
+  /// 1 / sum w^2 of the normalised particle weights after the frame's update and any
+  /// resampling (which brings it back up: a filter that resamples on a low ESS never
+  /// records one below its resampling fraction for long; distinct_particles shows the
+  /// collapse resampling hides). NaN while the filter is uninitialised.
+  double effective_sample_size = 0.0;
+  int particles = 0;           ///< particles in the set (0 uninitialised)
+  int distinct_particles = 0;  ///< different poses among them (1: all are one; 0 uninitialised)
+  double probability = 0.0;    ///< p_k,i (Eq. 7)
+  int matches = 0;             ///< features matched to this model
 };
 
 /// What the agent logs every frame.

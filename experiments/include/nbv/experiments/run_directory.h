@@ -15,7 +15,10 @@ namespace nbv::experiments {
 ///   config.yaml     the resolved config (after --set overrides and defaults)
 ///   version.txt     the code version (git describe) that ran it
 ///   frames.csv      one row per frame: time, true pose, every model's estimate and
-///                   probability, entropy
+///                   probability, entropy; per model M also M_sd_* (standard deviations),
+///                   M_ess, M_particles, M_distinct_particles and the 21 entries
+///                   M_cov_<a>_<b> (a before or equal to b in x y z alpha beta gamma) of
+///                   the covariance the filter reports (ModelEstimateRecord)
 ///   decisions.csv   one row per candidate per decision: time, candidate target angle,
 ///                   camera position, information gain, whether it was chosen
 ///   decision_NNN.png  the left camera image at each decision (Fig. 3)
