@@ -15,6 +15,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/experiments/nees.h"
+
 namespace nbv::experiments {
 namespace fs = std::filesystem;
 
@@ -133,6 +135,74 @@ std::string Fmt(double v, int digits = 3) {
   return buf;
 }
 
+// A NEES, which spans 1 to 1e12 and more: three significant digits.
+std::string FmtNees(double v) {
+  if (std::isnan(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
+// "k/n (p%)", or "n/a" when no trial reported the quantity (n = 0, older summaries).
+std::string Share(int k, int n) {
+  if (n == 0) return "n/a";
+  std::ostringstream os;
+  os << k << "/" << n << " (" << Fmt(100.0 * k / n, 0) << "%)";
+  return os.str();
+}
+
+using Row = std::map<std::string, std::string>;
+
+// A value a summary reported (not missing, not null).
+bool Has(const Row& row, const std::string& key) {
+  const auto it = row.find(key);
+  return it != row.end() && !it->second.empty() && it->second != "null";
+}
+
+// The calibration columns of one planner's row (RunSummary's first-identification,
+// wrong-confidence and NEES fields); trials whose summary lacks a field are left out of it.
+std::string CalibrationColumns(const std::vector<Row>& list) {
+  int first_reported = 0, first_correct = 0, wrong_reported = 0, wrong_confident = 0;
+  std::vector<double> max_wrong;
+  double nees_weighted = 0.0;
+  int nees_frames = 0;
+  for (const Row& row : list) {
+    // Reported when present, null included (never identified: not correct). Empty: the
+    // summary has no such key (the CSV writer fills in missing keys with "").
+    const auto first = row.find("first_identification_correct");
+    if (first != row.end() && !first->second.empty()) {
+      ++first_reported;
+      first_correct += first->second == "true" ? 1 : 0;
+    }
+    if (Has(row, "max_wrong_probability")) {
+      const double threshold =
+          Has(row, "identify_threshold") ? std::stod(row.at("identify_threshold")) : 0.95;
+      const double p = std::stod(row.at("max_wrong_probability"));
+      ++wrong_reported;
+      wrong_confident += p >= threshold ? 1 : 0;
+      max_wrong.push_back(p);
+    }
+    if (Has(row, "pose_nees_mean") && Has(row, "pose_nees_frames")) {
+      const int n = std::stoi(row.at("pose_nees_frames"));
+      nees_weighted += std::stod(row.at("pose_nees_mean")) * n;
+      nees_frames += n;
+    }
+  }
+  std::ostringstream os;  // (a stream: g++ 12 warns falsely on "literal" + std::string)
+  os << Share(first_correct, first_reported) << " | ";
+  if (wrong_reported > 0) os << wrong_confident << "/" << wrong_reported;
+  else os << "n/a";
+  os << " | " << Fmt(Mean(max_wrong), 3) << " | ";
+  if (nees_frames > 0) {
+    const NeesBand b = MeanNeesBand(nees_frames);
+    os << FmtNees(nees_weighted / nees_frames) << " | [" << Fmt(b.low, 3) << ", "
+       << Fmt(b.high, 3) << "] (" << nees_frames << " frames)";
+  } else {
+    os << "n/a | n/a";
+  }
+  return os.str();
+}
+
 }  // namespace
 
 SweepResult RunSweep(const SweepOptions& o, const std::vector<TrialSpec>& trials) {
@@ -201,7 +271,11 @@ std::string WriteSweepSummary(const std::string& out_dir) {
   const std::vector<std::string> columns = {
       "trial", "planner", "true_model", "identified_model", "seed", "p_true_final",
       "decisions_to_identify", "time_to_identify_s", "decisions", "position_error_m",
-      "orientation_error_rad", "simulated_duration_s", "wall_time_s"};
+      "orientation_error_rad", "simulated_duration_s", "wall_time_s",
+      "first_identified_model", "first_identified_s", "first_identification_correct",
+      "max_wrong_probability", "wrong_confident_s", "pose_nees_mean", "pose_nees_frames",
+      "pose_nees_band_low", "pose_nees_band_high", "min_true_ess", "min_true_ess_fraction",
+      "min_true_distinct_particles"};
   {
     std::ofstream csv(fs::path(out_dir) / "summary.csv");
     for (size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i];
@@ -219,8 +293,10 @@ std::string WriteSweepSummary(const std::string& out_dir) {
   std::ostringstream md;
   md << "| planner | trials | identified | mean decisions | median decisions "
         "| mean decisions, all trials | mean time (s) | median time (s) "
-        "| mean position error (m) | mean orientation error (rad) |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
+        "| mean position error (m) | mean orientation error (rad) "
+        "| first identification correct | wrong model >= threshold | mean max P(wrong) "
+        "| mean NEES | NEES 95% band |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (auto& [planner, list] : by_planner) {
     int identified = 0;
     std::vector<double> decisions, all_decisions, times, pos, ori;
@@ -241,11 +317,17 @@ std::string WriteSweepSummary(const std::string& out_dir) {
        << " | " << Fmt(Median(decisions), 1) << " | " << Fmt(Mean(all_decisions), 2) << " | "
        << Fmt(Mean(times), 1) << " | "
        << Fmt(Median(times), 1) << " | " << Fmt(Mean(pos), 4) << " | " << Fmt(Mean(ori), 4)
-       << " |\n";
+       << " | " << CalibrationColumns(list) << " |\n";
   }
   md << "\nDecisions and times are to the first frame with P(true) >= the identification "
         "threshold, over the trials that reached it; \"all trials\" counts a trial that never "
-        "did with all the decisions it made (a lower bound on what it needed).\n";
+        "did with all the decisions it made (a lower bound on what it needed).\n"
+        "\nFirst identification correct: trials whose first model to reach the threshold, "
+        "right or wrong, was the true one (a trial that never reached it counts as not "
+        "correct). Wrong model >= threshold: trials in which any wrong model reached it. "
+        "Mean NEES: the true model's pose NEES pooled over the tracked frames of all trials "
+        "(each trial's pose_nees_mean weighted by its pose_nees_frames); a consistent filter "
+        "lies in the 95% band of the chi-square mean for that many frames (6 dof).\n";
   std::ofstream(fs::path(out_dir) / "summary.md") << md.str();
   return md.str();
 }

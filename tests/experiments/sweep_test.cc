@@ -145,6 +145,50 @@ TEST_F(RunSweepTest, SummaryTableCountsIdentificationsPerPlanner) {
   EXPECT_EQ(rows, 9);  // header + 6 + 2 trials
 }
 
+TEST_F(RunSweepTest, SummaryTableReportsCalibrationPerPlanner) {
+  // Three trials: first identification right, wrong, never; a wrong model at or above the
+  // threshold in two (0.99, and 0.95 exactly); NEES 6 over 100 frames and 12 over 300.
+  const fs::path trials_dir = fs::path(Options().out_dir) / "trials";
+  const auto write = [&](const std::string& name, const std::string& first_correct,
+                         const std::string& max_wrong, const std::string& nees,
+                         const std::string& nees_frames) {
+    fs::create_directories(trials_dir / name);
+    std::ofstream(trials_dir / name / "summary.json")
+        << "{\n  \"true_model\": \"a\",\n  \"identified_model\": \"a\",\n"
+        << "  \"planner\": \"information_gain\",\n  \"identify_threshold\": 0.95,\n"
+        << "  \"decisions_to_identify\": 3,\n  \"time_to_identify_s\": 30,\n"
+        << "  \"first_identification_correct\": " << first_correct << ",\n"
+        << "  \"max_wrong_probability\": " << max_wrong << ",\n"
+        << "  \"pose_nees_mean\": " << nees << ",\n"
+        << "  \"pose_nees_frames\": " << nees_frames << ",\n  \"decisions\": 9\n}\n";
+  };
+  write("a__information_gain__s1", "true", "0.3", "6", "100");
+  write("a__information_gain__s2", "false", "0.99", "12", "300");
+  write("a__information_gain__s3", "null", "0.95", "null", "0");
+  const std::string md = WriteSweepSummary(Options().out_dir);
+  // First identification correct 1/3; wrong model >= 0.95 in 2/3; mean max P(wrong)
+  // (0.3 + 0.99 + 0.95) / 3 = 0.747; NEES pooled over frames (6 100 + 12 300) / 400 = 10.5
+  // (not the mean of the trial means, 9); its band for 400 frames from SciPy 1.10.1:
+  //   chi2.ppf(0.025, 2400) / 400 = 5.665, chi2.ppf(0.975, 2400) / 400 = 6.344.
+  EXPECT_NE(md.find("| 1/3 (33%) | 2/3 | 0.747 | 10.5 | [5.665, 6.344] (400 frames) |"),
+            std::string::npos)
+      << md;
+  std::ifstream csv(fs::path(Options().out_dir) / "summary.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find(",first_identified_model,first_identified_s,first_identification_correct,"
+                        "max_wrong_probability,wrong_confident_s,pose_nees_mean,pose_nees_frames,"),
+            std::string::npos)
+      << header;
+}
+
+TEST_F(RunSweepTest, SummariesWithoutCalibrationFieldsShowNotAvailable) {
+  const auto trials = PlanTrials({"a"}, {"random"}, 1, 1);
+  RunSweep(Options(), trials);  // the stand-in writes none of the calibration fields
+  const std::string md = WriteSweepSummary(Options().out_dir);
+  EXPECT_NE(md.find("| n/a | n/a | n/a | n/a | n/a |"), std::string::npos) << md;
+}
+
 TEST_F(RunSweepTest, FailingTrialIsCountedAndNotMarkedFinished) {
   std::ofstream(runner_) << "#!/bin/sh\nexit 3\n";
   const auto trials = PlanTrials({"a"}, {"random"}, 2, 1);

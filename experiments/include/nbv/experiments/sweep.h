@@ -53,7 +53,10 @@ SweepResult RunSweep(const SweepOptions& options, const std::vector<TrialSpec>& 
 
 /// Aggregates out_dir/trials/*/summary.json into out_dir/summary.csv (one row per trial)
 /// and out_dir/summary.md (per planner: identification rate, mean and median decisions
-/// and time to P(true) >= threshold, mean pose errors). Returns the Markdown table.
+/// and time to P(true) >= threshold, mean pose errors; then the share of trials whose
+/// first identification was correct, the number in which a wrong model reached the
+/// threshold, the mean max_wrong_probability, the mean NEES pooled over all trials'
+/// tracked frames and its 95% band). Returns the Markdown table.
 std::string WriteSweepSummary(const std::string& out_dir);
 
 }  // namespace nbv::experiments
