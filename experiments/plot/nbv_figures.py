@@ -78,6 +78,12 @@ def fig2(run_dir, frames, decisions, summary):
             ref = unwrap(ref)
             est = [e if math.isnan(e) or math.isnan(r) else r + wrap(e - r)
                    for e, r in zip(est, ref)] if not all(math.isnan(v) for v in ref) else unwrap(est)
+        # The +-2 sigma band the filter itself reports (square roots of its covariance
+        # diagonal): where the particle set has collapsed it is thinner than the line.
+        sd = [value(r, f"{true_model}_sd_{key}") for r in frames]
+        ax.fill_between(t, [e - 2 * s for e, s in zip(est, sd)],
+                        [e + 2 * s for e, s in zip(est, sd)], color="b", alpha=0.25,
+                        lw=0, label="filter +-2 sd")
         ax.plot(t, est, "b-", lw=1.2, label="estimate")
         if not all(math.isnan(v) for v in ref):
             ax.plot(t, ref, "r:", lw=1.5, label="reference (odometry)")
@@ -101,8 +107,8 @@ def fig2(run_dir, frames, decisions, summary):
     ax.set_ylabel("P(M_i | D_1:k)")
     ax.legend(fontsize=8, ncol=len(names))
     ax.grid(alpha=0.3)
-    fig.suptitle(f"Pose of {true_model} (estimate vs reference) and model probabilities; "
-                 f"dotted lines: planning decisions")
+    fig.suptitle(f"Pose of {true_model} (estimate with the filter's +-2 sd band vs reference) "
+                 f"and model probabilities; dotted lines: planning decisions")
     fig.tight_layout()
     out = os.path.join(run_dir, "fig2.png")
     fig.savefig(out, dpi=90)
