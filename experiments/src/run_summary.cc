@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
+
+#include "nbv/core/pose6.h"
+#include "nbv/experiments/nees.h"
 
 namespace nbv::experiments {
 namespace {
@@ -40,8 +45,85 @@ std::string Number(double v) {
 template <typename T>
 std::string Optional(const std::optional<T>& v) {
   if (!v) return "null";
-  if constexpr (std::is_integral_v<T>) return std::to_string(*v);
+  if constexpr (std::is_same_v<T, bool>) return *v ? "true" : "false";
+  else if constexpr (std::is_integral_v<T>) return std::to_string(*v);
   else return Number(*v);
+}
+
+std::string Name(const std::string& s) { return s.empty() ? "null" : Quote(s); }
+
+// The first frame, right model or wrong, at which one reached the threshold.
+void FirstIdentification(const std::vector<std::string>& names,
+                         const std::vector<FrameRecord>& frames, double threshold,
+                         RunSummary* s) {
+  for (const FrameRecord& f : frames) {
+    int best = -1;
+    for (size_t i = 0; i < f.models.size() && i < names.size(); ++i) {
+      if (f.models[i].probability >= threshold &&
+          (best < 0 || f.models[i].probability > f.models[best].probability)) {
+        best = static_cast<int>(i);
+      }
+    }
+    if (best >= 0) {
+      s->first_identified_model = names[best];
+      s->first_identified_s = f.stamp_s - frames.front().stamp_s;
+      return;
+    }
+  }
+}
+
+// max_wrong_probability and wrong_confident_s.
+void WrongConfidence(const std::vector<FrameRecord>& frames, int true_model, double threshold,
+                     RunSummary* s) {
+  double max_wrong = 0.0, confident = 0.0;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    double frame_max = 0.0;
+    for (size_t i = 0; i < frames[k].models.size(); ++i) {
+      if (static_cast<int>(i) != true_model) {
+        frame_max = std::max(frame_max, frames[k].models[i].probability);
+      }
+    }
+    max_wrong = std::max(max_wrong, frame_max);
+    if (frame_max >= threshold && k + 1 < frames.size()) {
+      confident += frames[k + 1].stamp_s - frames[k].stamp_s;
+    }
+  }
+  s->max_wrong_probability = max_wrong;
+  s->wrong_confident_s = confident;
+}
+
+// NEES and particle-set size of the true model over its tracked frames (run_summary.h).
+void Consistency(const std::vector<FrameRecord>& frames, int true_model, RunSummary* s) {
+  bool tracking = false;
+  double nees_sum = 0.0, min_ess = std::numeric_limits<double>::infinity();
+  double min_fraction = std::numeric_limits<double>::infinity();
+  int min_distinct = std::numeric_limits<int>::max();
+  for (const FrameRecord& f : frames) {
+    const ModelEstimateRecord& m = f.models[true_model];
+    const bool initialised = m.mean_X_WO.allFinite() && m.covariance_X_WO.allFinite();
+    if (!initialised) continue;
+    if (!tracking && m.matches <= 0) continue;
+    tracking = true;
+    if (std::isfinite(m.effective_sample_size)) {
+      min_ess = std::min(min_ess, m.effective_sample_size);
+      if (m.particles > 0) min_fraction = std::min(min_fraction, m.effective_sample_size / m.particles);
+    }
+    if (m.particles > 0) min_distinct = std::min(min_distinct, m.distinct_particles);
+    const auto& ref = f.reference_X_WO ? f.reference_X_WO : f.true_X_WO;
+    if (!ref) continue;
+    const PoseVector e = PoseDifference(Pose6::FromVector(m.mean_X_WO), Pose6::FromVector(*ref));
+    nees_sum += Nees(e, m.covariance_X_WO);
+    ++s->pose_nees_frames;
+  }
+  if (s->pose_nees_frames > 0) {
+    s->pose_nees_mean = nees_sum / s->pose_nees_frames;
+    const NeesBand band = MeanNeesBand(s->pose_nees_frames);
+    s->pose_nees_band_low = band.low;
+    s->pose_nees_band_high = band.high;
+  }
+  if (std::isfinite(min_ess)) s->min_true_ess = min_ess;
+  if (std::isfinite(min_fraction)) s->min_true_ess_fraction = min_fraction;
+  if (min_distinct != std::numeric_limits<int>::max()) s->min_true_distinct_particles = min_distinct;
 }
 
 }  // namespace
@@ -76,6 +158,14 @@ RunSummary Summarize(const ModelSet& models, int true_model,
     s.true_model = model_names[true_model];
   }
   if (frames.empty()) return s;
+  for (const FrameRecord& f : frames) {
+    if (f.models.size() < model_names.size()) {
+      throw std::invalid_argument("Summarize: frame " + std::to_string(f.frame) + " has " +
+                                  std::to_string(f.models.size()) + " model records for " +
+                                  std::to_string(model_names.size()) + " models");
+    }
+  }
+  FirstIdentification(model_names, frames, identify_threshold, &s);
   const FrameRecord& last = frames.back();
   s.simulated_duration_s = last.stamp_s - frames.front().stamp_s;
   int best = 0;
@@ -96,6 +186,9 @@ RunSummary Summarize(const ModelSet& models, int true_model,
 
   const ModelSpec& truth = models.models[true_model];
   s.p_true_final = last.models[true_model].probability;
+  if (s.first_identified_s) s.first_identification_correct = s.first_identified_model == s.true_model;
+  WrongConfidence(frames, true_model, identify_threshold, &s);
+  Consistency(frames, true_model, &s);
   for (const FrameRecord& f : frames) {
     const double p = f.models[true_model].probability;
     if (!s.first_distinguishing_view_s && truth.distinguishing_normal_O && f.true_X_WO &&
@@ -133,15 +226,20 @@ RunSummary Summarize(const ModelSet& models, int true_model,
 std::string ToJson(const RunSummary& s) {
   std::ostringstream os;
   os << "{\n"
-     << "  \"true_model\": " << (s.true_model.empty() ? "null" : Quote(s.true_model)) << ",\n"
-     << "  \"identified_model\": "
-     << (s.identified_model.empty() ? "null" : Quote(s.identified_model)) << ",\n"
+     << "  \"true_model\": " << Name(s.true_model) << ",\n"
+     << "  \"identified_model\": " << Name(s.identified_model) << ",\n"
      << "  \"planner\": " << Quote(s.planner) << ",\n"
      << "  \"seed\": " << s.seed << ",\n"
      << "  \"p_true_final\": " << (s.true_model.empty() ? "null" : Number(s.p_true_final)) << ",\n"
      << "  \"identify_threshold\": " << Number(s.identify_threshold) << ",\n"
      << "  \"time_to_identify_s\": " << Optional(s.time_to_identify_s) << ",\n"
      << "  \"decisions_to_identify\": " << Optional(s.decisions_to_identify) << ",\n"
+     << "  \"first_identified_model\": " << Name(s.first_identified_model) << ",\n"
+     << "  \"first_identified_s\": " << Optional(s.first_identified_s) << ",\n"
+     << "  \"first_identification_correct\": " << Optional(s.first_identification_correct)
+     << ",\n"
+     << "  \"max_wrong_probability\": " << Optional(s.max_wrong_probability) << ",\n"
+     << "  \"wrong_confident_s\": " << Optional(s.wrong_confident_s) << ",\n"
      << "  \"first_distinguishing_view_s\": " << Optional(s.first_distinguishing_view_s) << ",\n"
      << "  \"max_deviation_before_distinguishing_view\": "
      << Number(s.max_deviation_before_distinguishing_view) << ",\n"
@@ -149,6 +247,14 @@ std::string ToJson(const RunSummary& s) {
      << "  \"orientation_error_rad\": " << Optional(s.orientation_error_rad) << ",\n"
      << "  \"world_position_error_m\": " << Optional(s.world_position_error_m) << ",\n"
      << "  \"world_orientation_error_rad\": " << Optional(s.world_orientation_error_rad)
+     << ",\n"
+     << "  \"pose_nees_mean\": " << Optional(s.pose_nees_mean) << ",\n"
+     << "  \"pose_nees_frames\": " << s.pose_nees_frames << ",\n"
+     << "  \"pose_nees_band_low\": " << Optional(s.pose_nees_band_low) << ",\n"
+     << "  \"pose_nees_band_high\": " << Optional(s.pose_nees_band_high) << ",\n"
+     << "  \"min_true_ess\": " << Optional(s.min_true_ess) << ",\n"
+     << "  \"min_true_ess_fraction\": " << Optional(s.min_true_ess_fraction) << ",\n"
+     << "  \"min_true_distinct_particles\": " << Optional(s.min_true_distinct_particles)
      << ",\n"
      << "  \"simulated_duration_s\": " << Number(s.simulated_duration_s) << ",\n"
      << "  \"wall_time_s\": " << Number(s.wall_time_s) << ",\n"

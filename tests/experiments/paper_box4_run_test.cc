@@ -75,6 +75,15 @@ TEST(PaperBox4, ShippedTrialIdentifiesTheTrueModel) {
   EXPECT_LT(std::stod(JsonValue(summary, "position_error_m")), 0.02) << summary;
   EXPECT_LT(std::stod(JsonValue(summary, "orientation_error_rad")), 3.0 * M_PI / 180.0) << summary;
   EXPECT_NE(JsonValue(summary, "world_position_error_m"), "null") << summary;
+  // Calibration figures (issue 11) are reported; their values are the estimator's to fix.
+  for (const char* key : {"first_identified_model", "first_identification_correct",
+                          "max_wrong_probability", "wrong_confident_s", "pose_nees_mean",
+                          "pose_nees_band_low", "pose_nees_band_high", "min_true_ess",
+                          "min_true_ess_fraction", "min_true_distinct_particles"}) {
+    EXPECT_NE(JsonValue(summary, key), "<missing>") << key << "\n" << summary;
+    EXPECT_NE(JsonValue(summary, key), "null") << key << "\n" << summary;
+  }
+  EXPECT_GT(std::stoi(JsonValue(summary, "pose_nees_frames")), 100) << summary;
 }
 
 TEST(PaperBox4, SameSeedReproducesTheRunExactly) {

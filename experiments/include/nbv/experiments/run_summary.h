@@ -23,6 +23,19 @@ struct RunSummary {
   double p_true_final = 0.0;                ///< P(true model) at the last frame
   std::optional<double> time_to_identify_s; ///< first time P(true) >= threshold
   std::optional<int> decisions_to_identify; ///< decisions made before that time
+  /// The first model, right or wrong, whose probability reached identify_threshold (the
+  /// most probable one if several did in the same frame); empty (null) if none did.
+  std::string first_identified_model;
+  std::optional<double> first_identified_s;  ///< its time, from the first frame (as above)
+  /// first_identified_model == true_model; absent when none was identified or the true
+  /// model is unknown.
+  std::optional<bool> first_identification_correct;
+  /// Largest probability any model other than the true one had in any frame.
+  std::optional<double> max_wrong_probability;
+  /// Total time some wrong model was at or above identify_threshold: the sum of
+  /// t_{k+1} - t_k over the frames k where one was (a frame's belief holds until the next
+  /// frame; the last frame adds nothing).
+  std::optional<double> wrong_confident_s;
   /// First time the true model's distinguishing face was in view (ground truth: its
   /// outward normal within kFaceInViewDeg of the direction to the camera).
   std::optional<double> first_distinguishing_view_s;
@@ -37,6 +50,25 @@ struct RunSummary {
   /// estimate is expressed in.
   std::optional<double> world_position_error_m;
   std::optional<double> world_orientation_error_rad;
+  /// Filter consistency of the true model's pose, over its "tracked frames": every frame
+  /// from the first in which it had matches (matches > 0) and an initialised filter on,
+  /// where its filter is initialised. pose_nees_mean is the mean over those of them with a
+  /// reference (reference_X_WO, else true_X_WO, as for position_error_m) of
+  /// Nees(PoseDifference(estimate, reference), covariance_X_WO): the covariance the filter
+  /// reports, eigenvalues floored at kCovarianceEigenvalueFloor (nees.h).
+  std::optional<double> pose_nees_mean;
+  int pose_nees_frames = 0;  ///< frames averaged in pose_nees_mean
+  /// MeanNeesBand(pose_nees_frames): the two-sided 95% band of pose_nees_mean for a
+  /// consistent filter, [chi2inv(0.025, 6N) / N, chi2inv(0.975, 6N) / N].
+  std::optional<double> pose_nees_band_low;
+  std::optional<double> pose_nees_band_high;
+  /// Smallest effective sample size of the true model's particle set over its tracked
+  /// frames, and that divided by the set's particle count.
+  std::optional<double> min_true_ess;
+  std::optional<double> min_true_ess_fraction;
+  /// Smallest number of different poses in that set over its tracked frames (1: all
+  /// particles are one, the collapse that resampling hides from the ESS).
+  std::optional<int> min_true_distinct_particles;
   double simulated_duration_s = 0.0;
   double wall_time_s = 0.0;
   int frames = 0;
@@ -47,7 +79,8 @@ struct RunSummary {
 
 /// Computes a RunSummary from a run's records. `true_model` < 0 means unknown.
 /// Errors use the final frame; identification is the first frame with
-/// P(true) >= identify_threshold.
+/// P(true) >= identify_threshold. Throws std::invalid_argument when a frame has fewer
+/// model records than the model set.
 RunSummary Summarize(const ModelSet& models, int true_model,
                      const std::vector<FrameRecord>& frames,
                      const std::vector<DecisionRecord>& decisions, double identify_threshold);
