@@ -89,7 +89,7 @@ FrameRecord Agent::MakeFrameRecord(const Measurement& measurement,
       m.stddev_X_WO = e.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
       m.covariance_X_WO = e.covariance;
       const PoseFilter& filter = tracker.filter(i);
-      m.effective_sample_size = filter.EffectiveSampleSize();
+      m.effective_sample_size = e.effective_sample_size;  // before resampling
       m.particles = static_cast<int>(filter.particles().size());
       m.distinct_particles = DistinctPoses(filter.particles());
     } else {

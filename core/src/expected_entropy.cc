@@ -98,6 +98,29 @@ FeatureIdentities ComputeFeatureIdentities(const ModelDatabase& db, const ModelM
   return out;
 }
 
+double PlanningEvidenceExponent(const MultiModelTracker& state, const CandidateAction& u) {
+  const EvidenceWeightOptions& ev = state.options().evidence;
+  if (!ev.enabled) return 1.0;
+  int best = -1;
+  for (int j = 0; j < state.num_models(); ++j) {
+    if (!state.filter(j).initialized()) continue;
+    if (best < 0 || state.belief().probability(j) > state.belief().probability(best)) best = j;
+  }
+  if (best < 0) return 1.0;
+  const ModelEntry& m = state.database().model(best);
+  if (m.view_table.empty()) return 1.0;
+  const Eigen::Isometry3d X_CO = u.X_WC.inverse() * state.filter(best).Mean().ToIsometry();
+  const double s2 = state.options().measurement.model_point_sigma_m *
+                    state.options().measurement.model_point_sigma_m;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  for (const ViewEntry& e : m.view_table.Entries(m.view_table.grid().BinOfRelativePose(X_CO))) {
+    const Eigen::Vector3d variance =
+        e.sigma_C.cast<double>().cwiseAbs2() + Eigen::Vector3d::Constant(s2);
+    information.diagonal() += static_cast<double>(e.detect_probability) * variance.cwiseInverse();
+  }
+  return CommonModeExponentFromInformation(information, ev.frame_position_sigma_m);
+}
+
 double PredictionHorizon(const CandidateAction& u, const NextBestViewPlannerOptions& options) {
   return std::max(u.duration_s, options.min_prediction_horizon_s);
 }
@@ -112,6 +135,7 @@ double ExpectedEntropyReference(const MultiModelTracker& state, const CandidateA
   const std::vector<double> log_p = state.belief().log_probabilities();
   const double horizon = PredictionHorizon(u, options);
   const Eigen::Isometry3d X_CW = u.X_WC.inverse();
+  const double kappa = PlanningEvidenceExponent(state, u);
 
   // F2 line 4 for every model: bel_k+1,j, the predicted particle set (random walk). Every
   // model's prediction draws the same noise stream (common random numbers), so models
@@ -164,11 +188,11 @@ double ExpectedEntropyReference(const MultiModelTracker& state, const CandidateA
         const PreparedMeasurement prep = mm.Prepare(D, state.matcher().MatchModel(D, j));
         double log_lik;
         if (!fj.initialized()) {
-          log_lik = mm.ClutterOnlyLogLikelihood(prep);
+          log_lik = kappa * mm.ClutterOnlyLogLikelihood(prep);
         } else {
           terms.resize(X_CO[j].size());
           for (size_t q = 0; q < X_CO[j].size(); ++q) {
-            terms[q] = log_w[j][q] + mm.LogLikelihood(prep, X_CO[j][q]);
+            terms[q] = log_w[j][q] + kappa * mm.LogLikelihood(prep, X_CO[j][q]);
           }
           log_lik = LogSumExp(terms);  // Eq. (10) over bel_k+1,j
         }
@@ -248,6 +272,7 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
   const double horizon = PredictionHorizon(u, options_);
   const Eigen::Isometry3d X_CW = u.X_WC.inverse();
   const double log_c = state.filter(0).measurement_model().log_unmatched();
+  const double kappa = PlanningEvidenceExponent(state, u);  // the simulated frame's exponent
   const double s2_model = state.options().measurement.model_point_sigma_m *
                           state.options().measurement.model_point_sigma_m;
 
@@ -270,7 +295,7 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
     X_CO[j] = X_CW * mean_[j].ToIsometry();
     const MeasurementModel& mm = state.filter(j).measurement_model();
     bin[j] = db.model(j).view_table.grid().BinOfRelativePose(X_CO[j]);
-    base[j] += mm.LogMissSum(bin[j]);
+    base[j] += kappa * mm.LogMissSum(bin[j]);
     mu[j].assign(db.model(j).points_O.size(), Eigen::Vector3d::Constant(kNotComputed));
   }
   // Covariance inflation of model j's predicted points (A2): isotropic, position variance
@@ -418,7 +443,7 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
         Entry entry{threshold, static_cast<int>(touches.size()), 0};
         for (const auto& [j, g] : ids.owners[identity]) {
           if (!initialized_[j]) continue;
-          touches.push_back({j, delta(j, g, p_i, e.sigma_C)});
+          touches.push_back({j, kappa * delta(j, g, p_i, e.sigma_C)});
         }
         entry.end = static_cast<int>(touches.size());
         list.entries.push_back(entry);

@@ -33,6 +33,14 @@ FeatureIdentities ComputeFeatureIdentities(const ModelDatabase& database,
 double PredictionHorizon(const CandidateAction& u, const NextBestViewPlannerOptions& options);
 
 /// F2 exactly as written (reference mode).
+/// The evidence exponent kappa (EvidenceWeightOptions) of the frame the planner simulates
+/// at candidate u: from the view-table entries of the most probable initialised model's
+/// bin at the mean of its predicted belief, each point's information weighted by its
+/// detection probability. 1 with evidence weighting off or no initialised model. Both F2
+/// paths use it, so a future frame is worth what the tracker will count it as (a new view,
+/// nu = 1).
+double PlanningEvidenceExponent(const MultiModelTracker& state, const CandidateAction& u);
+
 double ExpectedEntropyReference(const MultiModelTracker& state, const CandidateAction& u,
                                 const NextBestViewPlannerOptions& options, std::mt19937_64& rng);
 

@@ -16,6 +16,8 @@ void MultiModelTrackerOptions::Validate() const {
   filter.Validate();
   measurement.Validate();
   matcher.Validate();
+  evidence.Validate();
+  motion_noise.Validate();
   if (!(probability_floor >= 0.0 && probability_floor < 1.0)) {
     std::ostringstream os;
     os << "MultiModelTrackerOptions.probability_floor = " << probability_floor
@@ -37,7 +39,9 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
     : database_(&Validated(database, options)),
       options_(options),
       matcher_(database, options.matcher),
-      belief_(database.priors(), options.probability_floor) {
+      belief_(database.priors(), options.probability_floor),
+      motion_noise_(options.motion_noise),
+      motion_sigma_(options.filter.motion_sigma_per_sqrt_s) {
   for (int i = 0; i < database.num_models(); ++i) {
     const std::uint64_t seed =
         options_.common_random_numbers ? options_.seed : options_.seed + static_cast<std::uint64_t>(i);
@@ -45,6 +49,7 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
   }
   last_log_likelihoods_.assign(database.num_models(), 0.0);
   last_num_matches_.assign(database.num_models(), 0);
+  last_ess_.assign(database.num_models(), 0.0);
   shared_rng_.seed(options_.seed ^ 0x5eedc0ffee123457ull);
   if (options_.identity_matching) matcher_.UseIdentities(MatchFeatureIdentities(database, matcher_));
 }
@@ -70,24 +75,72 @@ double MultiModelTracker::Update(const Measurement& measurement,
     throw std::invalid_argument(os.str());
   }
   const double dt = last_stamp_s_ >= 0.0 ? measurement.stamp_s - last_stamp_s_ : 0.0;
+  const double tau = EvidenceExponent(measurement, matches, X_WC);
   std::vector<double> log_likelihoods(num_models());
   if (options_.shared_support) {
-    log_likelihoods = SharedUpdate(measurement, matches, X_WC, dt);  // F1 lines 3-5
+    log_likelihoods = SharedUpdate(measurement, matches, X_WC, dt, tau);  // F1 lines 3-5
   } else {
     for (int i = 0; i < num_models(); ++i) {
       filters_[i].Predict(dt);                                            // F1 line 3, Eq. (11)
-      log_likelihoods[i] = filters_[i].Update(measurement, matches[i], X_WC);  // lines 4-5
+      log_likelihoods[i] = filters_[i].Update(measurement, matches[i], X_WC, tau);  // lines 4-5
     }
   }
   for (int i = 0; i < num_models(); ++i) {
     last_num_matches_[i] = static_cast<int>(matches[i].size());
   }
   belief_.Update(log_likelihoods);  // F1 line 6, Eq. (7)
+  for (int i = 0; i < num_models(); ++i) {
+    last_ess_[i] = !filters_[i].initialized() ? 0.0
+                   : options_.shared_support  ? filters_[i].EffectiveSampleSize()
+                                              : filters_[i].last_update_ess();
+  }
   if (options_.shared_support && shared_initialized_) SharedResample();
   last_log_likelihoods_ = log_likelihoods;
   last_stamp_s_ = measurement.stamp_s;
   ++num_updates_;
+  AdaptMotionNoise(measurement.stamp_s);
   return belief_.EntropyBits();  // F1 line 7, Eq. (4)
+}
+
+double MultiModelTracker::EvidenceExponent(const Measurement& measurement,
+                                           const std::vector<std::vector<FeatureMatch>>& matches,
+                                           const Eigen::Isometry3d& X_WC) {
+  last_kappa_ = 1.0;
+  last_nu_ = 1.0;
+  if (!options_.evidence.enabled) return 1.0;
+  // kappa: from the points that carry pose information under some model (the union of
+  // the matched measured features), the same for every model.
+  std::vector<char> used(measurement.features.size(), 0);
+  std::vector<Eigen::Matrix3d> covariances;
+  for (const auto& list : matches) {
+    for (const FeatureMatch& m : list) {
+      if (m.measured < 0 || m.measured >= static_cast<int>(used.size()) || used[m.measured]) continue;
+      used[m.measured] = 1;
+      covariances.push_back(measurement.features[m.measured].cov_C);
+    }
+  }
+  const double s = options_.measurement.model_point_sigma_m;
+  last_kappa_ = CommonModeExponent(covariances, s * s, options_.evidence.frame_position_sigma_m);
+  // nu: the view of the object against the previous frame's, at the pose estimate of the
+  // most probable model (with shared support every model's particles are the same).
+  const int best = belief_.MostLikely();
+  if (filters_[best].initialized()) {
+    const Eigen::Isometry3d X_CO = X_WC.inverse() * filters_[best].Mean().ToIsometry();
+    last_nu_ = ViewNovelty(X_CO, measurement.stamp_s, last_X_CO_, last_stamp_s_, options_.evidence);
+    last_X_CO_ = X_CO;
+  } else {
+    last_X_CO_.reset();
+  }
+  return last_kappa_ * last_nu_;
+}
+
+void MultiModelTracker::AdaptMotionNoise(double stamp_s) {
+  if (!options_.adapt_motion_noise) return;
+  const int best = belief_.MostLikely();
+  if (!filters_[best].initialized()) return;
+  motion_noise_.Observe(stamp_s, filters_[best].Mean());
+  motion_sigma_ = options_.filter.motion_sigma_per_sqrt_s.cwiseMax(motion_noise_.SigmaPerSqrtS());
+  for (PoseFilter& f : filters_) f.set_motion_sigma_per_sqrt_s(motion_sigma_);
 }
 
 const PoseFilter& MultiModelTracker::filter(int model) const {
@@ -113,6 +166,7 @@ ModelEstimate MultiModelTracker::Estimate(int model) const {
   e.probability = belief_.probability(model);
   e.log_likelihood = last_log_likelihoods_[model];
   e.num_matches = last_num_matches_[model];
+  e.effective_sample_size = last_ess_[model];
   return e;
 }
 
@@ -134,7 +188,7 @@ double NormaliseLogWeights(const std::vector<double>& log_w, std::vector<double>
 
 std::vector<double> MultiModelTracker::SharedUpdate(
     const Measurement& measurement, const std::vector<std::vector<FeatureMatch>>& matches,
-    const Eigen::Isometry3d& X_WC, double dt_s) {
+    const Eigen::Isometry3d& X_WC, double dt_s, double tau) {
   const int n_models = num_models();
   std::vector<PreparedMeasurement> prepared;
   prepared.reserve(n_models);
@@ -147,7 +201,7 @@ std::vector<double> MultiModelTracker::SharedUpdate(
       // No pose hypothesis yet: under every model every feature is clutter (Eq. 10 with
       // nothing to integrate over).
       for (int i = 0; i < n_models; ++i) {
-        log_l[i] = filters_[i].measurement_model().ClutterOnlyLogLikelihood(prepared[i]);
+        log_l[i] = tau * filters_[i].measurement_model().ClutterOnlyLogLikelihood(prepared[i]);
       }
       return log_l;
     }
@@ -155,17 +209,18 @@ std::vector<double> MultiModelTracker::SharedUpdate(
     // Eq. (11), once for all models: the same random walk moves the common support; each
     // model keeps its own weights, so bel_k,i = sum_p w_i,p delta(X - X_p).
     std::vector<Pose6> support = filters_[0].particles();
-    for (Pose6& x : support) x = PoseFilter::RandomWalk(x, dt_s, options_.filter, shared_rng_);
+    for (Pose6& x : support) x = PoseFilter::RandomWalk(x, dt_s, filters_[0].options(), shared_rng_);
     for (int i = 0; i < n_models; ++i) filters_[i].SetParticles(support, filters_[i].weights());
   }
-  // Eq. (12) and Eq. (10): p(D_k | M_i) = sum_p w_i,p p(D_k | X_p, M_i).
+  // Eq. (12) and Eq. (10) with the frame's evidence exponent tau (EvidenceWeightOptions):
+  // p(D_k | M_i) = sum_p w_i,p p(D_k | X_p, M_i)^tau.
   auto weigh = [&](bool uniform_prior) {
     for (int i = 0; i < n_models; ++i) {
       std::vector<double> log_w = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
       const std::vector<double>& w = filters_[i].weights();
       const double log_n = std::log(static_cast<double>(log_w.size()));
       for (size_t p = 0; p < log_w.size(); ++p) {
-        log_w[p] += uniform_prior ? -log_n : std::log(w[p]);
+        log_w[p] = tau * log_w[p] + (uniform_prior ? -log_n : std::log(w[p]));
       }
       std::vector<double> posterior;
       log_l[i] = NormaliseLogWeights(log_w, &posterior);
@@ -176,6 +231,8 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   if (options_.filter.reinitialize_when_lost &&
       SharedInitialize(measurement, matches, X_WC, /*only_if_lost=*/true)) {
     ++num_shared_reinitializations_;
+    motion_noise_.Reset();  // the jump to the new hypothesis is no motion of the object
+    last_X_CO_.reset();
     weigh(true);  // this frame's evidence under the new support
   }
   return log_l;
@@ -233,6 +290,7 @@ void MultiModelTracker::SharedResample() {
   const std::vector<int> index = PoseFilter::SystematicResample(q, static_cast<int>(n), shared_rng_);
   std::vector<Pose6> support(n);
   for (size_t k = 0; k < n; ++k) support[k] = filters_[0].particles()[index[k]];
+  PoseFilter::Regularize(filters_[0].particles(), q, filters_[0].options(), &support, shared_rng_);
   for (int i = 0; i < n_models; ++i) {
     const std::vector<double>& w = filters_[i].weights();
     std::vector<double> resampled(n);

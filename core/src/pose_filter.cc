@@ -92,6 +92,56 @@ bool PoseFilter::InitializeFromMeasurement(const Measurement& measurement,
   return true;
 }
 
+void PoseFilter::set_motion_sigma_per_sqrt_s(const Vector6d& sigma) {
+  CheckVector("motion_sigma_per_sqrt_s", sigma);
+  options_.motion_sigma_per_sqrt_s = sigma;
+}
+
+void PoseFilter::Regularize(const std::vector<Pose6>& particles, const std::vector<double>& weights,
+                            const PoseFilterOptions& options, std::vector<Pose6>* support,
+                            std::mt19937_64& rng) {
+  if (!options.regularize || particles.empty() || support->empty()) return;
+  NBV_DEMAND(particles.size() == weights.size(), "Regularize: particles and weights differ in size");
+  // Weighted mean (circular for the angles) and covariance before resampling.
+  Eigen::Vector3d t = Eigen::Vector3d::Zero(), s = Eigen::Vector3d::Zero(),
+                  c = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (size_t i = 0; i < particles.size(); ++i) {
+    const Pose6& p = particles[i];
+    const double w = weights[i];
+    total += w;
+    t += w * Eigen::Vector3d(p.x, p.y, p.z);
+    s += w * Eigen::Vector3d(std::sin(p.alpha), std::sin(p.beta), std::sin(p.gamma));
+    c += w * Eigen::Vector3d(std::cos(p.alpha), std::cos(p.beta), std::cos(p.gamma));
+  }
+  if (!(total > 0.0)) return;
+  t /= total;
+  const Pose6 mean{t.x(), t.y(), t.z(), std::atan2(s.x(), c.x()), std::atan2(s.y(), c.y()),
+                   std::atan2(s.z(), c.z())};
+  Matrix6d cov = Matrix6d::Zero();
+  for (size_t i = 0; i < particles.size(); ++i) {
+    const Vector6d d = PoseDifference(particles[i], mean);
+    cov += (weights[i] / total) * d * d.transpose();
+  }
+  cov += options.min_step_sigma.cwiseAbs2().asDiagonal();
+  const Eigen::LLT<Matrix6d> llt(cov);
+  if (llt.info() != Eigen::Success) return;
+  const Matrix6d L = llt.matrixL();
+  const double N = static_cast<double>(support->size());
+  const double h = std::pow(4.0 / (N * 8.0), 1.0 / 10.0);
+  const double a = std::sqrt(1.0 - h * h);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (Pose6& x : *support) {
+    Vector6d z;
+    for (int k = 0; k < 6; ++k) z[k] = normal(rng);
+    const Vector6d v = mean.ToVector() + a * PoseDifference(x, mean) + h * (L * z);
+    x = Pose6::FromVector(v);
+    x.alpha = WrapAngle(x.alpha);
+    x.beta = WrapAngle(x.beta);
+    x.gamma = WrapAngle(x.gamma);
+  }
+}
+
 Pose6 PoseFilter::RandomWalk(const Pose6& pose, double dt_s, const PoseFilterOptions& options,
                              std::mt19937_64& rng) {
   const Vector6d sigma = (options.motion_sigma_per_sqrt_s.cwiseAbs2() * dt_s +
@@ -114,7 +164,12 @@ void PoseFilter::Predict(double dt_s) {
 
 double PoseFilter::Update(const Measurement& measurement,
                           const std::vector<FeatureMatch>& matches,
-                          const Eigen::Isometry3d& X_WC) {
+                          const Eigen::Isometry3d& X_WC, double evidence_exponent) {
+  if (!(evidence_exponent > 0.0 && evidence_exponent <= 1.0)) {
+    throw std::invalid_argument("PoseFilter::Update: evidence_exponent = " +
+                                std::to_string(evidence_exponent) + ", must be in (0, 1]");
+  }
+  const double tau = evidence_exponent;
   if (!X_WC.matrix().allFinite()) {
     throw std::invalid_argument("PoseFilter::Update: X_WC is not finite");
   }
@@ -124,7 +179,7 @@ double PoseFilter::Update(const Measurement& measurement,
                                            options_.ransac_iterations, options_.inlier_chi2,
                                            rng_);
     if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers) {
-      return measurement_model_.ClutterOnlyLogLikelihood(prepared);
+      return tau * measurement_model_.ClutterOnlyLogLikelihood(prepared);
     }
     Initialize(Pose6::FromIsometry(hyp->X_WO), options_.init_spread);
   }
@@ -134,7 +189,7 @@ double PoseFilter::Update(const Measurement& measurement,
   double max_log_w = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
     const double ll = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
-    log_w[i] = std::log(weights_[i]) + ll;
+    log_w[i] = std::log(weights_[i]) + tau * ll;
     max_log_w = std::max(max_log_w, log_w[i]);
   }
   NBV_DEMAND(std::isfinite(max_log_w), "PoseFilter::Update: all particle likelihoods vanished");
@@ -149,7 +204,7 @@ double PoseFilter::Update(const Measurement& measurement,
     // Re-initialised: the evidence of this frame under the new particle set.
     double m = -std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
-      log_w[i] = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
+      log_w[i] = tau * measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
       m = std::max(m, log_w[i]);
     }
     double s = 0.0;
@@ -157,7 +212,8 @@ double PoseFilter::Update(const Measurement& measurement,
     log_marginal = m + std::log(s / n);
     for (int i = 0; i < n; ++i) weights_[i] = std::exp(log_w[i] - m) / s;
   }
-  if (EffectiveSampleSize() < options_.resample_ess_fraction * n) Resample();
+  last_update_ess_ = EffectiveSampleSize();
+  if (last_update_ess_ < options_.resample_ess_fraction * n) Resample();
   return log_marginal;
 }
 
@@ -215,6 +271,7 @@ void PoseFilter::Resample() {
   std::vector<Pose6> out(n);
   const std::vector<int> index = SystematicResample(weights_, n, rng_);
   for (int i = 0; i < n; ++i) out[i] = particles_[index[i]];
+  Regularize(particles_, weights_, options_, &out, rng_);
   particles_ = std::move(out);
   weights_.assign(n, 1.0 / n);
 }

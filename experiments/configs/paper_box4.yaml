@@ -23,10 +23,8 @@ planner:
   monte_carlo_samples: 100
   particles: 500
   action_cost_lambda: 0.0
-  # The operator turns the object at up to 0.15 rad/s: the random walk's yaw noise
-  # (last entry, rad/sqrt(s)) covers that turn over the time of an action, so the planner
-  # expects the face to move while it drives and prefers views that see it squarely.
-  motion_sigma_per_sqrt_s: [0.02, 0.02, 0.005, 0.01, 0.01, 0.15]
+  # No motion_sigma_per_sqrt_s: the tracker estimates the random walk's intensity from
+  # the tracked motion (planner.adapt_motion_noise), so the operator's turn needs no guess.
 
 training:
   views: 36

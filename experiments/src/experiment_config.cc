@@ -48,6 +48,15 @@ void ReadPlanner(ConfigReader r, PlannerConfig& p) {
   f.motion_sigma_per_sqrt_s = Vector6(r, "motion_sigma_per_sqrt_s", f.motion_sigma_per_sqrt_s, 0.0, 10.0);
   f.init_spread = Vector6(r, "init_spread", f.init_spread, 0.0, 10.0);
   f.reinitialize_when_lost = r.Bool("reinitialize_when_lost", f.reinitialize_when_lost);
+  f.regularize = r.Bool("regularize_resampling", f.regularize);
+  // How much independent evidence a frame carries (EvidenceWeightOptions) and the
+  // random-walk intensity estimated from the tracked motion (MotionNoiseEstimator).
+  EvidenceWeightOptions& ev = p.tracker.evidence;
+  ev.enabled = r.Bool("evidence_weighting", ev.enabled);
+  ev.frame_position_sigma_m = r.Number("frame_position_sigma_m", ev.frame_position_sigma_m, 1e-6, 1.0);
+  ev.view_correlation_angle_rad = r.Number("view_correlation_angle_rad", ev.view_correlation_angle_rad, 1e-4, kPi);
+  ev.view_correlation_time_s = r.Number("view_correlation_time_s", ev.view_correlation_time_s, 1e-3, 1e6);
+  p.tracker.adapt_motion_noise = r.Bool("adapt_motion_noise", p.tracker.adapt_motion_noise);
   MeasurementModelOptions& m = p.tracker.measurement;
   m.outlier_probability = r.Number("outlier_probability", m.outlier_probability, 0.0, 0.99);
   m.model_point_sigma_m = r.Number("model_point_sigma_m", m.model_point_sigma_m, 0.0, 1.0);

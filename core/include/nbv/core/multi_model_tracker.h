@@ -1,15 +1,18 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "nbv/core/evidence_weight.h"
 #include "nbv/core/measurement.h"
 #include "nbv/core/model_belief.h"
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_matcher.h"
+#include "nbv/core/motion_noise_estimator.h"
 #include "nbv/core/pose_filter.h"
 
 namespace nbv {
@@ -18,6 +21,14 @@ struct MultiModelTrackerOptions {
   PoseFilterOptions filter;
   MeasurementModelOptions measurement;
   ModelMatcherOptions matcher;
+  /// How much independent evidence a frame carries (the exponent tau_k of each frame's
+  /// likelihood in Eq. 10 and 12); see EvidenceWeightOptions.
+  EvidenceWeightOptions evidence;
+  /// Eq. (11)'s random-walk intensity estimated from the tracked motion (see
+  /// MotionNoiseEstimator): the filters and the planner predict with
+  /// max(filter.motion_sigma_per_sqrt_s, estimate). false: the configured value only.
+  bool adapt_motion_noise = true;
+  MotionNoiseEstimatorOptions motion_noise;
   /// ModelBelief floor, in [0, 1 / num_models). 0 (default): Eq. (7) as written. A floor
   /// lets a model come back after evidence against it turned out wrong, but it also caps
   /// what an identification is worth: with 1e-9 (20.7 nats) single grazing views of the
@@ -56,6 +67,9 @@ struct ModelEstimate {
   double probability = 0.0;                       ///< p_k,i
   double log_likelihood = 0.0;                    ///< last log p(D_k | D_1:k-1, M_i)
   int num_matches = 0;                            ///< matches in the last measurement
+  /// 1 / sum w^2 of the posterior weights of the last update, before any resampling (after
+  /// resampling it is N again and says nothing of how many particles carried the update).
+  double effective_sample_size = 0.0;
 };
 
 /// The recognition state the planner works on: one PoseFilter per model (Eq. 11-13) and
@@ -90,6 +104,12 @@ class MultiModelTracker {
   int num_shared_reinitializations() const { return num_shared_reinitializations_; }
   /// Time of the last update (s); negative before the first.
   double last_stamp_s() const { return last_stamp_s_; }
+  /// The last frame's evidence exponent tau_k = kappa_k * nu_k and its two factors.
+  double last_evidence_exponent() const { return last_kappa_ * last_nu_; }
+  double last_common_mode_exponent() const { return last_kappa_; }
+  double last_view_novelty() const { return last_nu_; }
+  /// The random-walk standard deviations the filters predict with now.
+  const Vector6d& motion_sigma_per_sqrt_s() const { return motion_sigma_; }
   int num_updates() const { return num_updates_; }
 
  private:
@@ -100,13 +120,25 @@ class MultiModelTracker {
   std::vector<PoseFilter> filters_;
   std::vector<double> last_log_likelihoods_;
   std::vector<int> last_num_matches_;
+  std::vector<double> last_ess_;
   double last_stamp_s_ = -1.0;
   int num_updates_ = 0;
+
+  // Evidence weighting (options_.evidence) and motion noise (options_.adapt_motion_noise).
+  double EvidenceExponent(const Measurement& measurement,
+                          const std::vector<std::vector<FeatureMatch>>& matches,
+                          const Eigen::Isometry3d& X_WC);
+  void AdaptMotionNoise(double stamp_s);
+  double last_kappa_ = 1.0;
+  double last_nu_ = 1.0;
+  std::optional<Eigen::Isometry3d> last_X_CO_;
+  MotionNoiseEstimator motion_noise_;
+  Vector6d motion_sigma_;
 
   // Shared support (options_.shared_support).
   std::vector<double> SharedUpdate(const Measurement& measurement,
                                    const std::vector<std::vector<FeatureMatch>>& matches,
-                                   const Eigen::Isometry3d& X_WC, double dt_s);
+                                   const Eigen::Isometry3d& X_WC, double dt_s, double tau);
   bool SharedInitialize(const Measurement& measurement,
                         const std::vector<std::vector<FeatureMatch>>& matches,
                         const Eigen::Isometry3d& X_WC, bool only_if_lost);

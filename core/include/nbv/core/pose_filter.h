@@ -21,15 +21,20 @@ struct PoseFilterOptions {
   int num_particles = 500;  ///< > 0
   /// Random-walk motion model (Eq. 1 with A = identity, the paper's "simple random walk"):
   /// per-axis standard deviation of X_WO per sqrt(second), (x, y, z m; alpha, beta, gamma
-  /// rad), >= 0.
-  Vector6d motion_sigma_per_sqrt_s = (Vector6d() << 0.02, 0.02, 0.005, 0.01, 0.01, 0.05).finished();
-  /// Additional per-step jitter (same units, not scaled by time) that keeps the particle
-  /// set from collapsing, >= 0.
-  Vector6d min_step_sigma = (Vector6d() << 0.002, 0.002, 0.001, 0.002, 0.002, 0.004).finished();
+  /// rad), >= 0. With MultiModelTrackerOptions::adapt_motion_noise (the default) this is
+  /// the floor under the intensity estimated from the tracked motion, so it is small: an
+  /// object at rest gets little more, one an operator turns gets what the turn needs.
+  Vector6d motion_sigma_per_sqrt_s = (Vector6d() << 0.005, 0.005, 0.002, 0.005, 0.005, 0.01).finished();
+  /// Additional per-step jitter (same units, not scaled by time), >= 0; also the floor of
+  /// the regularised resampling kernel (PoseFilter::Regularize).
+  Vector6d min_step_sigma = (Vector6d() << 0.001, 0.001, 0.0005, 0.001, 0.001, 0.002).finished();
   /// Spread (standard deviation per axis) of the particles around a pose hypothesis, >= 0.
   Vector6d init_spread = (Vector6d() << 0.03, 0.03, 0.01, 0.03, 0.03, 0.08).finished();
   /// Resample when the effective sample size drops below this fraction of the particles.
   double resample_ess_fraction = 0.5;  ///< in (0, 1]
+  /// Regularised resampling (PoseFilter::Regularize). false: plain systematic resampling,
+  /// whose duplicates leave a set that collapsed onto one particle at zero spread.
+  bool regularize = true;
   /// Re-initialise from the measurement when the filter has lost the object: the weighted
   /// mean pose explains fewer than lost_inlier_fraction of the matches while a RANSAC
   /// hypothesis explains at least min_hypothesis_inliers and twice as many.
@@ -72,8 +77,10 @@ class PoseFilter {
   /// likelihoods (from the unnormalised weights). An uninitialised filter first tries
   /// InitializeFromMeasurement; if that fails it returns ClutterOnlyLogLikelihood (no pose,
   /// every feature clutter) and stays uninitialised. Resamples when the ESS is low.
+  /// `evidence_exponent` tau in (0, 1]: the frame's likelihood enters as p(D_k | X)^tau
+  /// (EvidenceWeightOptions; 1 is Eq. 12 as written).
   double Update(const Measurement& measurement, const std::vector<FeatureMatch>& matches,
-                const Eigen::Isometry3d& X_WC);
+                const Eigen::Isometry3d& X_WC, double evidence_exponent = 1.0);
 
   /// log p(D_k | X_p, M_i) of every particle p with the camera at X_WC, leaving the filter
   /// unchanged (the shared-support tracker weighs one particle set under every model).
@@ -86,6 +93,8 @@ class PoseFilter {
   Pose6 Mean() const;
   Matrix6d Covariance() const;
   double EffectiveSampleSize() const;
+  /// The effective sample size of the last Update's posterior, before it resampled.
+  double last_update_ess() const { return last_update_ess_; }
 
   const std::vector<Pose6>& particles() const { return particles_; }
   /// Normalised weights (sum 1).
@@ -104,6 +113,20 @@ class PoseFilter {
   static std::vector<int> SystematicResample(const std::vector<double>& weights, int n,
                                              std::mt19937_64& rng);
 
+  /// Regularised resampling (Musso et al. 2001, with Liu and West's shrinkage): moves the
+  /// resampled `support` off its duplicates by a Gaussian kernel of covariance h^2 Sigma,
+  /// Sigma the weighted covariance of (`particles`, `weights`) before resampling plus
+  /// options.min_step_sigma^2 (so a set that collapsed onto one particle spreads again),
+  /// h = (4 / (N (d + 2)))^(1 / (d + 4)) (Silverman's rule, d = 6), each particle first
+  /// shrunk towards the mean by sqrt(1 - h^2) so that mean and covariance are kept.
+  static void Regularize(const std::vector<Pose6>& particles, const std::vector<double>& weights,
+                         const PoseFilterOptions& options, std::vector<Pose6>* support,
+                         std::mt19937_64& rng);
+
+  /// The random-walk intensity of Eq. (11) (MultiModelTracker adapts it to the tracked
+  /// motion). Each entry finite and >= 0.
+  void set_motion_sigma_per_sqrt_s(const Vector6d& sigma);
+
   /// One random-walk step of `dt_s` applied to `pose` (the motion model of Predict).
   static Pose6 RandomWalk(const Pose6& pose, double dt_s, const PoseFilterOptions& options,
                           std::mt19937_64& rng);
@@ -120,6 +143,7 @@ class PoseFilter {
   std::mt19937_64 rng_;
   bool initialized_ = false;
   int num_reinitializations_ = 0;
+  double last_update_ess_ = 0.0;
   std::vector<Pose6> particles_;
   std::vector<double> weights_;
 };

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace nbv {
+
+/// How much independent evidence one frame D_k carries. The paper's measurement model
+/// (Eq. 2 with white xi) scores every matched point of every frame as independent; real
+/// stereo points are not: the points of one frame share a common error (calibration,
+/// rectification, disparity bias, the trained model points' own errors), and a frame of
+/// an unchanged view repeats the previous frame's data (a rendered static scene repeats it
+/// exactly). Counted as independent, ~200 points a frame at 5 frames a second make one
+/// stray match tens of nats and a pose posterior far narrower than its error.
+///
+/// The remedy here is a power likelihood: frame k enters Eq. (10) and Eq. (12) as
+/// p(D_k | X, M_i)^tau_k, with the same tau_k in (0, 1] for every model (so models that
+/// share every feature seen stay exactly equal), tau_k = kappa_k * nu_k:
+///  - kappa_k, common-mode error: the frame's points share a translation error of standard
+///    deviation `frame_position_sigma_m`. Marginalising it, a frame whose points give the
+///    translation information I (3x3, sum of the points' inverse covariances) carries
+///    only I_c = (I^-1 + sigma^2 1)^-1; kappa = tr(I_c) / tr(I) makes the tempered point
+///    likelihood carry that much. Few or noisy points: kappa ~ 1 (no change).
+///  - nu_k, repeated views: the view of the object (camera pose in the object frame)
+///    changed by d_theta (rotation angle) and d_r / range (translation, relative) since
+///    the previous frame, dt seconds ago:
+///    nu = min(1, max(d_theta, d_r / range) / view_correlation_angle_rad + dt / view_correlation_time_s),
+///    so a view held still counts in full once per correlation time, and a view swept
+///    slowly counts once per correlation angle, however many frames it is seen in.
+struct EvidenceWeightOptions {
+  /// false: tau = 1, the paper's independent points (Eq. 2 as written).
+  bool enabled = true;
+  /// Common translation error of one frame's points (m), > 0.
+  double frame_position_sigma_m = 0.002;
+  /// Change of view after which a frame is new evidence (rad), > 0.
+  double view_correlation_angle_rad = 0.175;
+  /// Time after which an unchanged view is new evidence (s), > 0.
+  double view_correlation_time_s = 5.0;
+
+  /// Throws std::invalid_argument naming the field and value.
+  void Validate() const;
+};
+
+/// kappa of a frame from the covariances (m^2) of the points that carry pose information
+/// (model_point_variance m^2 added to each), see EvidenceWeightOptions. 1 when there are none.
+double CommonModeExponent(const std::vector<Eigen::Matrix3d>& point_covariances,
+                          double model_point_variance, double frame_position_sigma_m);
+/// kappa from per-point translation information matrices (the inverses of the covariances
+/// above, already including the model point variance).
+double CommonModeExponentFromInformation(const Eigen::Matrix3d& information,
+                                         double frame_position_sigma_m);
+
+/// nu of a frame seen with the object at X_CO (camera-to-object pose) at `stamp_s`,
+/// given the previous frame's; 1 when there is no previous frame.
+double ViewNovelty(const Eigen::Isometry3d& X_CO, double stamp_s,
+                   const std::optional<Eigen::Isometry3d>& previous_X_CO, double previous_stamp_s,
+                   const EvidenceWeightOptions& options);
+
+}  // namespace nbv
