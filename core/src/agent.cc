@@ -118,6 +118,7 @@ bool Agent::Step(AgentObserver* observer) {
   const bool idle = base.IsIdle();
   record.robot_idle = idle;
   if (observer != nullptr) observer->OnFrame(record);
+  if (observer != nullptr) observer->OnMeasurement(record, frame, measurement, X_WC);
   ++frames_;
 
   if (!idle) {

@@ -30,6 +30,7 @@ void AddRunCommand(CLI::App& app, int& status) {
   auto no_figures = std::make_shared<bool>(false);
   auto quiet = std::make_shared<bool>(false);
   auto record = std::make_shared<std::string>();
+  auto keep_frames = std::make_shared<bool>(true);
   sub->add_option("config", *config, "experiment config (YAML)")->required()->check(CLI::ExistingFile);
   sub->add_option("--backend", *backend, "override the config's backend")
       ->check(CLI::IsMember({"sim", "hw", "replay"}));
@@ -37,6 +38,8 @@ void AddRunCommand(CLI::App& app, int& status) {
   sub->add_option("--out", *out, "run directory (default runs/<config>-seed<seed>-<time>)");
   sub->add_flag("--no-figures", *no_figures, "do not draw the figures");
   sub->add_flag("--quiet", *quiet, "no progress line");
+  sub->add_flag("--keep-frames,!--no-keep-frames", *keep_frames,
+                "keep left images and features for `nbv view` (default on)");
   sub->add_option("--record", *record,
                   "record frames, odometry and commands here, for --backend replay");
   sub->callback([=, &status] {
@@ -48,6 +51,7 @@ void AddRunCommand(CLI::App& app, int& status) {
     options.figures = !*no_figures;
     options.progress = !*quiet;
     options.record_dir = *record;
+    options.keep_frames = *keep_frames;
     StopSignal stop;
     const experiments::RunOutcome o = experiments::RunExperiment(c, options, &stop.flag());
     const auto& s = o.summary;
@@ -60,6 +64,10 @@ void AddRunCommand(CLI::App& app, int& status) {
     if (!s.true_model.empty()) std::cout << ", P(true) = " << s.p_true_final;
     std::cout << "\n  results: " << o.out_dir << "/summary.json\n";
     for (const std::string& f : o.figures) std::cout << "  figure:  " << f << "\n";
+    if (options.keep_frames) {
+      std::cout << "  viewer:  nbv view " << o.out_dir << "  (writes " << o.out_dir
+                << "/view.html)\n";
+    }
     status = s.interrupted ? 130 : 0;
   });
 }

@@ -30,6 +30,7 @@ void AddSweepCommand(CLI::App& app, int& status) {
   auto out = std::make_shared<std::string>();
   auto overrides = std::make_shared<std::vector<std::string>>();
   auto no_figures = std::make_shared<bool>(false);
+  auto keep_frames = std::make_shared<bool>(false);
   sub->add_option("config", *config, "experiment config (YAML)")->required()->check(CLI::ExistingFile);
   sub->add_option("--trials", *trials, "seeded trials per model and planner")->check(CLI::PositiveNumber);
   sub->add_option("--jobs", *jobs, "trials run at once (processes)")->check(CLI::PositiveNumber);
@@ -37,6 +38,8 @@ void AddSweepCommand(CLI::App& app, int& status) {
   sub->add_option("--out", *out, "sweep directory (default runs/<config>-sweep)");
   sub->add_option("--set", *overrides, "override a config key in every trial (repeatable)");
   sub->add_flag("--no-figures", *no_figures, "do not draw Fig. 4");
+  sub->add_flag("--keep-frames", *keep_frames,
+                "trials keep left images and features for `nbv view` (default off)");
   sub->callback([=, &status] {
     const experiments::ExperimentConfig c = experiments::LoadExperimentConfig(*config, *overrides);
     std::vector<std::string> models;
@@ -51,6 +54,7 @@ void AddSweepCommand(CLI::App& app, int& status) {
     o.trials_per_model = *trials;
     o.jobs = *jobs;
     o.shard = experiments::ParseShard(*shard);
+    o.keep_frames = *keep_frames;
     // Train once before the trials start, so parallel trials do not all train at once.
     experiments::PrepareDatabase(c, true);
     const auto plan = experiments::PlanTrials(models, c.planner.compare, *trials, c.seed);

@@ -14,6 +14,7 @@
 #include "nbv/core/ring_training_stage.h"
 #include "nbv/core/stereo_feature_extractor.h"
 #include "nbv/core/training.h"
+#include "nbv/experiments/frame_keeper.h"
 #include "nbv/experiments/run_directory.h"
 #include "nbv/hw/hw_backend.h"
 #include "nbv/hw/recording.h"
@@ -40,6 +41,12 @@ class RunRecorder final : public AgentObserver {
       PrintProgress(record);
     }
   }
+  void OnMeasurement(const FrameRecord& record, const StereoFrame& frame,
+                     const Measurement& measurement, const Eigen::Isometry3d& X_WC) override {
+    if (keeper_) keeper_->Keep(record, frame.left, measurement, X_WC);
+  }
+  /// Keeps the frames for the run viewer from now on.
+  void KeepFrames(std::unique_ptr<FrameKeeper> keeper) { keeper_ = std::move(keeper); }
   void OnDecision(const DecisionRecord& record, const cv::Mat& left) override {
     dir_.WriteDecision(record);
     dir_.WriteDecisionImage(record.decision, left);
@@ -69,6 +76,7 @@ class RunRecorder final : public AgentObserver {
   double last_print_ = -1e9;
   std::vector<FrameRecord> frames_;
   std::vector<DecisionRecord> decisions_;
+  std::unique_ptr<FrameKeeper> keeper_;
 };
 
 }  // namespace
@@ -270,6 +278,9 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   agent_options.settle_frames = config.planner.settle_frames;
   Agent agent(*backend, extractor, recognizer, planner, agent_options);
   RunRecorder recorder(dir, config, options.progress);
+  if (options.keep_frames) {
+    recorder.KeepFrames(std::make_unique<FrameKeeper>(dir.dir(), names, recognizer.tracker()));
+  }
   agent.Run(&recorder, stop);
   if (options.progress) std::cerr << "\n";
 

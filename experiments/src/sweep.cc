@@ -72,7 +72,8 @@ pid_t Launch(const SweepOptions& o, const TrialSpec& t, const fs::path& trial_di
   std::vector<std::string> args = {o.nbv_executable, "run", o.config_path, "--out",
                                    trial_dir.string(), "--set", "true_model=" + t.true_model,
                                    "--set", "planner.kind=" + t.planner, "--set",
-                                   "seed=" + std::to_string(t.seed), "--no-figures"};
+                                   "seed=" + std::to_string(t.seed), "--no-figures",
+                                   o.keep_frames ? "--keep-frames" : "--no-keep-frames"};
   for (const std::string& s : o.overrides) {
     args.push_back("--set");
     args.push_back(s);

@@ -22,6 +22,9 @@ struct RunOptions {
   /// Record what the agent reads from the backend into this folder (hw/recording.h), so
   /// that `--backend replay --set replay.dir=...` reruns the planner on it. Empty: no.
   std::string record_dir;
+  /// Keep every frame's left image and measured features for the run viewer (FrameKeeper:
+  /// frames/, features.csv, frame_details.csv), whatever the backend.
+  bool keep_frames = true;
 };
 
 /// What a finished (or interrupted) run produced.

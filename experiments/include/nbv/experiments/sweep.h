@@ -38,6 +38,9 @@ struct SweepOptions {
   int trials_per_model = 5;
   int jobs = 1;                          ///< trials run at once (processes)
   Shard shard;
+  /// Trials keep their frames for `nbv view` (nbv run --keep-frames); off by default: a
+  /// sweep's images would be a few MB per trial.
+  bool keep_frames = false;
 };
 
 struct SweepResult {
