@@ -26,6 +26,14 @@ pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET libdc1394-2)
 find_package(assimp 5.2 REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+# The run viewer's charting library: plotly.js as Debian's python3-plotly ships it.
+find_file(NBV_PLOTLY_JS plotly.js PATHS /usr/share/python3-plotly NO_DEFAULT_PATH
+          DOC "plotly.js embedded in the pages of `nbv view` (Debian package python3-plotly)")
+if(NOT NBV_PLOTLY_JS)
+  message(FATAL_ERROR "plotly.js not found in /usr/share/python3-plotly: install the Debian "
+                      "package python3-plotly (make deps), or set -DNBV_PLOTLY_JS=<path>")
+endif()
 
 # Where the repository's assets live, compiled into the binaries as the default search root.
 set(NBV_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})

@@ -23,6 +23,8 @@ void AddTrainCommand(CLI::App& app, int& status);
 /// `nbv calibrate --left GLOB --right GLOB --board COLSxROWS --square M --out F.yaml`
 /// (calibrate_command.cc, issue 7).
 void AddCalibrateCommand(CLI::App& app, int& status);
+/// `nbv view DIR`: DIR/view.html for a run or a sweep (view_command.cc, issue 15).
+void AddViewCommand(CLI::App& app, int& status);
 
 
 }  // namespace nbv::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   nbv::cli::AddSweepCommand(app, status);
   nbv::cli::AddFeaturesCommand(app, status);
   nbv::cli::AddCalibrateCommand(app, status);
+  nbv::cli::AddViewCommand(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
