@@ -12,15 +12,15 @@ endfunction()
 # nbv_add_test(NAME <name> SOURCES <files...> LIBS <targets...> LABELS <labels...>
 #              [TIMEOUT <seconds>] [WORKING_DIRECTORY <dir>])
 # One GoogleTest executable registered with ctest under the given labels
-# (unit, render, integration, hw). Tests find the repository through NBV_SOURCE_DIR.
+# (unit, render, integration, hw, browser). Tests find the repository through NBV_SOURCE_DIR.
 function(nbv_add_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT;WORKING_DIRECTORY" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_NAME OR NOT T_SOURCES OR NOT T_LABELS)
     message(FATAL_ERROR "nbv_add_test needs NAME, SOURCES and LABELS")
   endif()
   foreach(label IN LISTS T_LABELS)
-    if(NOT label MATCHES "^(unit|render|integration|hw)$")
-      message(FATAL_ERROR "nbv_add_test(${T_NAME}): label '${label}' is not one of unit, render, integration, hw")
+    if(NOT label MATCHES "^(unit|render|integration|hw|browser)$")
+      message(FATAL_ERROR "nbv_add_test(${T_NAME}): label '${label}' is not one of unit, render, integration, hw, browser")
     endif()
   endforeach()
   if(NOT T_TIMEOUT)

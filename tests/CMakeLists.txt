@@ -1,5 +1,6 @@
 # Test suites mirror the source folders; each folder's CMakeLists registers its tests
-# with nbv_add_test (cmake/NbvTargets.cmake) under the labels unit, render, integration, hw.
+# with nbv_add_test (cmake/NbvTargets.cmake) under the labels unit, render, integration, hw,
+# browser.
 add_library(nbv_test_common INTERFACE)
 target_include_directories(nbv_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(nbv_test_common INTERFACE GTest::gtest Eigen3::Eigen)

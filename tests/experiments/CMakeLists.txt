@@ -25,3 +25,10 @@ set_tests_properties(train_box4_database PROPERTIES LABELS integration TIMEOUT 6
 set_tests_properties(paper_box4_run_test PROPERTIES FIXTURES_REQUIRED box4_database)
 nbv_add_test(NAME box4_database_test SOURCES box4_database_test.cc LIBS nbv::core LABELS integration)
 set_tests_properties(box4_database_test PROPERTIES FIXTURES_REQUIRED box4_database)
+# The run viewer: its page writer (unit) and the page of a short real run opened in headless
+# Chromium (label browser; Debian's chromium, installed by make deps).
+nbv_add_test(NAME run_viewer_test SOURCES run_viewer_test.cc LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME run_viewer_browser_test SOURCES run_viewer_browser_test.cc
+             LIBS nbv::experiments nbv_test_common opencv_imgcodecs LABELS browser TIMEOUT 600)
+add_dependencies(run_viewer_browser_test nbv)
+set_tests_properties(run_viewer_browser_test PROPERTIES FIXTURES_REQUIRED box4_database)
