@@ -1,6 +1,6 @@
 # The NBV testbed: the README's commands.
 #   make demo   install missing Debian packages, build Release, run the default experiment
-#   make test   the same set-up, then every ctest label (unit, render, integration, hw)
+#   make test   the same set-up, then every ctest label (unit, render, integration, hw, browser)
 #   make bench  build and run the Google Benchmarks; JSON goes to build/bench/
 
 BUILD      ?= build
@@ -34,11 +34,14 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 # The paper's first trial (experiments/configs/paper_box4.yaml) in simulation, headless;
-# trains the model database first when it is missing. Results and figures: runs/demo/.
+# trains the model database first when it is missing. Results and figures: runs/demo/;
+# ends with the path of the run viewer, runs/demo/view.html.
 demo: build
 	$(NBV) doctor
 	rm -rf runs/demo
 	$(NBV) run experiments/configs/paper_box4.yaml --out runs/demo
+	$(NBV) view runs/demo
+	@echo "demo: open file://$(CURDIR)/runs/demo/view.html in a browser (the run viewer)"
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

@@ -20,6 +20,13 @@ std::string Num(double v) {
   return buf;
 }
 
+// Pixel quantities to a thousandth of a pixel, far below SIFT's sub-pixel accuracy.
+std::string Pixels(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.3f", v);
+  return buf;
+}
+
 // Camera position in W and the heading of its optical axis (z) in the ground plane.
 std::string CameraColumns(const Eigen::Isometry3d& X_WC) {
   const Eigen::Vector3d z = X_WC.linear().col(2);
@@ -109,8 +116,8 @@ void FrameKeeper::Keep(const FrameRecord& record, const cv::Mat& left,
   }
   for (int f = 0; f < num_features; ++f) {
     const StereoFeature& s = measurement.features[f];
-    features_ << record.frame << "," << f << "," << Num(s.uv.x()) << "," << Num(s.uv.y()) << ","
-              << Num(s.disparity_px);
+    features_ << record.frame << "," << f << "," << Pixels(s.uv.x()) << "," << Pixels(s.uv.y())
+              << "," << Pixels(s.disparity_px);
     for (int i = 0; i < tracker_.num_models(); ++i) {
       features_ << "," << feature[i][f] << "," << inlier[i][f];
     }

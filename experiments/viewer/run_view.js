@@ -99,6 +99,7 @@
     function scaled(values) {
       return values ? values.map(function (v) { return v === null ? null : v * scale; }) : null;
     }
+    if (!F[poseModel + '_' + p] || !F[poseModel + '_sd_' + p]) return;  // not in frames.csv
     var mean = scaled(F[poseModel + '_' + p]);
     var sd = scaled(F[poseModel + '_sd_' + p]);
     var upper = mean.map(function (v, k) { return v === null || sd[k] === null ? null : v + 2 * sd[k]; });

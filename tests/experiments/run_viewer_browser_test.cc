@@ -302,5 +302,31 @@ TEST_F(RunViewerBrowser, ScreenshotIsNotBlank) {
   EXPECT_GT(cv::countNonZero(ink), shot.total() / 20);
 }
 
+// A sweep of one trial (the run above): the index page and the trial's page, which loads
+// the library from the sweep folder, open with no error and the index links the trial.
+TEST_F(RunViewerBrowser, SweepIndexAndTrialPageLoad) {
+  const fs::path sweep = work_ / "sweep";
+  const std::string id = "box2__information_gain__s1";
+  fs::create_directories(sweep / "trials");
+  fs::copy(run_, sweep / "trials" / id, fs::copy_options::recursive);
+  fs::remove(sweep / "trials" / id / "view.html");
+  std::ofstream(sweep / "summary.csv") << "trial,planner,true_model,decisions_to_identify\n"
+                                       << id << ",information_gain,box2,\n";
+  const auto v = test::RunCommand(std::string(NBV_EXE) + " view " + sweep.string());
+  ASSERT_EQ(v.exit_code, 0) << v.output;
+  for (const fs::path& page : {sweep / "view.html", sweep / "trials" / id / "view.html"}) {
+    const Browser b = OpenInChromium("file://" + page.string(), work_, "sweep");
+    ASSERT_EQ(b.exit_code, 0) << b.log;
+    EXPECT_NE(b.dom.find("data-state=\"ready\""), std::string::npos) << page << "\n"
+                                                                     << ErrorsElement(b.dom);
+    EXPECT_NE(b.dom.find("id=\"nbv-errors\" data-count=\"0\""), std::string::npos)
+        << page << "\n" << ErrorsElement(b.dom);
+    EXPECT_TRUE(ConsoleLines(b.log).empty()) << page << "\n" << ConsoleLines(b.log).front();
+    if (page.filename() == "view.html" && page.parent_path() == sweep) {
+      EXPECT_NE(b.dom.find("href=\"trials/" + id + "/view.html\""), std::string::npos);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace nbv

@@ -16,7 +16,7 @@ namespace nbv::experiments {
 /// What `nbv run --keep-frames` adds to a run directory for the run viewer (`nbv view`):
 ///   frames/NNNNNN.jpg   the left camera image of frame NNNNNN (JPEG)
 ///   features.csv        one row per measured feature of every frame: pixel (u, v),
-///                       disparity, and per model the model feature it matched (-1: none)
+///                       disparity (to 0.001 px), and per model the model feature it matched (-1: none)
 ///                       and whether the model's pose estimate explains the match
 ///   frame_details.csv   one row per frame: the camera pose the measurement was taken at
 ///                       (odometry; and the truth where known), and per model the frame's
@@ -32,7 +32,7 @@ class FrameKeeper {
   /// after each update. Throws std::runtime_error naming the path it cannot write and
   /// std::invalid_argument for a JPEG quality outside [1, 100].
   FrameKeeper(const std::string& dir, const std::vector<std::string>& model_names,
-              const MultiModelTracker& tracker, int jpeg_quality = 90);
+              const MultiModelTracker& tracker, int jpeg_quality = 85);
 
   /// Keeps one frame: `record` as the agent logged it, the left image, the measurement
   /// D_k and the camera pose X_WC it was given to the tracker with.
