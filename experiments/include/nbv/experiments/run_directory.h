@@ -24,6 +24,9 @@ namespace nbv::experiments {
 ///   decision_NNN.png  the left camera image at each decision (Fig. 3)
 ///   summary.json    RunSummary
 ///   fig2.png, fig3.png  figures (written by experiments/plot/nbv_figures.py)
+///   frames/, features.csv, frame_details.csv  every frame's image and features, kept for
+///                   the run viewer (FrameKeeper; nbv run --keep-frames, the default)
+///   view.html       the run viewer (written by `nbv view`, run_viewer.h)
 /// Every row is flushed as it is written, so an interrupted run leaves valid files.
 class RunDirectory {
  public:
