@@ -81,6 +81,8 @@ MultiModelTrackerOptions DiscreteTrackerOptions() {
   o.measurement.clutter_density_per_m3 = kClutter;
   o.measurement.min_detect_probability = kPmin;
   o.matcher.method = ModelMatcherOptions::Method::kBruteForce;
+  // The enumeration below is Eq. (16)-(19) with the paper's independent points.
+  o.evidence.enabled = false;
   return o;
 }
 

@@ -128,6 +128,9 @@ TrackResult Track(int frames, int kidnap_frame, bool reinitialize, std::uint64_t
   PoseFilterOptions o;
   o.num_particles = 300;
   o.reinitialize_when_lost = reinitialize;
+  // The random walk the truth follows below (a PoseFilter on its own does not adapt it;
+  // MultiModelTracker does).
+  o.motion_sigma_per_sqrt_s << 0.02, 0.02, 0.005, 0.01, 0.01, 0.05;
   PoseFilter f(w.db.model(0), o, MeasurementModelOptions{}, seed);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
