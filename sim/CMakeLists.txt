@@ -16,12 +16,12 @@ nbv_target_warnings(nbv_sim)
 # set. Their output is committed, so they are only run by hand, e.g.
 #   build/sim/nbv_make_varied4_assets assets/models/varied4
 add_library(nbv_asset_tools STATIC tools/box_model_set_writer.cc tools/collage_texture.cc
-                                   tools/model_set_tool_main.cc)
+                                   tools/procedural_texture.cc tools/model_set_tool_main.cc)
 target_include_directories(nbv_asset_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools
                                            PRIVATE ${NBV_SOURCE_DIR}/core/src)
 target_link_libraries(nbv_asset_tools PUBLIC opencv_core opencv_imgproc opencv_imgcodecs)
 nbv_target_warnings(nbv_asset_tools)
-foreach(set IN ITEMS box4)
+foreach(set IN ITEMS box4 varied4 pairs4)
   add_executable(nbv_make_${set}_assets tools/make_${set}_assets.cc)
   target_link_libraries(nbv_make_${set}_assets PRIVATE nbv_asset_tools)
   nbv_target_warnings(nbv_make_${set}_assets)
