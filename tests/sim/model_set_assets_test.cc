@@ -50,6 +50,25 @@ TEST(Box4ModelSet, EveryModelBuildsASimulatedWorld) {
   }
 }
 
+// The sets made for testing (sim/tools/make_varied4_assets.cc, make_pairs4_assets.cc):
+// every model stands in a simulated world and fills part of the first frame.
+TEST(TestModelSets, EveryModelBuildsASimulatedWorld) {
+  for (const char* set : {"varied4", "pairs4"}) {
+    SimOptions options;
+    options.model_set = experiments::LoadModelSet(
+        (fs::path(NBV_SOURCE_DIR) / "assets/models" / set / "models.yaml").string());
+    options.pixel_noise_sigma = 0;
+    ASSERT_EQ(options.model_set.models.size(), 4u) << set;
+    for (int i = 0; i < 4; ++i) {
+      options.true_model_index = i;
+      SimBackend backend(options);
+      backend.camera().Grab();
+      EXPECT_GT(cv::countNonZero(backend.last_render().labels == SimBackend::kLabelObject),
+                4000) << set << " " << options.model_set.models[i].name;
+    }
+  }
+}
+
 TEST(ModelSetErrors, MissingMeshNamesTheMeshAndTheYamlLine) {
   const fs::path dir = CopyBox4("missing_mesh");
   fs::remove(dir / "box3.obj");

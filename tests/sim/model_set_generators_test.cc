@@ -1,9 +1,12 @@
-// The committed box4 assets are exactly what sim/tools/make_box4_assets.cc writes: the
-// same text files byte for byte and the same decoded pixels (PNG bytes depend on zlib).
+// The committed model sets are exactly what their generators (sim/tools/make_*_assets.cc)
+// write: the same text files byte for byte and the same decoded pixels (committed PNG
+// bytes depend on zlib), the same set of files both ways; and a generator run twice
+// writes the same bytes (PNG included).
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -13,34 +16,77 @@
 namespace {
 namespace fs = std::filesystem;
 
+struct Generator {
+  const char* set;   // folder under assets/models
+  const char* tool;  // the generator's executable
+  int files;         // how many files it writes
+};
+
 std::string Bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-TEST(Box4Assets, GeneratorReproducesTheCommittedFiles) {
-  const fs::path out = fs::temp_directory_path() / "nbv_box4_regenerated";
+std::set<fs::path> Names(const fs::path& dir) {
+  std::set<fs::path> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.insert(entry.path().filename());
+  return names;
+}
+
+fs::path Generate(const Generator& g, const std::string& tag) {
+  const fs::path out = fs::temp_directory_path() / ("nbv_" + std::string(g.set) + "_" + tag);
   fs::remove_all(out);
-  const std::string command = std::string(NBV_BOX4_TOOL) + " " + out.string() + " > /dev/null";
-  ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  const fs::path committed = fs::path(NBV_SOURCE_DIR) / "assets/models/box4";
+  const std::string command = std::string(g.tool) + " " + out.string() + " > /dev/null";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  return out;
+}
+
+class ModelSetGenerator : public testing::TestWithParam<Generator> {};
+
+// Two runs (the generators take a second or two each, so the same two runs serve both
+// checks): identical bytes between them, and the committed files reproduced.
+TEST_P(ModelSetGenerator, IsDeterministicAndReproducesTheCommittedFiles) {
+  const Generator& g = GetParam();
+  const fs::path out = Generate(g, "run_a"), again = Generate(g, "run_b");
+  ASSERT_EQ(Names(out), Names(again));
+  for (const fs::path& name : Names(out)) {
+    EXPECT_TRUE(Bytes(out / name) == Bytes(again / name)) << name << " differs between two runs";
+  }
+  const fs::path committed = fs::path(NBV_SOURCE_DIR) / "assets/models" / g.set;
+  EXPECT_EQ(Names(out), Names(committed)) << "generated and committed files differ";
   int files = 0;
-  for (const auto& entry : fs::directory_iterator(out)) {
-    const fs::path name = entry.path().filename();
+  for (const fs::path& name : Names(out)) {
     ASSERT_TRUE(fs::exists(committed / name)) << name << " is generated but not committed";
     if (name.extension() == ".png") {
-      const cv::Mat a = cv::imread(entry.path().string(), cv::IMREAD_UNCHANGED);
+      const cv::Mat a = cv::imread((out / name).string(), cv::IMREAD_UNCHANGED);
       const cv::Mat b = cv::imread((committed / name).string(), cv::IMREAD_UNCHANGED);
       ASSERT_FALSE(a.empty()) << name;
       ASSERT_EQ(a.size(), b.size()) << name;
       EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0) << name << " pixels differ: rerun the tool";
     } else {
-      EXPECT_TRUE(Bytes(entry.path()) == Bytes(committed / name))
+      EXPECT_TRUE(Bytes(out / name) == Bytes(committed / name))
           << name << " differs from the committed file: rerun the tool and commit";
     }
     ++files;
   }
-  EXPECT_EQ(files, 17);  // 4 x (obj, mtl, distinct png) + 3 lateral + top + models.yaml
+  EXPECT_EQ(files, g.files);
 }
+
+TEST(ModelSetGenerator, WithoutAnOutputFolderPrintsItsUsage) {
+  const std::string command = std::string(NBV_MAKE_VARIED4_ASSETS) + " > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sets, ModelSetGenerator,
+    testing::Values(
+        // 4 x (obj, mtl, distinct png) + 3 lateral + top + models.yaml
+        Generator{"box4", NBV_MAKE_BOX4_ASSETS, 17},
+        Generator{"varied4", NBV_MAKE_VARIED4_ASSETS, 17},
+        // 4 x (obj, mtl) + 2 textures on +x + 2 on +y + 3 shared + models.yaml
+        Generator{"pairs4", NBV_MAKE_PAIRS4_ASSETS, 16}),
+    [](const testing::TestParamInfo<Generator>& p) { return std::string(p.param.set); });
 
 }  // namespace

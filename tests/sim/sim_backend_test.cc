@@ -255,6 +255,51 @@ TEST(SimBackend, AdversarialOperatorWithPositionWalkStillHidesTheFace) {
   EXPECT_EQ(visible, 0);
 }
 
+SimOptions ModelSetOptions(const std::string& set, int model) {
+  SimOptions options;
+  options.model_set = experiments::LoadModelSet(
+      (std::filesystem::path(NBV_SOURCE_DIR) / "assets/models" / set / "models.yaml").string());
+  options.true_model_index = model;
+  return options;
+}
+
+// varied4's distinguishing face is -y, not box4's +x: the operator hides that one.
+TEST(SimBackend, AdversarialOperatorHidesTheDistinguishingFaceOnAnySide) {
+  SimOptions options = ModelSetOptions("varied4", 1);
+  options.operator_policy.kind = OperatorKind::kAdversarial;
+  options.robot_start_angle_rad = 0.0;  // robot on +x
+  options.base_yaw_rad = kPi / 2 + 1.4;  // -y face of O 80 degrees off the line of sight
+  SimBackend backend(options);
+  const Eigen::Vector3d n_O(0, -1, 0), c_O(0, -0.12, 0.15);
+  ASSERT_EQ(*options.model_set.models[1].distinguishing_normal_O, n_O);
+  EXPECT_TRUE(FaceInView(backend, n_O, c_O));
+  backend.Advance((kPi / 2) / options.operator_policy.max_turn_rate_radps);
+  // Aimed straight away, the face opposite it (+y) looks at the robot (an operator turning
+  // box4's +x away would show the robot -x instead).
+  int visible = 0, opposite_visible = 0;
+  for (int i = 0; i < 50; ++i) {  // 10 s
+    backend.Advance(0.2);
+    if (FaceInView(backend, n_O, c_O)) ++visible;
+    if (FaceInView(backend, -n_O, -c_O + Eigen::Vector3d(0, 0, 0.3))) ++opposite_visible;
+  }
+  EXPECT_EQ(visible, 0);
+  EXPECT_EQ(opposite_visible, 50);
+}
+
+// pairs4 has no distinguishing face (two faces together name a model): the adversarial
+// operator has nothing to hide and holds the object still while the robot drives round.
+TEST(SimBackend, AdversarialOperatorWithoutADistinguishingFaceHoldsStill) {
+  SimOptions options = ModelSetOptions("pairs4", 2);
+  ASSERT_FALSE(options.model_set.models[2].distinguishing_normal_O.has_value());
+  options.operator_policy.kind = OperatorKind::kAdversarial;
+  SimBackend backend(options);
+  const Eigen::Isometry3d start = backend.TrueX_WT();
+  backend.base().Execute(MakeRingAction(0.0, 2.0, 0.3, options.ring_radius_m));
+  backend.Advance(10.0);
+  EXPECT_GT(backend.base().GetOdometry().ring_angle_rad, 1.0);  // the robot did move
+  EXPECT_TRUE(backend.TrueX_WT().isApprox(start, 1e-12));
+}
+
 TEST(SimBackend, AdversarialTurnRateMustStayBelowTheRobotsAngularSpeed) {
   SimOptions options = Box4Options();
   options.operator_policy.kind = OperatorKind::kAdversarial;
