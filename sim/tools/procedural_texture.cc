@@ -131,10 +131,17 @@ cv::Mat Bark(AssetRng& rng, cv::Size size, const Palette& p) {
       if (t.at<float>(r, c) < 0.28f) image.at<cv::Vec3f>(r, c) = p.dark * 0.3f;
     }
   }
-  // Knots: dark rings round a lighter core.
-  for (int i = 0; i < Count(14, size); ++i) {
+  // Lenticels: short dark dashes across the grain, as on birch bark.
+  for (int i = 0; i < Count(260, size); ++i) {
     const cv::Point c(rng.Int(0, size.width - 1), rng.Int(0, size.height - 1));
-    const int a = rng.Int(10, 34), b = static_cast<int>(a * rng.Real(1.2, 2.0));
+    const int half = rng.Int(5, 16), thick = rng.Int(3, 7);
+    cv::ellipse(image, c, cv::Size(half, thick / 2 + 1), rng.Real(-10, 10), 0, 360,
+                Bgr(Pick(rng, p.dark * 0.3f, p.dark)), cv::FILLED, cv::LINE_AA);
+  }
+  // Knots: dark rings round a lighter core.
+  for (int i = 0; i < Count(16, size); ++i) {
+    const cv::Point c(rng.Int(0, size.width - 1), rng.Int(0, size.height - 1));
+    const int a = rng.Int(8, 22), b = static_cast<int>(a * rng.Real(1.2, 2.0));
     cv::ellipse(image, c, cv::Size(a, b), 0, 0, 360, Bgr(p.dark * 0.4f), cv::FILLED, cv::LINE_AA);
     cv::ellipse(image, c, cv::Size(a * 2 / 3, b * 2 / 3), 0, 0, 360, Bgr(p.mid), cv::FILLED, cv::LINE_AA);
     cv::ellipse(image, c, cv::Size(a / 3, b / 3), 0, 0, 360, Bgr(p.dark * 0.6f), cv::FILLED, cv::LINE_AA);
@@ -158,6 +165,12 @@ cv::Mat Lichen(AssetRng& rng, cv::Size size, const Palette& p) {
     cv::Mat tinted = ColourMap(0.5 + 0.5 * n, {colour * 0.7f, colour, Mix(colour, p.light, 0.6f)});
     tinted.copyTo(image, patch);
   }
+  // Fruiting bodies: small round spots, dark and light.
+  for (int i = 0; i < Count(350, size); ++i) {
+    const cv::Point c(rng.Int(0, size.width - 1), rng.Int(0, size.height - 1));
+    cv::circle(image, c, rng.Int(3, 9), Bgr(rng.Int(0, 1) ? Pick(rng, p.dark * 0.3f, p.dark) : p.light),
+               cv::FILLED, cv::LINE_AA);
+  }
   cv::GaussianBlur(image, image, cv::Size(0, 0), 1.2);
   return image;
 }
@@ -177,9 +190,9 @@ cv::Mat Marble(AssetRng& rng, cv::Size size, const Palette& p) {
     }
   }
   // Speckles of mineral: small dark and light flecks.
-  for (int i = 0; i < Count(180, size); ++i) {
+  for (int i = 0; i < Count(420, size); ++i) {
     const cv::Point c(rng.Int(0, size.width - 1), rng.Int(0, size.height - 1));
-    const int r = rng.Int(3, 8);
+    const int r = rng.Int(3, 10);
     cv::circle(image, c, r, Bgr(rng.Int(0, 1) ? Pick(rng, p.dark, p.mid) : p.light), cv::FILLED,
                cv::LINE_AA);
   }
