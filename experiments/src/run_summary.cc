@@ -189,6 +189,7 @@ RunSummary Summarize(const ModelSet& models, int true_model,
   if (s.first_identified_s) s.first_identification_correct = s.first_identified_model == s.true_model;
   WrongConfidence(frames, true_model, identify_threshold, &s);
   Consistency(frames, true_model, &s);
+  if (truth.distinguishing_normal_O) s.max_deviation_before_distinguishing_view = 0.0;
   for (const FrameRecord& f : frames) {
     const double p = f.models[true_model].probability;
     if (!s.first_distinguishing_view_s && truth.distinguishing_normal_O && f.true_X_WO &&
@@ -197,10 +198,10 @@ RunSummary Summarize(const ModelSet& models, int true_model,
                         f.true_X_WC->head<3>())) {
       s.first_distinguishing_view_s = f.stamp_s;
     }
-    if (!s.first_distinguishing_view_s) {
+    if (s.max_deviation_before_distinguishing_view && !s.first_distinguishing_view_s) {
       for (size_t i = 0; i < f.models.size(); ++i) {
         s.max_deviation_before_distinguishing_view =
-            std::max(s.max_deviation_before_distinguishing_view,
+            std::max(*s.max_deviation_before_distinguishing_view,
                      std::abs(f.models[i].probability - models.models[i].prior));
       }
     }
@@ -242,7 +243,7 @@ std::string ToJson(const RunSummary& s) {
      << "  \"wrong_confident_s\": " << Optional(s.wrong_confident_s) << ",\n"
      << "  \"first_distinguishing_view_s\": " << Optional(s.first_distinguishing_view_s) << ",\n"
      << "  \"max_deviation_before_distinguishing_view\": "
-     << Number(s.max_deviation_before_distinguishing_view) << ",\n"
+     << Optional(s.max_deviation_before_distinguishing_view) << ",\n"
      << "  \"position_error_m\": " << Optional(s.position_error_m) << ",\n"
      << "  \"orientation_error_rad\": " << Optional(s.orientation_error_rad) << ",\n"
      << "  \"world_position_error_m\": " << Optional(s.world_position_error_m) << ",\n"

@@ -56,7 +56,8 @@ TEST(Summarize, FindsIdentificationTimeDecisionsAndFinalErrors) {
   EXPECT_EQ(*s.decisions_to_identify, 2);
   ASSERT_TRUE(s.first_distinguishing_view_s.has_value());
   EXPECT_DOUBLE_EQ(*s.first_distinguishing_view_s, 2.0);
-  EXPECT_NEAR(s.max_deviation_before_distinguishing_view, 0.02, 1e-12);
+  ASSERT_TRUE(s.max_deviation_before_distinguishing_view.has_value());
+  EXPECT_NEAR(*s.max_deviation_before_distinguishing_view, 0.02, 1e-12);
   EXPECT_NEAR(*s.position_error_m, 0.05, 1e-12);
   EXPECT_NEAR(*s.orientation_error_rad, 0.1, 1e-12);
 }
@@ -67,6 +68,21 @@ TEST(Summarize, NeverIdentifiedGivesNull) {
   EXPECT_FALSE(s.first_distinguishing_view_s.has_value());
   EXPECT_EQ(s.identified_model, "b");
   EXPECT_NE(ToJson(s).find("\"time_to_identify_s\": null"), std::string::npos);
+}
+
+TEST(Summarize, WithoutADistinguishingFaceThereIsNoDeviationBeforeIt) {
+  // As on pairs4: no model names a distinguishing face. The deviation before a view of it
+  // is undefined (it was the whole trial's, 0.49 here), not a number.
+  ModelSet set = TwoBoxes();
+  for (ModelSpec& m : set.models) m.distinguishing_normal_O.reset();
+  const RunSummary s = Summarize(set, 1, {Frame(0, 0.5, 0.0), Frame(1, 0.99, 0.0)}, {}, 0.95);
+  EXPECT_FALSE(s.first_distinguishing_view_s.has_value());
+  EXPECT_FALSE(s.max_deviation_before_distinguishing_view.has_value());
+  EXPECT_NE(ToJson(s).find("\"max_deviation_before_distinguishing_view\": null"),
+            std::string::npos)
+      << ToJson(s);
+  ASSERT_TRUE(s.time_to_identify_s.has_value());
+  EXPECT_DOUBLE_EQ(*s.time_to_identify_s, 1.0);
 }
 
 TEST(Summarize, ATieIdentifiesNoModel) {

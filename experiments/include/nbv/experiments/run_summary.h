@@ -39,8 +39,10 @@ struct RunSummary {
   /// First time the true model's distinguishing face was in view (ground truth: its
   /// outward normal within kFaceInViewDeg of the direction to the camera).
   std::optional<double> first_distinguishing_view_s;
-  /// max |p_i - prior_i| over all models and frames before that time.
-  double max_deviation_before_distinguishing_view = 0.0;
+  /// max |p_i - prior_i| over all models and frames before that time; none (null in JSON)
+  /// when the true model has no distinguishing face (e.g. pairs4, where two faces together
+  /// name a model): there is no such time, and the whole trial is not "before" it.
+  std::optional<double> max_deviation_before_distinguishing_view;
   /// Final pose error of the true model's estimate against the paper's Fig. 2 reference,
   /// the object pose as wheel odometry places it (FrameRecord::reference_X_WO): the
   /// estimator's own error. Falls back to the ground truth where there is no reference.
