@@ -9,6 +9,8 @@ nbv_add_test(NAME run_summary_test SOURCES run_summary_test.cc
              LIBS nbv::experiments nbv_test_common LABELS unit)
 nbv_add_test(NAME experiment_config_test SOURCES experiment_config_test.cc
              LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME model_set_configs_test SOURCES model_set_configs_test.cc
+             LIBS nbv::experiments yaml-cpp LABELS unit)
 nbv_add_test(NAME sweep_test SOURCES sweep_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME chi_square_test SOURCES chi_square_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME nees_test SOURCES nees_test.cc LIBS nbv::experiments LABELS unit)
