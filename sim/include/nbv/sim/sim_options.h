@@ -16,7 +16,8 @@ enum class OperatorKind {
   kStatic,       ///< the base never moves
   kRandomWalk,   ///< random walk in planar position and yaw, kept inside the ring
   kAdversarial,  ///< yaws the distinguishing face away from the robot at a bounded rate
-                 ///< (position fixed unless adversarial_position_walk)
+                 ///< (position fixed unless adversarial_position_walk); holds still when
+                 ///< the true model has no distinguishing_normal (e.g. pairs4)
   kScripted,     ///< follows timed waypoints read from a file
 };
 
