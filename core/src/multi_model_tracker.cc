@@ -98,6 +98,7 @@ double MultiModelTracker::Update(const Measurement& measurement,
   last_log_likelihoods_ = log_likelihoods;
   last_stamp_s_ = measurement.stamp_s;
   ++num_updates_;
+  RememberView(X_WC);
   AdaptMotionNoise(measurement.stamp_s);
   return belief_.EntropyBits();  // F1 line 7, Eq. (4)
 }
@@ -127,11 +128,19 @@ double MultiModelTracker::EvidenceExponent(const Measurement& measurement,
   if (filters_[best].initialized()) {
     const Eigen::Isometry3d X_CO = X_WC.inverse() * filters_[best].Mean().ToIsometry();
     last_nu_ = ViewNovelty(X_CO, measurement.stamp_s, last_X_CO_, last_stamp_s_, options_.evidence);
-    last_X_CO_ = X_CO;
+  }
+  return last_kappa_ * last_nu_;
+}
+
+void MultiModelTracker::RememberView(const Eigen::Isometry3d& X_WC) {
+  // The view this frame's evidence was counted for, at the updated estimate: the next
+  // frame's nu is measured against it (also right after the first initialisation).
+  const int best = belief_.MostLikely();
+  if (filters_[best].initialized()) {
+    last_X_CO_ = X_WC.inverse() * filters_[best].Mean().ToIsometry();
   } else {
     last_X_CO_.reset();
   }
-  return last_kappa_ * last_nu_;
 }
 
 void MultiModelTracker::AdaptMotionNoise(double stamp_s) {

@@ -158,5 +158,48 @@ TEST(MultiModelTracker, MalformedInputThrows) {
   EXPECT_THROW(t.filter(4), std::invalid_argument);
 }
 
+// A stray match repeated in every frame of an unchanged view (a rendered static scene
+// repeats its frame exactly): one measured point that looks like model 2's
+// distinguishing-face feature and sits where that feature would be, seen with only
+// shared faces in view of true model 0. Returns the largest probability a wrong model
+// reaches over `frames` frames at 5 Hz.
+double MaxWrongProbabilityWithARepeatedStrayMatch(bool evidence_weighting, int frames) {
+  const World& w = GetWorld();
+  MultiModelTrackerOptions o = Options();
+  o.evidence.enabled = evidence_weighting;
+  MultiModelTracker t(w.db, o);
+  const Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d X_WC = RingBasePose(0.0, 1.0) * DefaultRingCameraMount();
+  std::mt19937_64 rng(5);
+  Measurement m = w.world.Observe(0, X_WO, X_WC, 0.0, rng);
+  const ModelEntry& wrong = w.db.model(2);
+  int f = 0;
+  while (f < wrong.num_features() && wrong.labels[f] / 100000 != 5) ++f;  // face 3 + 2
+  EXPECT_LT(f, wrong.num_features()) << "model 2 has a distinguishing-face feature";
+  StereoFeature stray;
+  stray.p_C = X_WC.inverse() * X_WO * wrong.points_O[f];
+  stray.cov_C = w.world.PointSigma(stray.p_C).cwiseAbs2().asDiagonal();
+  m.features.push_back(stray);
+  cv::vconcat(m.descriptors, wrong.descriptors.row(f), m.descriptors);
+  double max_wrong = 0.0;
+  for (int k = 0; k < frames; ++k) {
+    m.stamp_s = 0.2 * k;
+    t.Update(m, X_WC);
+    for (int i = 1; i < 4; ++i) max_wrong = std::max(max_wrong, t.belief().probability(i));
+  }
+  return max_wrong;
+}
+
+TEST(MultiModelTracker, AStrayMatchRepeatedOverFramesOfOneViewCannotIdentifyAWrongModel) {
+  const double weighted = MaxWrongProbabilityWithARepeatedStrayMatch(true, 300);
+  const double independent = MaxWrongProbabilityWithARepeatedStrayMatch(false, 300);
+  RecordProperty("max_wrong_weighted", std::to_string(weighted));
+  RecordProperty("max_wrong_independent", std::to_string(1.0 - independent));
+  EXPECT_LT(weighted, 0.95) << "60 s of one view with one stray match";
+  // Counted as independent frames (Eq. 2 as written) the same stray match identifies
+  // model 2: the case is one the evidence weighting has to handle.
+  EXPECT_GT(independent, 0.999);
+}
+
 }  // namespace
 }  // namespace nbv

@@ -37,8 +37,10 @@ struct EvidenceWeightOptions {
   double frame_position_sigma_m = 0.002;
   /// Change of view after which a frame is new evidence (rad), > 0.
   double view_correlation_angle_rad = 0.175;
-  /// Time after which an unchanged view is new evidence (s), > 0.
-  double view_correlation_time_s = 5.0;
+  /// Time after which an unchanged view is new evidence (s), > 0. Long: what repeats in
+  /// an unchanged view is mostly systematic (the same stray match, the same disparity
+  /// bias; a rendered static scene repeats its frame exactly), not fresh sensor noise.
+  double view_correlation_time_s = 120.0;
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;

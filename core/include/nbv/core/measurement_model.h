@@ -19,8 +19,12 @@ struct MeasurementModelOptions {
   /// epsilon: probability that a descriptor match is wrong (the point is clutter), in [0, 1).
   double outlier_probability = 0.05;
   /// c: density of clutter points in the camera frame (1/m^3), > 0. Unmatched measured
-  /// features and wrong matches are scored with it.
-  double clutter_density_per_m3 = 1.0;
+  /// features and wrong matches are scored with it. Measured points lie on the object
+  /// (the descriptors matched are the object's), so a wrong match lands within about the
+  /// object's volume, not anywhere in a cubic metre: 30 / m^3 is one over the volume of
+  /// the paper's 0.3 x 0.3 x 0.4 m box. With c = 1 a wrong match that happens to fall near
+  /// a model point was worth log(1/ c) = 3.4 nats more against the true model.
+  double clutter_density_per_m3 = 30.0;
   /// Detection probabilities from the view table are clamped into [p, 1 - p], p in (0, 0.5).
   double min_detect_probability = 0.02;
   /// Negative information: model features the view table predicts visible that were not

@@ -128,6 +128,7 @@ class MultiModelTracker {
   double EvidenceExponent(const Measurement& measurement,
                           const std::vector<std::vector<FeatureMatch>>& matches,
                           const Eigen::Isometry3d& X_WC);
+  void RememberView(const Eigen::Isometry3d& X_WC);
   void AdaptMotionNoise(double stamp_s);
   double last_kappa_ = 1.0;
   double last_nu_ = 1.0;
