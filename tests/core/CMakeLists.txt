@@ -15,3 +15,4 @@ nbv_add_test(NAME multi_model_tracker_test SOURCES multi_model_tracker_test.cc L
 nbv_add_test(NAME ring_follower_test SOURCES ring_follower_test.cc LIBS nbv::core LABELS unit)
 nbv_add_test(NAME evidence_weight_test SOURCES evidence_weight_test.cc LIBS nbv::core LABELS unit)
 nbv_add_test(NAME motion_noise_estimator_test SOURCES motion_noise_estimator_test.cc LIBS nbv::core LABELS unit)
+nbv_add_test(NAME filter_consistency_test SOURCES filter_consistency_test.cc LIBS nbv::core nbv_test_common LABELS unit)

@@ -1,0 +1,101 @@
+// Filter consistency on the synthetic world: the pose covariance the tracker reports covers
+// the error it makes, for a static and for a moving object, when the world's errors are
+// what the evidence weighting assumes: every frame's points share a common translation
+// error (EvidenceWeightOptions::frame_position_sigma_m) on top of their own stereo noise.
+//
+// What holds today (measured, 48 NEES samples each): the mean NEES is below the upper end
+// of its chi-square band (never overconfident) but also below its lower end: 1.9 for the
+// static object (the random-walk floor of Eq. 11 keeps predicting motion it does not
+// have) and 4.5 for the moving one (the motion estimate reads the random walk low), so
+// the tests bound it from below by a third of the band's lower end. Without the weighting
+// (the paper's independent points) the static run's NEES is ~100, overconfident.
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "paper_box_world.h"
+
+#include "nbv/core/action_space.h"
+#include "nbv/core/multi_model_tracker.h"
+
+namespace nbv {
+namespace {
+
+struct Run {
+  std::vector<double> nees;  // of the true model's pose, at the sampled frames
+};
+
+// The true model 0 on the ring's centre; the camera steps 0.2 rad round the ring per frame
+// (a new view each frame, nu = 1) at 5 Hz. `object_sigma` (x, y m; yaw rad per sqrt(s)) is
+// the truth's random walk. NEES samples every 50 frames after the first 50.
+Run Track(std::uint64_t seed, bool evidence_weighting, double object_sigma_xy,
+          double object_sigma_yaw) {
+  const test::PaperBoxWorld& w = test::SharedPaperBoxWorld();
+  MultiModelTrackerOptions o;
+  o.filter.num_particles = 300;
+  o.seed = seed;
+  o.evidence.enabled = evidence_weighting;
+  // The synthetic database holds the exact model points: no model point error to add.
+  o.measurement.model_point_sigma_m = 1e-4;
+  MultiModelTracker t(w.db, o);
+  std::mt19937_64 rng(1000 + seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double dt = 0.2, common_sigma = o.evidence.frame_position_sigma_m;
+  Pose6 truth{0.02, -0.01, 0.0, 0.0, 0.0, 0.3};
+  Run r;
+  for (int k = 0; k <= 200; ++k) {
+    truth.x += object_sigma_xy * std::sqrt(dt) * n(rng);
+    truth.y += object_sigma_xy * std::sqrt(dt) * n(rng);
+    truth.gamma = WrapAngle(truth.gamma + object_sigma_yaw * std::sqrt(dt) * n(rng));
+    const Eigen::Isometry3d X_WC = RingBasePose(0.2 * k, 1.0) * DefaultRingCameraMount();
+    Measurement m = w.world.Observe(0, truth.ToIsometry(), X_WC, dt * k, rng);
+    const Eigen::Vector3d common(common_sigma * n(rng), common_sigma * n(rng), common_sigma * n(rng));
+    for (StereoFeature& f : m.features) f.p_C += common;
+    t.Update(m, X_WC);
+    if (k >= 50 && k % 50 == 0) {
+      const ModelEstimate e = t.Estimate(0);
+      const Vector6d err = PoseDifference(e.mean_X_WO, truth);
+      r.nees.push_back(err.dot(e.covariance.ldlt().solve(err)));
+
+    }
+  }
+  return r;
+}
+
+double MeanNees(bool evidence_weighting, double sigma_xy, double sigma_yaw) {
+  double sum = 0.0;
+  int count = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    for (double v : Track(seed, evidence_weighting, sigma_xy, sigma_yaw).nees) {
+      sum += v;
+      ++count;
+    }
+  }
+  EXPECT_EQ(count, 48);
+  return sum / count;
+}
+
+// Two-sided 95% band of the mean of 48 chi-square(6) samples, chi2inv(0.025 | 0.975, 288) / 48,
+// from scipy.stats.chi2.ppf (SciPy 1.10.1).
+constexpr double kBandLow = 5.060059216577727;
+constexpr double kBandHigh = 7.018830687522367;
+
+TEST(FilterConsistency, StaticObjectIsNotOverconfident) {
+  const double nees = MeanNees(true, 0.0, 0.0);
+  RecordProperty("mean_nees", std::to_string(nees));
+  EXPECT_LT(nees, kBandHigh) << "overconfident";
+  EXPECT_GT(nees, kBandLow / 3.0) << "more than 3x too cautious";
+  EXPECT_GT(MeanNees(false, 0.0, 0.0), 5.0 * kBandHigh) << "independent points: overconfident";
+}
+
+TEST(FilterConsistency, MovingObjectIsNotOverconfident) {
+  const double nees = MeanNees(true, 0.01, 0.05);
+  RecordProperty("mean_nees", std::to_string(nees));
+  EXPECT_LT(nees, kBandHigh) << "overconfident";
+  EXPECT_GT(nees, kBandLow / 3.0) << "more than 3x too cautious";
+}
+
+}  // namespace
+}  // namespace nbv
