@@ -98,18 +98,28 @@ FeatureIdentities ComputeFeatureIdentities(const ModelDatabase& db, const ModelM
   return out;
 }
 
-double PlanningEvidenceExponent(const MultiModelTracker& state, const CandidateAction& u) {
-  const EvidenceWeightOptions& ev = state.options().evidence;
-  if (!ev.enabled) return 1.0;
+int MostProbableInitializedModel(const MultiModelTracker& state) {
   int best = -1;
   for (int j = 0; j < state.num_models(); ++j) {
     if (!state.filter(j).initialized()) continue;
     if (best < 0 || state.belief().probability(j) > state.belief().probability(best)) best = j;
   }
-  if (best < 0) return 1.0;
+  return best;
+}
+
+double PlanningEvidenceExponent(const MultiModelTracker& state, const CandidateAction& u) {
+  const int best = MostProbableInitializedModel(state);
+  return PlanningEvidenceExponent(state, u, best,
+                                  best >= 0 ? state.filter(best).Mean() : Pose6{});
+}
+
+double PlanningEvidenceExponent(const MultiModelTracker& state, const CandidateAction& u,
+                                int best, const Pose6& best_mean_X_WO) {
+  const EvidenceWeightOptions& ev = state.options().evidence;
+  if (!ev.enabled || best < 0) return 1.0;
   const ModelEntry& m = state.database().model(best);
   if (m.view_table.empty()) return 1.0;
-  const Eigen::Isometry3d X_CO = u.X_WC.inverse() * state.filter(best).Mean().ToIsometry();
+  const Eigen::Isometry3d X_CO = u.X_WC.inverse() * best_mean_X_WO.ToIsometry();
   const double s2 = state.options().measurement.model_point_sigma_m *
                     state.options().measurement.model_point_sigma_m;
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
@@ -272,7 +282,10 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
   const double horizon = PredictionHorizon(u, options_);
   const Eigen::Isometry3d X_CW = u.X_WC.inverse();
   const double log_c = state.filter(0).measurement_model().log_unmatched();
-  const double kappa = PlanningEvidenceExponent(state, u);  // the simulated frame's exponent
+  // The simulated frame's evidence exponent.
+  const int best = MostProbableInitializedModel(state);
+  const double kappa =
+      PlanningEvidenceExponent(state, u, best, best >= 0 ? mean_[best] : Pose6{});
   const double s2_model = state.options().measurement.model_point_sigma_m *
                           state.options().measurement.model_point_sigma_m;
 

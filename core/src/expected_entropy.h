@@ -40,6 +40,12 @@ double PredictionHorizon(const CandidateAction& u, const NextBestViewPlannerOpti
 /// paths use it, so a future frame is worth what the tracker will count it as (a new view,
 /// nu = 1).
 double PlanningEvidenceExponent(const MultiModelTracker& state, const CandidateAction& u);
+/// The same with the most probable initialised model (-1: none) and its mean pose given,
+/// as the fast path computes them once per decision.
+double PlanningEvidenceExponent(const MultiModelTracker& state, const CandidateAction& u,
+                                int best, const Pose6& best_mean_X_WO);
+/// The most probable initialised model, -1 if none.
+int MostProbableInitializedModel(const MultiModelTracker& state);
 
 double ExpectedEntropyReference(const MultiModelTracker& state, const CandidateAction& u,
                                 const NextBestViewPlannerOptions& options, std::mt19937_64& rng);

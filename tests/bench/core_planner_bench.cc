@@ -50,7 +50,7 @@ constexpr double kStartAngle = M_PI / 4;
 
 std::unique_ptr<NextBestViewPlanner> MakePlanner(const World& w, NextBestViewPlannerOptions::Mode mode,
                                                  int num_particles, int num_samples,
-                                                 int num_positions) {
+                                                 int num_positions, bool evidence_weighting = true) {
   RingActionSpaceOptions ring;
   ring.ring_radius_m = kRingRadius;
   ring.num_positions = num_positions;
@@ -59,6 +59,7 @@ std::unique_ptr<NextBestViewPlanner> MakePlanner(const World& w, NextBestViewPla
   po.num_samples = num_samples;
   MultiModelTrackerOptions to;
   to.filter.num_particles = num_particles;
+  to.evidence.enabled = evidence_weighting;
   auto planner = std::make_unique<NextBestViewPlanner>(w.db, std::make_unique<RingActionSpace>(ring),
                                                        po, to);
   const Eigen::Isometry3d X_WC = AtRingAngle(kStartAngle).X_WB * ring.X_BC;
@@ -82,6 +83,21 @@ void BM_DecisionFast(benchmark::State& state) {
   state.counters["models"] = num_models;
 }
 BENCHMARK(BM_DecisionFast)->Arg(4)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond);
+
+// The same decision with the paper's independent points (evidence weighting off): what
+// the calibrated belief's exponent costs the planner, compared in the same run.
+void BM_DecisionFastIndependentPoints(benchmark::State& state) {
+  const int num_models = static_cast<int>(state.range(0));
+  const World& w = GetWorld(num_models);
+  auto planner = MakePlanner(w, NextBestViewPlannerOptions::Mode::kFast, 500, 100, 36, false);
+  const Odometry odo = AtRingAngle(kStartAngle);
+  for (auto _ : state) {
+    Decision d = planner->SelectAction(odo);
+    benchmark::DoNotOptimize(d.chosen);
+  }
+  state.counters["models"] = num_models;
+}
+BENCHMARK(BM_DecisionFastIndependentPoints)->Arg(4)->Unit(benchmark::kMillisecond);
 
 // F2 for one candidate (the distinguishing face comes into view), paper configuration,
 // in both modes: the ratio of the two is the fast path's speed-up.

@@ -84,6 +84,16 @@ TEST(PaperBox4, ShippedTrialIdentifiesTheTrueModel) {
     EXPECT_NE(JsonValue(summary, key), "null") << key << "\n" << summary;
   }
   EXPECT_GT(std::stoi(JsonValue(summary, "pose_nees_frames")), 100) << summary;
+  // The calibrated belief (issue 11): the first model to reach the threshold is the true
+  // one, no wrong model comes near it, and the pose covariance is not collapsed: the mean
+  // NEES is at most the band's upper end (it was 4e8 with the paper's independent points).
+  EXPECT_EQ(JsonValue(summary, "first_identified_model"), "box2") << summary;
+  EXPECT_EQ(JsonValue(summary, "first_identification_correct"), "true") << summary;
+  EXPECT_LT(std::stod(JsonValue(summary, "max_wrong_probability")), 0.5) << summary;
+  EXPECT_EQ(std::stod(JsonValue(summary, "wrong_confident_s")), 0.0) << summary;
+  EXPECT_LT(std::stod(JsonValue(summary, "pose_nees_mean")),
+            std::stod(JsonValue(summary, "pose_nees_band_high"))) << summary;
+  EXPECT_GT(std::stoi(JsonValue(summary, "min_true_distinct_particles")), 10) << summary;
 }
 
 TEST(PaperBox4, SameSeedReproducesTheRunExactly) {
