@@ -76,13 +76,14 @@ double MultiModelTracker::Update(const Measurement& measurement,
   }
   const double dt = last_stamp_s_ >= 0.0 ? measurement.stamp_s - last_stamp_s_ : 0.0;
   const double tau = EvidenceExponent(measurement, matches, X_WC);
+  const double kappa = last_kappa_;
   std::vector<double> log_likelihoods(num_models());
   if (options_.shared_support) {
-    log_likelihoods = SharedUpdate(measurement, matches, X_WC, dt, tau);  // F1 lines 3-5
+    log_likelihoods = SharedUpdate(measurement, matches, X_WC, dt, kappa, tau);  // F1 lines 3-5
   } else {
     for (int i = 0; i < num_models(); ++i) {
       filters_[i].Predict(dt);                                            // F1 line 3, Eq. (11)
-      log_likelihoods[i] = filters_[i].Update(measurement, matches[i], X_WC, tau);  // lines 4-5
+      log_likelihoods[i] = filters_[i].Update(measurement, matches[i], X_WC, kappa, tau);  // 4-5
     }
   }
   for (int i = 0; i < num_models(); ++i) {
@@ -197,7 +198,7 @@ double NormaliseLogWeights(const std::vector<double>& log_w, std::vector<double>
 
 std::vector<double> MultiModelTracker::SharedUpdate(
     const Measurement& measurement, const std::vector<std::vector<FeatureMatch>>& matches,
-    const Eigen::Isometry3d& X_WC, double dt_s, double tau) {
+    const Eigen::Isometry3d& X_WC, double dt_s, double kappa, double tau) {
   const int n_models = num_models();
   std::vector<PreparedMeasurement> prepared;
   prepared.reserve(n_models);
@@ -221,18 +222,24 @@ std::vector<double> MultiModelTracker::SharedUpdate(
     for (Pose6& x : support) x = PoseFilter::RandomWalk(x, dt_s, filters_[0].options(), shared_rng_);
     for (int i = 0; i < n_models; ++i) filters_[i].SetParticles(support, filters_[i].weights());
   }
-  // Eq. (12) and Eq. (10) with the frame's evidence exponent tau (EvidenceWeightOptions):
-  // p(D_k | M_i) = sum_p w_i,p p(D_k | X_p, M_i)^tau.
+  // Eq. (12) with the frame's common-mode exponent kappa: bel_k,i(X_p) ~ w_i,p p(D_k|X_p)^kappa
+  // (every frame observes where the object is now); Eq. (10) with tau = kappa nu:
+  // p(D_k | M_i) = sum_p w_i,p p(D_k | X_p, M_i)^tau (a view's evidence on which model it
+  // is counts once, however many frames repeat it). See EvidenceWeightOptions.
   auto weigh = [&](bool uniform_prior) {
     for (int i = 0; i < n_models; ++i) {
-      std::vector<double> log_w = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+      const std::vector<double> ll = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
       const std::vector<double>& w = filters_[i].weights();
-      const double log_n = std::log(static_cast<double>(log_w.size()));
-      for (size_t p = 0; p < log_w.size(); ++p) {
-        log_w[p] = tau * log_w[p] + (uniform_prior ? -log_n : std::log(w[p]));
+      const double log_n = std::log(static_cast<double>(ll.size()));
+      std::vector<double> log_pose(ll.size()), log_evidence(ll.size());
+      for (size_t p = 0; p < ll.size(); ++p) {
+        const double log_prior = uniform_prior ? -log_n : std::log(w[p]);
+        log_pose[p] = kappa * ll[p] + log_prior;
+        log_evidence[p] = tau * ll[p] + log_prior;
       }
-      std::vector<double> posterior;
-      log_l[i] = NormaliseLogWeights(log_w, &posterior);
+      std::vector<double> posterior, unused;
+      NormaliseLogWeights(log_pose, &posterior);
+      log_l[i] = NormaliseLogWeights(log_evidence, &unused);
       filters_[i].SetParticles(filters_[i].particles(), std::move(posterior));
     }
   };

@@ -164,12 +164,15 @@ void PoseFilter::Predict(double dt_s) {
 
 double PoseFilter::Update(const Measurement& measurement,
                           const std::vector<FeatureMatch>& matches,
-                          const Eigen::Isometry3d& X_WC, double evidence_exponent) {
-  if (!(evidence_exponent > 0.0 && evidence_exponent <= 1.0)) {
-    throw std::invalid_argument("PoseFilter::Update: evidence_exponent = " +
-                                std::to_string(evidence_exponent) + ", must be in (0, 1]");
+                          const Eigen::Isometry3d& X_WC, double pose_exponent,
+                          double evidence_exponent) {
+  for (double e : {pose_exponent, evidence_exponent}) {
+    if (!(e > 0.0 && e <= 1.0)) {
+      throw std::invalid_argument("PoseFilter::Update: exponent " + std::to_string(e) +
+                                  ", must be in (0, 1]");
+    }
   }
-  const double tau = evidence_exponent;
+  const double kappa = pose_exponent, tau = evidence_exponent;
   if (!X_WC.matrix().allFinite()) {
     throw std::invalid_argument("PoseFilter::Update: X_WC is not finite");
   }
@@ -185,32 +188,39 @@ double PoseFilter::Update(const Measurement& measurement,
   }
   const Eigen::Isometry3d X_CW = X_WC.inverse();
   const int n = static_cast<int>(particles_.size());
-  std::vector<double> log_w(n);
-  double max_log_w = -std::numeric_limits<double>::infinity();
+  // Eq. (12) with exponent kappa for the weights, Eq. (10) with tau for the marginal:
+  // p(D_k | D_1:k-1, M_i) = sum_p w_p p(D_k | X_p)^tau with normalised prior weights.
+  std::vector<double> ll(n), log_prior(n);
   for (int i = 0; i < n; ++i) {
-    const double ll = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
-    log_w[i] = std::log(weights_[i]) + tau * ll;
-    max_log_w = std::max(max_log_w, log_w[i]);
+    ll[i] = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
+    log_prior[i] = std::log(weights_[i]);
   }
-  NBV_DEMAND(std::isfinite(max_log_w), "PoseFilter::Update: all particle likelihoods vanished");
-  // Eq. (10): p(D_k | D_1:k-1, M_i) = sum_i w_i p(D_k | X_i) with normalised prior weights.
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) sum += std::exp(log_w[i] - max_log_w);
-  double log_marginal = max_log_w + std::log(sum);
-  for (int i = 0; i < n; ++i) weights_[i] = std::exp(log_w[i] - max_log_w) / sum;
-
-  if (options_.reinitialize_when_lost &&
-      CheckLostAndReinitialize(measurement, matches, prepared, X_WC)) {
-    // Re-initialised: the evidence of this frame under the new particle set.
+  auto weigh = [&](double exponent, bool set_weights) {
     double m = -std::numeric_limits<double>::infinity();
+    std::vector<double> log_w(n);
     for (int i = 0; i < n; ++i) {
-      log_w[i] = tau * measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
+      log_w[i] = log_prior[i] + exponent * ll[i];
       m = std::max(m, log_w[i]);
     }
-    double s = 0.0;
-    for (int i = 0; i < n; ++i) s += std::exp(log_w[i] - m);
-    log_marginal = m + std::log(s / n);
-    for (int i = 0; i < n; ++i) weights_[i] = std::exp(log_w[i] - m) / s;
+    NBV_DEMAND(std::isfinite(m), "PoseFilter::Update: all particle likelihoods vanished");
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += std::exp(log_w[i] - m);
+    if (set_weights) {
+      for (int i = 0; i < n; ++i) weights_[i] = std::exp(log_w[i] - m) / sum;
+    }
+    return m + std::log(sum);
+  };
+  double log_marginal = weigh(tau, false);
+  weigh(kappa, true);
+  if (options_.reinitialize_when_lost &&
+      CheckLostAndReinitialize(measurement, matches, prepared, X_WC)) {
+    // Re-initialised: the evidence of this frame under the new (uniform) particle set.
+    for (int i = 0; i < n; ++i) {
+      ll[i] = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
+      log_prior[i] = -std::log(static_cast<double>(n));
+    }
+    log_marginal = weigh(tau, false);
+    weigh(kappa, true);
   }
   last_update_ess_ = EffectiveSampleSize();
   if (last_update_ess_ < options_.resample_ess_fraction * n) Resample();

@@ -16,9 +16,12 @@ namespace nbv {
 /// exactly). Counted as independent, ~200 points a frame at 5 frames a second make one
 /// stray match tens of nats and a pose posterior far narrower than its error.
 ///
-/// The remedy here is a power likelihood: frame k enters Eq. (10) and Eq. (12) as
-/// p(D_k | X, M_i)^tau_k, with the same tau_k in (0, 1] for every model (so models that
-/// share every feature seen stay exactly equal), tau_k = kappa_k * nu_k:
+/// The remedy here is a power likelihood, with the same exponents for every model (so
+/// models that share every feature seen stay exactly equal): the pose update, Eq. (12),
+/// weighs the particles with p(D_k | X, M_i)^kappa_k (every frame does observe where the
+/// object is now), and the model evidence, Eq. (10), is the marginal of
+/// p(D_k | X, M_i)^tau_k with tau_k = kappa_k * nu_k (what a view says about which model it
+/// is counts once, however many frames repeat it):
 ///  - kappa_k, common-mode error: the frame's points share a translation error of standard
 ///    deviation `frame_position_sigma_m`. Marginalising it, a frame whose points give the
 ///    translation information I (3x3, sum of the points' inverse covariances) carries

@@ -14,7 +14,7 @@ struct MotionNoiseEstimatorOptions {
   /// the estimate's own frame-to-frame jitter is small against real motion.
   double lag_s = 1.0;
   /// Time constant of the running average of the squared displacement rate (s), > 0.
-  double averaging_time_s = 10.0;
+  double averaging_time_s = 4.0;
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;

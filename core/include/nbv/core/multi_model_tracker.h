@@ -139,7 +139,8 @@ class MultiModelTracker {
   // Shared support (options_.shared_support).
   std::vector<double> SharedUpdate(const Measurement& measurement,
                                    const std::vector<std::vector<FeatureMatch>>& matches,
-                                   const Eigen::Isometry3d& X_WC, double dt_s, double tau);
+                                   const Eigen::Isometry3d& X_WC, double dt_s, double kappa,
+                                   double tau);
   bool SharedInitialize(const Measurement& measurement,
                         const std::vector<std::vector<FeatureMatch>>& matches,
                         const Eigen::Isometry3d& X_WC, bool only_if_lost);

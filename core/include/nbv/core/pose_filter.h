@@ -77,10 +77,12 @@ class PoseFilter {
   /// likelihoods (from the unnormalised weights). An uninitialised filter first tries
   /// InitializeFromMeasurement; if that fails it returns ClutterOnlyLogLikelihood (no pose,
   /// every feature clutter) and stays uninitialised. Resamples when the ESS is low.
-  /// `evidence_exponent` tau in (0, 1]: the frame's likelihood enters as p(D_k | X)^tau
-  /// (EvidenceWeightOptions; 1 is Eq. 12 as written).
+  /// Exponents in (0, 1] (EvidenceWeightOptions; 1 is Eq. 10 and 12 as written): the
+  /// particle weights take p(D_k | X)^pose_exponent, the returned marginal likelihood is
+  /// that of p(D_k | X)^evidence_exponent.
   double Update(const Measurement& measurement, const std::vector<FeatureMatch>& matches,
-                const Eigen::Isometry3d& X_WC, double evidence_exponent = 1.0);
+                const Eigen::Isometry3d& X_WC, double pose_exponent = 1.0,
+                double evidence_exponent = 1.0);
 
   /// log p(D_k | X_p, M_i) of every particle p with the camera at X_WC, leaving the filter
   /// unchanged (the shared-support tracker weighs one particle set under every model).
