@@ -30,6 +30,8 @@ void MotionNoiseEstimator::Reset() {
   weight_ = 0.0;
 }
 
+void MotionNoiseEstimator::Restart() { history_.clear(); }
+
 void MotionNoiseEstimator::Observe(double stamp_s, const Pose6& X_WO) {
   if (!std::isfinite(stamp_s) || !X_WO.ToVector().allFinite()) {
     throw std::invalid_argument("MotionNoiseEstimator::Observe: non-finite stamp or pose " +

@@ -247,7 +247,9 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   if (options_.filter.reinitialize_when_lost &&
       SharedInitialize(measurement, matches, X_WC, /*only_if_lost=*/true)) {
     ++num_shared_reinitializations_;
-    motion_noise_.Reset();  // the jump to the new hypothesis is no motion of the object
+    // The jump to the new hypothesis is no motion of the object; the motion learned so
+    // far stays (resetting it kept a filter that re-initialises often at the floor).
+    motion_noise_.Restart();
     last_X_CO_.reset();
     weigh(true);  // this frame's evidence under the new support
   }

@@ -6,7 +6,8 @@
 // What holds today (measured, 48 NEES samples each): the mean NEES is below the upper end
 // of its chi-square band (never overconfident) but also below its lower end: 1.9 for the
 // static object (the random-walk floor of Eq. 11 keeps predicting motion it does not
-// have) and 4.5 for the moving one (the motion estimate reads the random walk low), so
+// have) and 3.8 for the moving one (the filter re-initialises every few frames here, as the
+// lost check does not know the common error, and the motion estimate reads low), so
 // the tests bound it from below by a third of the band's lower end. Without the weighting
 // (the paper's independent points) the static run's NEES is ~100, overconfident.
 #include <cmath>

@@ -50,6 +50,11 @@ TEST(MotionNoiseEstimator, ResetForgetsAndBadInputIsAnError) {
   e.Observe(0.0, Pose6{});
   e.Observe(2.0, Pose6{1.0, 0, 0, 0, 0, 0});
   EXPECT_TRUE(e.has_estimate());
+  const double sigma = e.SigmaPerSqrtS()[0];
+  // Restart: no displacement across the jump, the estimate stays.
+  e.Restart();
+  e.Observe(2.5, Pose6{5.0, 0, 0, 0, 0, 0});
+  EXPECT_EQ(e.SigmaPerSqrtS()[0], sigma);
   e.Reset();
   EXPECT_FALSE(e.has_estimate());
   EXPECT_EQ(e.SigmaPerSqrtS().norm(), 0.0);

@@ -34,8 +34,11 @@ class MotionNoiseEstimator {
   /// A pose estimate at stamp_s (non-decreasing). Throws std::invalid_argument for a
   /// non-finite pose or a stamp that goes backwards.
   void Observe(double stamp_s, const Pose6& X_WO);
-  /// Forgets every observation (the object was lost and found again elsewhere).
+  /// Forgets every observation and the estimate.
   void Reset();
+  /// Forgets the observations but keeps the estimate: the next displacement is taken from
+  /// the next observations, not across a jump (the filter re-initialised elsewhere).
+  void Restart();
 
   /// Per-axis sigma (x, y, z m; alpha, beta, gamma rad, per sqrt(s)); zero before the
   /// first displacement over a full lag.
