@@ -40,8 +40,7 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
       options_(options),
       matcher_(database, options.matcher),
       belief_(database.priors(), options.probability_floor),
-      motion_noise_(options.motion_noise),
-      motion_sigma_(options.filter.motion_sigma_per_sqrt_s) {
+      motion_noise_(options.motion_noise) {
   for (int i = 0; i < database.num_models(); ++i) {
     const std::uint64_t seed =
         options_.common_random_numbers ? options_.seed : options_.seed + static_cast<std::uint64_t>(i);
@@ -100,7 +99,7 @@ double MultiModelTracker::Update(const Measurement& measurement,
   last_stamp_s_ = measurement.stamp_s;
   ++num_updates_;
   RememberView(X_WC);
-  AdaptMotionNoise(measurement.stamp_s);
+  if (last_X_WO_) AdaptMotionNoise(measurement.stamp_s, *last_X_WO_);
   return belief_.EntropyBits();  // F1 line 7, Eq. (4)
 }
 
@@ -123,34 +122,35 @@ double MultiModelTracker::EvidenceExponent(const Measurement& measurement,
   }
   const double s = options_.measurement.model_point_sigma_m;
   last_kappa_ = CommonModeExponent(covariances, s * s, options_.evidence.frame_position_sigma_m);
-  // nu: the view of the object against the previous frame's, at the pose estimate of the
-  // most probable model (with shared support every model's particles are the same).
-  const int best = belief_.MostLikely();
-  if (filters_[best].initialized()) {
-    const Eigen::Isometry3d X_CO = X_WC.inverse() * filters_[best].Mean().ToIsometry();
-    last_nu_ = ViewNovelty(X_CO, measurement.stamp_s, last_X_CO_, last_stamp_s_, options_.evidence);
+  // nu: the view of the object against the previous frame's, at the most probable model's
+  // pose estimate (with shared support every model's particles are the same). Nothing
+  // has moved the particles since the last update, so that estimate is last_X_WO_.
+  if (last_X_WO_) {
+    const Eigen::Isometry3d X_WO = last_X_WO_->ToIsometry();
+    last_nu_ = ViewNovelty(X_WC.inverse() * X_WO, measurement.stamp_s,
+                           last_X_WC_.inverse() * X_WO, last_stamp_s_, options_.evidence);
   }
   return last_kappa_ * last_nu_;
 }
 
 void MultiModelTracker::RememberView(const Eigen::Isometry3d& X_WC) {
   // The view this frame's evidence was counted for, at the updated estimate: the next
-  // frame's nu is measured against it (also right after the first initialisation).
+  // frame's nu is measured against it (also right after a (re-)initialisation).
   const int best = belief_.MostLikely();
   if (filters_[best].initialized()) {
-    last_X_CO_ = X_WC.inverse() * filters_[best].Mean().ToIsometry();
+    last_X_WO_ = filters_[best].Mean();
   } else {
-    last_X_CO_.reset();
+    last_X_WO_.reset();
   }
+  last_X_WC_ = X_WC;
 }
 
-void MultiModelTracker::AdaptMotionNoise(double stamp_s) {
+void MultiModelTracker::AdaptMotionNoise(double stamp_s, const Pose6& X_WO) {
   if (!options_.adapt_motion_noise) return;
-  const int best = belief_.MostLikely();
-  if (!filters_[best].initialized()) return;
-  motion_noise_.Observe(stamp_s, filters_[best].Mean());
-  motion_sigma_ = options_.filter.motion_sigma_per_sqrt_s.cwiseMax(motion_noise_.SigmaPerSqrtS());
-  for (PoseFilter& f : filters_) f.set_motion_sigma_per_sqrt_s(motion_sigma_);
+  motion_noise_.Observe(stamp_s, X_WO);
+  const Vector6d sigma =
+      options_.filter.motion_sigma_per_sqrt_s.cwiseMax(motion_noise_.SigmaPerSqrtS());
+  for (PoseFilter& f : filters_) f.set_motion_sigma_per_sqrt_s(sigma);
 }
 
 const PoseFilter& MultiModelTracker::filter(int model) const {
@@ -237,9 +237,9 @@ std::vector<double> MultiModelTracker::SharedUpdate(
         log_pose[p] = kappa * ll[p] + log_prior;
         log_evidence[p] = tau * ll[p] + log_prior;
       }
-      std::vector<double> posterior, unused;
+      std::vector<double> posterior;
       NormaliseLogWeights(log_pose, &posterior);
-      log_l[i] = NormaliseLogWeights(log_evidence, &unused);
+      log_l[i] = LogSumExp(log_evidence);
       filters_[i].SetParticles(filters_[i].particles(), std::move(posterior));
     }
   };
@@ -250,7 +250,6 @@ std::vector<double> MultiModelTracker::SharedUpdate(
     // The jump to the new hypothesis is no motion of the object; the motion learned so
     // far stays (resetting it kept a filter that re-initialises often at the floor).
     motion_noise_.Restart();
-    last_X_CO_.reset();
     weigh(true);  // this frame's evidence under the new support
   }
   return log_l;

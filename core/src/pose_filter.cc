@@ -23,15 +23,46 @@ void CheckVector(const char* field, const Vector6d& v) {
   }
 }
 
-Pose6 AddNoise(const Pose6& p, const Vector6d& sigma, std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Vector6d v = p.ToVector();
-  for (int k = 0; k < 6; ++k) v[k] += sigma[k] * n(rng);
+// (x, y, z, alpha, beta, gamma) as a pose with its angles wrapped.
+Pose6 WrappedPose(const Vector6d& v) {
   Pose6 out = Pose6::FromVector(v);
   out.alpha = WrapAngle(out.alpha);
   out.beta = WrapAngle(out.beta);
   out.gamma = WrapAngle(out.gamma);
   return out;
+}
+
+Pose6 AddNoise(const Pose6& p, const Vector6d& sigma, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Vector6d v = p.ToVector();
+  for (int k = 0; k < 6; ++k) v[k] += sigma[k] * n(rng);
+  return WrappedPose(v);
+}
+
+// The weighted mean (angles by circular mean) and covariance (angle residuals wrapped) of
+// poses with normalised weights.
+Pose6 WeightedMean(const std::vector<Pose6>& particles, const std::vector<double>& weights) {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Vector3d s = Eigen::Vector3d::Zero(), c = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < particles.size(); ++i) {
+    const Pose6& p = particles[i];
+    const double w = weights[i];
+    t += w * Eigen::Vector3d(p.x, p.y, p.z);
+    s += w * Eigen::Vector3d(std::sin(p.alpha), std::sin(p.beta), std::sin(p.gamma));
+    c += w * Eigen::Vector3d(std::cos(p.alpha), std::cos(p.beta), std::cos(p.gamma));
+  }
+  return Pose6{t.x(), t.y(), t.z(), std::atan2(s.x(), c.x()), std::atan2(s.y(), c.y()),
+               std::atan2(s.z(), c.z())};
+}
+
+Matrix6d WeightedCovariance(const std::vector<Pose6>& particles, const std::vector<double>& weights,
+                            const Pose6& mean) {
+  Matrix6d cov = Matrix6d::Zero();
+  for (size_t i = 0; i < particles.size(); ++i) {
+    const Vector6d d = PoseDifference(particles[i], mean);
+    cov += weights[i] * d * d.transpose();
+  }
+  return cov;
 }
 
 }  // namespace
@@ -74,10 +105,7 @@ void PoseFilter::Initialize(const Pose6& X_WO, const Vector6d& spread) {
   for (Pose6& p : particles_) p = AddNoise(X_WO, spread, rng_);
   // The hypothesis itself is kept as one particle: in 6-D a few hundred particles rarely
   // land as close to it as a good hypothesis already is.
-  particles_[0] = X_WO;
-  particles_[0].alpha = WrapAngle(X_WO.alpha);
-  particles_[0].beta = WrapAngle(X_WO.beta);
-  particles_[0].gamma = WrapAngle(X_WO.gamma);
+  particles_[0] = WrappedPose(X_WO.ToVector());
   initialized_ = true;
 }
 
@@ -102,27 +130,9 @@ void PoseFilter::Regularize(const std::vector<Pose6>& particles, const std::vect
                             std::mt19937_64& rng) {
   if (!options.regularize || particles.empty() || support->empty()) return;
   NBV_DEMAND(particles.size() == weights.size(), "Regularize: particles and weights differ in size");
-  // Weighted mean (circular for the angles) and covariance before resampling.
-  Eigen::Vector3d t = Eigen::Vector3d::Zero(), s = Eigen::Vector3d::Zero(),
-                  c = Eigen::Vector3d::Zero();
-  double total = 0.0;
-  for (size_t i = 0; i < particles.size(); ++i) {
-    const Pose6& p = particles[i];
-    const double w = weights[i];
-    total += w;
-    t += w * Eigen::Vector3d(p.x, p.y, p.z);
-    s += w * Eigen::Vector3d(std::sin(p.alpha), std::sin(p.beta), std::sin(p.gamma));
-    c += w * Eigen::Vector3d(std::cos(p.alpha), std::cos(p.beta), std::cos(p.gamma));
-  }
-  if (!(total > 0.0)) return;
-  t /= total;
-  const Pose6 mean{t.x(), t.y(), t.z(), std::atan2(s.x(), c.x()), std::atan2(s.y(), c.y()),
-                   std::atan2(s.z(), c.z())};
-  Matrix6d cov = Matrix6d::Zero();
-  for (size_t i = 0; i < particles.size(); ++i) {
-    const Vector6d d = PoseDifference(particles[i], mean);
-    cov += (weights[i] / total) * d * d.transpose();
-  }
+  // Weighted mean and covariance before resampling.
+  const Pose6 mean = WeightedMean(particles, weights);
+  Matrix6d cov = WeightedCovariance(particles, weights, mean);
   cov += options.min_step_sigma.cwiseAbs2().asDiagonal();
   const Eigen::LLT<Matrix6d> llt(cov);
   if (llt.info() != Eigen::Success) return;
@@ -134,11 +144,7 @@ void PoseFilter::Regularize(const std::vector<Pose6>& particles, const std::vect
   for (Pose6& x : *support) {
     Vector6d z;
     for (int k = 0; k < 6; ++k) z[k] = normal(rng);
-    const Vector6d v = mean.ToVector() + a * PoseDifference(x, mean) + h * (L * z);
-    x = Pose6::FromVector(v);
-    x.alpha = WrapAngle(x.alpha);
-    x.beta = WrapAngle(x.beta);
-    x.gamma = WrapAngle(x.gamma);
+    x = WrappedPose(mean.ToVector() + a * PoseDifference(x, mean) + h * (L * z));
   }
 }
 
@@ -294,27 +300,11 @@ double PoseFilter::EffectiveSampleSize() const {
 
 Pose6 PoseFilter::Mean() const {
   NBV_DEMAND(initialized_, "PoseFilter::Mean on an uninitialised filter");
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Vector3d s = Eigen::Vector3d::Zero(), c = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < particles_.size(); ++i) {
-    const Pose6& p = particles_[i];
-    const double w = weights_[i];
-    t += w * Eigen::Vector3d(p.x, p.y, p.z);
-    s += w * Eigen::Vector3d(std::sin(p.alpha), std::sin(p.beta), std::sin(p.gamma));
-    c += w * Eigen::Vector3d(std::cos(p.alpha), std::cos(p.beta), std::cos(p.gamma));
-  }
-  return Pose6{t.x(), t.y(), t.z(), std::atan2(s.x(), c.x()), std::atan2(s.y(), c.y()),
-               std::atan2(s.z(), c.z())};
+  return WeightedMean(particles_, weights_);
 }
 
 Matrix6d PoseFilter::Covariance() const {
-  const Pose6 mean = Mean();
-  Matrix6d cov = Matrix6d::Zero();
-  for (size_t i = 0; i < particles_.size(); ++i) {
-    const Vector6d d = PoseDifference(particles_[i], mean);
-    cov += weights_[i] * d * d.transpose();
-  }
-  return cov;
+  return WeightedCovariance(particles_, weights_, Mean());
 }
 
 void PoseFilter::SetParticles(std::vector<Pose6> particles, std::vector<double> weights) {

@@ -109,7 +109,9 @@ class MultiModelTracker {
   double last_common_mode_exponent() const { return last_kappa_; }
   double last_view_novelty() const { return last_nu_; }
   /// The random-walk standard deviations the filters predict with now.
-  const Vector6d& motion_sigma_per_sqrt_s() const { return motion_sigma_; }
+  const Vector6d& motion_sigma_per_sqrt_s() const {
+    return filters_[0].options().motion_sigma_per_sqrt_s;
+  }
   int num_updates() const { return num_updates_; }
 
  private:
@@ -129,12 +131,14 @@ class MultiModelTracker {
                           const std::vector<std::vector<FeatureMatch>>& matches,
                           const Eigen::Isometry3d& X_WC);
   void RememberView(const Eigen::Isometry3d& X_WC);
-  void AdaptMotionNoise(double stamp_s);
+  void AdaptMotionNoise(double stamp_s, const Pose6& X_WO);
   double last_kappa_ = 1.0;
   double last_nu_ = 1.0;
-  std::optional<Eigen::Isometry3d> last_X_CO_;
+  // The most probable model's pose estimate after the last update and the camera pose
+  // then (empty while that model has no pose): nu compares the view from X_WC now with it.
+  std::optional<Pose6> last_X_WO_;
+  Eigen::Isometry3d last_X_WC_ = Eigen::Isometry3d::Identity();
   MotionNoiseEstimator motion_noise_;
-  Vector6d motion_sigma_;
 
   // Shared support (options_.shared_support).
   std::vector<double> SharedUpdate(const Measurement& measurement,

@@ -117,7 +117,7 @@ class PoseFilter {
 
   /// Regularised resampling (Musso et al. 2001, with Liu and West's shrinkage): moves the
   /// resampled `support` off its duplicates by a Gaussian kernel of covariance h^2 Sigma,
-  /// Sigma the weighted covariance of (`particles`, `weights`) before resampling plus
+  /// Sigma the weighted covariance of (`particles`, normalised `weights`) before resampling plus
   /// options.min_step_sigma^2 (so a set that collapsed onto one particle spreads again),
   /// h = (4 / (N (d + 2)))^(1 / (d + 4)) (Silverman's rule, d = 6), each particle first
   /// shrunk towards the mean by sqrt(1 - h^2) so that mean and covariance are kept.
