@@ -192,7 +192,8 @@ std::string Page(const ViewOptions& options, const std::string& kind, const Libr
   const fs::path dir = options.viewer_dir;
   const std::string template_path = (dir / (kind + ".html")).string();
   const std::string page = ReadText(dir / "page_head.html", "nbv view") +
-                           ReadText(template_path, "nbv view");
+                           ReadText(template_path, "nbv view") +
+                           ReadText(dir / "page_tail.html", "nbv view");
   const std::string script = ReadText(dir / (kind + ".js"), "nbv view");
   const std::string common = ReadText(dir / "common.js", "nbv view");
   const std::string style = ReadText(dir / "view.css", "nbv view");
