@@ -48,11 +48,11 @@ void AgentOptions::Validate() const {
 }
 
 Agent::Agent(Backend& backend, const StereoFeatureExtractor& extractor,
-             NextBestViewPlanner& recognizer, ActionPlanner& planner,
-             const AgentOptions& options)
+             const ModelDatabase& database, const MultiModelTrackerOptions& tracker_options,
+             ActionPlanner& planner, const AgentOptions& options)
     : backend_(backend),
       extractor_(extractor),
-      recognizer_(recognizer),
+      tracker_(database, tracker_options),
       planner_(planner),
       options_(options) {
   options_.Validate();
@@ -77,7 +77,7 @@ FrameRecord Agent::MakeFrameRecord(const Measurement& measurement,
           Pose6::FromIsometry(odometry_X_WC * true_X_WC.inverse() * *X_WO).ToVector();
     }
   }
-  const MultiModelTracker& tracker = recognizer_.tracker();
+  const MultiModelTracker& tracker = tracker_;
   r.entropy_bits = tracker.entropy_bits();
   for (int i = 0; i < tracker.num_models(); ++i) {
     const ModelEstimate e = tracker.Estimate(i);
@@ -112,7 +112,7 @@ bool Agent::Step(AgentObserver* observer) {
   const Measurement measurement = extractor_.Extract(frame, backend_.camera().calibration());
   const Odometry odometry = base.GetOdometry();
   const Eigen::Isometry3d X_WC = odometry.X_WB * backend_.X_BC();
-  recognizer_.CalcCurrentEntropy(measurement, X_WC);  // F1
+  tracker_.Update(measurement, X_WC);  // F1 (calcCurrentEntropy)
 
   FrameRecord record = MakeFrameRecord(measurement, odometry);
   const bool idle = base.IsIdle();
@@ -131,7 +131,7 @@ bool Agent::Step(AgentObserver* observer) {
   }
   if (idle_frames_++ < options_.settle_frames && decisions_ > 0) return true;
 
-  const Decision decision = planner_.Decide(recognizer_.tracker(), odometry);
+  const Decision decision = planner_.Decide(tracker_, odometry);
   DecisionRecord d;
   d.decision = decisions_;
   d.frame = record.frame;

@@ -80,27 +80,13 @@ Decision FixedSweepPlanner::DoDecide(const MultiModelTracker& state, const Odome
 }
 
 GreedyMostLikelyPlanner::GreedyMostLikelyPlanner(const ModelDatabase& database,
-                                                 std::unique_ptr<ActionSpace> actions,
-                                                 double same_descriptor_distance)
+                                                 std::unique_ptr<ActionSpace> actions)
     : database_(&database),
       actions_(Require(std::move(actions), "GreedyMostLikelyPlanner")) {
-  const int n = database.num_models();
-  distinguishing_.resize(n);
-  for (int i = 0; i < n; ++i) {
-    const ModelEntry& mi = database.model(i);
-    distinguishing_[i].assign(mi.num_features(), true);
-    for (int f = 0; f < mi.num_features(); ++f) {
-      const cv::Mat d = mi.descriptors.row(f);
-      for (int j = 0; j < n && distinguishing_[i][f]; ++j) {
-        if (j == i) continue;
-        const ModelEntry& mj = database.model(j);
-        for (int g = 0; g < mj.num_features(); ++g) {
-          if (cv::norm(d, mj.descriptors.row(g), cv::NORM_L2) < same_descriptor_distance) {
-            distinguishing_[i][f] = false;
-            break;
-          }
-        }
-      }
+  distinguishing_.resize(database.num_models());
+  for (int i = 0; i < database.num_models(); ++i) {
+    for (int f = 0; f < database.model(i).num_features(); ++f) {
+      distinguishing_[i].push_back(!database.IsSharedWithAnotherModel(i, f));
     }
   }
 }

@@ -61,43 +61,6 @@ Vector6d StepSigma(const PoseFilterOptions& o, double horizon_s) {
 
 }  // namespace
 
-FeatureIdentities ComputeFeatureIdentities(const ModelDatabase& db, const ModelMatcher& matcher) {
-  FeatureIdentities out;
-  out.identity.resize(db.num_models());
-  // Labels name feature identities only when every feature has one and no label repeats
-  // within a model; face labels (several features per label, as the training phase
-  // writes) do not, and the descriptors decide instead.
-  bool labels_are_identities = true;
-  for (const ModelEntry& m : db.models()) {
-    std::unordered_set<int> seen;
-    for (int l : m.labels) {
-      labels_are_identities = labels_are_identities && l >= 0 && seen.insert(l).second;
-    }
-  }
-  if (labels_are_identities) {
-    std::unordered_map<int, int> dense;
-    for (int i = 0; i < db.num_models(); ++i) {
-      const ModelEntry& m = db.model(i);
-      for (int f = 0; f < m.num_features(); ++f) {
-        auto [it, inserted] = dense.emplace(m.labels[f], static_cast<int>(out.owners.size()));
-        if (inserted) out.owners.emplace_back();
-        out.identity[i].push_back(it->second);
-        out.owners[it->second].emplace_back(i, f);
-      }
-    }
-    return out;
-  }
-  out.identity = MatchFeatureIdentities(db, matcher);
-  for (int i = 0; i < db.num_models(); ++i) {
-    for (int f = 0; f < db.model(i).num_features(); ++f) {
-      const int u = out.identity[i][f];
-      if (u >= out.num_identities()) out.owners.resize(u + 1);
-      out.owners[u].emplace_back(i, f);
-    }
-  }
-  return out;
-}
-
 int MostProbableInitializedModel(const MultiModelTracker& state) {
   int best = -1;
   for (int j = 0; j < state.num_models(); ++j) {
@@ -223,13 +186,10 @@ double ExpectedEntropyReference(const MultiModelTracker& state, const CandidateA
 // Fast path.
 
 FastExpectedEntropy::FastExpectedEntropy(const MultiModelTracker& state,
-                                         const FeatureIdentities& identities,
                                          const NextBestViewPlannerOptions& options,
                                          std::mt19937_64& rng)
-    : state_(&state), identities_(&identities), options_(options) {
+    : state_(&state), identities_(&state.database().feature_identities()), options_(options) {
   const int M = state.num_models();
-  NBV_DEMAND(static_cast<int>(identities.identity.size()) == M,
-             "feature identities were computed for another database");
   log_p_ = state.belief().log_probabilities();
   p_.resize(M);
   for (int j = 0; j < M; ++j) p_[j] = std::exp(log_p_[j]);

@@ -14,21 +14,6 @@
 
 namespace nbv::internal {
 
-/// Cross-model feature correspondences: features of different models that the matcher
-/// would confuse (identical descriptors on shared faces) get one global identity.
-struct FeatureIdentities {
-  std::vector<std::vector<int>> identity;              ///< [model][feature] -> identity
-  std::vector<std::vector<std::pair<int, int>>> owners;  ///< [identity] -> (model, feature)
-  int num_identities() const { return static_cast<int>(owners.size()); }
-};
-
-/// From the labels when every feature has one and labels are unique within each model
-/// (label = identity, as in the synthetic world); otherwise (e.g. face labels) by matching
-/// every model's descriptors against every other model's with `matcher` (union-find over
-/// the matches; O(models^2) matchings, once per planner).
-FeatureIdentities ComputeFeatureIdentities(const ModelDatabase& database,
-                                           const ModelMatcher& matcher);
-
 /// The predicted-belief horizon of a candidate (s).
 double PredictionHorizon(const CandidateAction& u, const NextBestViewPlannerOptions& options);
 
@@ -54,8 +39,9 @@ double ExpectedEntropyReference(const MultiModelTracker& state, const CandidateA
 class FastExpectedEntropy {
  public:
   /// Draws the source pose samples (shared by every candidate: common random numbers).
-  FastExpectedEntropy(const MultiModelTracker& state, const FeatureIdentities& identities,
-                      const NextBestViewPlannerOptions& options, std::mt19937_64& rng);
+  /// Reads the cross-model feature identities of the state's database.
+  FastExpectedEntropy(const MultiModelTracker& state, const NextBestViewPlannerOptions& options,
+                      std::mt19937_64& rng);
   /// E[H+] (bits) for candidate u.
   double Evaluate(const CandidateAction& u, std::mt19937_64& rng) const;
 

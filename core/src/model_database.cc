@@ -38,6 +38,7 @@ int ModelDatabase::AddModel(const std::string& name, double prior) {
   m.name = name;
   m.prior = prior;
   models_.push_back(std::move(m));
+  identities_.identity.emplace_back();
   return num_models() - 1;
 }
 
@@ -73,7 +74,57 @@ int ModelDatabase::AddFeature(int model, const Eigen::Vector3d& p_O, const cv::M
   m.points_O.push_back(p_O);
   m.descriptors.push_back(descriptor.clone());
   m.labels.push_back(label);
+  identities_.identity[model].push_back(identities_.num_identities());
+  identities_.owners.push_back({{model, m.num_features() - 1}});
   return m.num_features() - 1;
+}
+
+void ModelDatabase::SetFeatureIdentities(const std::vector<std::vector<int>>& identity) {
+  if (static_cast<int>(identity.size()) != num_models()) {
+    throw std::invalid_argument("ModelDatabase::SetFeatureIdentities: " +
+                                std::to_string(identity.size()) + " identity lists for " +
+                                std::to_string(num_models()) + " models");
+  }
+  for (int i = 0; i < num_models(); ++i) {
+    if (static_cast<int>(identity[i].size()) != models_[i].num_features()) {
+      throw std::invalid_argument("ModelDatabase::SetFeatureIdentities: model '" +
+                                  models_[i].name + "' has " +
+                                  std::to_string(models_[i].num_features()) + " features but " +
+                                  std::to_string(identity[i].size()) + " identities");
+    }
+    for (int u : identity[i]) {
+      if (u < 0) {
+        throw std::invalid_argument("ModelDatabase::SetFeatureIdentities: model '" +
+                                    models_[i].name + "' has a negative identity (" +
+                                    std::to_string(u) + ")");
+      }
+    }
+  }
+  identities_.identity = identity;
+  RebuildOwners();
+}
+
+void ModelDatabase::RebuildOwners() {
+  // Renumbers densely in order of first appearance and lists each identity's owners.
+  std::map<int, int> dense;
+  identities_.owners.clear();
+  for (int i = 0; i < num_models(); ++i) {
+    for (int f = 0; f < models_[i].num_features(); ++f) {
+      int& u = identities_.identity[i][f];
+      const auto [it, inserted] = dense.emplace(u, static_cast<int>(dense.size()));
+      if (inserted) identities_.owners.emplace_back();
+      u = it->second;
+      identities_.owners[u].emplace_back(i, f);
+    }
+  }
+}
+
+bool ModelDatabase::IsSharedWithAnotherModel(int model, int feature) const {
+  CheckModel(model, "IsSharedWithAnotherModel");
+  for (const auto& [j, g] : identities_.owners[identities_.identity[model].at(feature)]) {
+    if (j != model) return true;
+  }
+  return false;
 }
 
 void ModelDatabase::SetViewTable(int model, ViewTable table) {
@@ -87,36 +138,19 @@ void ModelDatabase::SetViewTable(int model, ViewTable table) {
   models_[model].view_table = std::move(table);
 }
 
-void ModelDatabase::PoolSharedViewStatistics(const std::vector<std::vector<int>>& identity) {
-  if (static_cast<int>(identity.size()) != num_models()) {
-    throw std::invalid_argument("ModelDatabase::PoolSharedViewStatistics: identities for " +
-                                std::to_string(identity.size()) + " models, database has " +
-                                std::to_string(num_models()));
-  }
+void ModelDatabase::PoolSharedViewStatistics() {
   if (models_.empty()) return;
+  const std::vector<std::vector<int>>& identity = identities_.identity;
   const ViewTableGrid& grid = models_[0].view_table.grid();
-  int num_identities = 0;
-  for (int i = 0; i < num_models(); ++i) {
-    const ModelEntry& m = models_[i];
+  const int num_identities = identities_.num_identities();
+  for (const ModelEntry& m : models_) {
     if (m.view_table.empty() || !(m.view_table.grid() == grid)) {
       throw std::invalid_argument("ModelDatabase::PoolSharedViewStatistics: model '" + m.name +
                                   "' has no view table or a different grid");
     }
-    if (static_cast<int>(identity[i].size()) != m.num_features()) {
-      throw std::invalid_argument("ModelDatabase::PoolSharedViewStatistics: model '" + m.name +
-                                  "' has " + std::to_string(m.num_features()) +
-                                  " features but " + std::to_string(identity[i].size()) +
-                                  " identities");
-    }
-    for (int u : identity[i]) {
-      if (u < 0) throw std::invalid_argument("ModelDatabase::PoolSharedViewStatistics: negative identity");
-      num_identities = std::max(num_identities, u + 1);
-    }
   }
   std::vector<int> owners(num_identities, 0);
-  for (const auto& ids : identity) {
-    for (int u : ids) ++owners[u];
-  }
+  for (int u = 0; u < num_identities; ++u) owners[u] = static_cast<int>(identities_.owners[u].size());
   const int num_bins = grid.num_bins();
   std::vector<std::vector<std::vector<ViewEntry>>> pooled(num_models());
   std::vector<double> sum_p(num_identities);
@@ -210,13 +244,15 @@ void ModelDatabase::Save(const std::string& path) const {
   WriteString(payload, fingerprint_);
   WritePod<std::int32_t>(payload, descriptor_size_);
   WritePod<std::uint64_t>(payload, models_.size());
-  for (const ModelEntry& m : models_) {
+  for (int i = 0; i < num_models(); ++i) {
+    const ModelEntry& m = models_[i];
     WriteString(payload, m.name);
     WritePod<double>(payload, m.prior);
     WritePod<std::uint64_t>(payload, m.points_O.size());
     for (int f = 0; f < m.num_features(); ++f) {
       for (int k = 0; k < 3; ++k) WritePod<double>(payload, m.points_O[f][k]);
       WritePod<std::int32_t>(payload, m.labels[f]);
+      WritePod<std::int32_t>(payload, identities_.identity[i][f]);
       payload.write(reinterpret_cast<const char*>(m.descriptors.ptr<float>(f)),
                     static_cast<std::streamsize>(sizeof(float) * descriptor_size_));
     }
@@ -273,6 +309,7 @@ ModelDatabase ModelDatabase::Load(const std::string& path) {
   }
   const auto num_models = ReadPod<std::uint64_t>(payload, what);
   if (num_models > 1000000) throw std::runtime_error(what + ": corrupt (model count)");
+  std::vector<std::vector<int>> identity(num_models);
   for (std::uint64_t i = 0; i < num_models; ++i) {
     ModelEntry m;
     m.name = ReadString(payload, what);
@@ -285,6 +322,7 @@ ModelDatabase ModelDatabase::Load(const std::string& path) {
     for (std::uint64_t f = 0; f < n; ++f) {
       for (int k = 0; k < 3; ++k) m.points_O[f][k] = ReadPod<double>(payload, what);
       m.labels[f] = ReadPod<std::int32_t>(payload, what);
+      identity[i].push_back(ReadPod<std::int32_t>(payload, what));
       payload.read(reinterpret_cast<char*>(m.descriptors.ptr<float>(static_cast<int>(f))),
                    static_cast<std::streamsize>(sizeof(float) * db.descriptor_size_));
       if (!payload) throw std::runtime_error(what + ": truncated (descriptors)");
@@ -299,25 +337,17 @@ ModelDatabase ModelDatabase::Load(const std::string& path) {
     }
     db.models_.push_back(std::move(m));
   }
+  try {
+    db.SetFeatureIdentities(identity);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(what + ": corrupt (" + e.what() + ")");
+  }
   return db;
 }
 
-void ModelDatabase::UnifySharedFeatures(const std::vector<std::vector<int>>& identity) {
-  if (static_cast<int>(identity.size()) != num_models()) {
-    throw std::invalid_argument("ModelDatabase::UnifySharedFeatures: " +
-                                std::to_string(identity.size()) + " identity lists for " +
-                                std::to_string(num_models()) + " models");
-  }
-  int n = 0;
-  for (int i = 0; i < num_models(); ++i) {
-    if (static_cast<int>(identity[i].size()) != models_[i].num_features()) {
-      throw std::invalid_argument("ModelDatabase::UnifySharedFeatures: model '" +
-                                  models_[i].name + "' has " +
-                                  std::to_string(models_[i].num_features()) + " features but " +
-                                  std::to_string(identity[i].size()) + " identities");
-    }
-    for (int id : identity[i]) n = std::max(n, id + 1);
-  }
+void ModelDatabase::UnifySharedFeatures() {
+  const std::vector<std::vector<int>>& identity = identities_.identity;
+  const int n = identities_.num_identities();
   std::vector<Eigen::Vector3d> sum_p(n, Eigen::Vector3d::Zero());
   std::vector<cv::Mat> sum_d(n);
   std::vector<int> count(n, 0);
@@ -342,20 +372,10 @@ void ModelDatabase::UnifySharedFeatures(const std::vector<std::vector<int>>& ide
   }
 }
 
-int ModelDatabase::DropInconsistentlySharedFeatures(const std::vector<std::vector<int>>& identity) {
-  if (static_cast<int>(identity.size()) != num_models()) {
-    throw std::invalid_argument("ModelDatabase::DropInconsistentlySharedFeatures: " +
-                                std::to_string(identity.size()) + " identity lists for " +
-                                std::to_string(num_models()) + " models");
-  }
+int ModelDatabase::DropInconsistentlySharedFeatures() {
+  const std::vector<std::vector<int>> identity = identities_.identity;
   std::map<int, std::set<int>> owners;  // identity -> models owning it
   for (int i = 0; i < num_models(); ++i) {
-    if (static_cast<int>(identity[i].size()) != models_[i].num_features()) {
-      throw std::invalid_argument("ModelDatabase::DropInconsistentlySharedFeatures: model '" +
-                                  models_[i].name + "' has " +
-                                  std::to_string(models_[i].num_features()) + " features but " +
-                                  std::to_string(identity[i].size()) + " identities");
-    }
     for (int id : identity[i]) owners[id].insert(i);
   }
   int removed = 0;
@@ -376,6 +396,7 @@ int ModelDatabase::DropInconsistentlySharedFeatures(const std::vector<std::vecto
       }
     }
     std::vector<int> new_index(m.num_features(), -1);
+    std::vector<int> kept_identity;
     ModelEntry kept;
     kept.name = m.name;
     kept.prior = m.prior;
@@ -392,7 +413,8 @@ int ModelDatabase::DropInconsistentlySharedFeatures(const std::vector<std::vecto
       new_index[f] = static_cast<int>(kept.points_O.size());
       kept.points_O.push_back(m.points_O[f]);
       descriptors.push_back(m.descriptors.row(f));
-      if (!m.labels.empty()) kept.labels.push_back(m.labels[f]);
+      kept.labels.push_back(m.labels[f]);
+      kept_identity.push_back(identity[i][f]);
     }
     kept.descriptors = descriptors;
     if (!m.view_table.empty()) {
@@ -408,7 +430,9 @@ int ModelDatabase::DropInconsistentlySharedFeatures(const std::vector<std::vecto
       kept.view_table = ViewTable::FromBins(grid, kept.num_features(), std::move(bins));
     }
     m = std::move(kept);
+    identities_.identity[i] = std::move(kept_identity);
   }
+  RebuildOwners();
   return removed;
 }
 

@@ -35,6 +35,7 @@ struct ModelMatcher::Impl {
   cv::Ptr<cv::DescriptorMatcher> identity_matcher;
   std::vector<std::vector<std::pair<int, int>>> owners;  // identity -> (model, feature)
   int num_identities = 0;
+  std::vector<std::vector<int>> database_identity;  // the database's, at construction
 };
 
 namespace {
@@ -72,6 +73,7 @@ ModelMatcher::ModelMatcher(const ModelDatabase& database, const ModelMatcherOpti
     : options_(options), impl_(std::make_unique<Impl>()) {
   options_.Validate();
   impl_->descriptor_size = database.descriptor_size();
+  impl_->database_identity = database.feature_identities().identity;
   for (int i = 0; i < database.num_models(); ++i) {
     const ModelEntry& m = database.model(i);
     impl_->num_features.push_back(m.num_features());
@@ -129,23 +131,11 @@ std::vector<std::vector<FeatureMatch>> ModelMatcher::Match(const Measurement& me
   return out;
 }
 
-void ModelMatcher::UseIdentities(const std::vector<std::vector<int>>& identity) {
-  if (static_cast<int>(identity.size()) != num_models()) {
-    throw std::invalid_argument("ModelMatcher::UseIdentities: " + std::to_string(identity.size()) +
-                                " identity lists for " + std::to_string(num_models()) + " models");
-  }
+void ModelMatcher::UseIdentities() {
+  const std::vector<std::vector<int>>& identity = impl_->database_identity;
   int n = 0;
-  for (int i = 0; i < num_models(); ++i) {
-    if (static_cast<int>(identity[i].size()) != impl_->num_features[i]) {
-      throw std::invalid_argument("ModelMatcher::UseIdentities: model " + std::to_string(i) +
-                                  " has " + std::to_string(impl_->num_features[i]) +
-                                  " features but " + std::to_string(identity[i].size()) +
-                                  " identities");
-    }
-    for (int id : identity[i]) {
-      if (id < 0) throw std::invalid_argument("ModelMatcher::UseIdentities: negative identity");
-      n = std::max(n, id + 1);
-    }
+  for (const std::vector<int>& ids : identity) {
+    for (int id : ids) n = std::max(n, id + 1);
   }
   if (n == 0) return;
   // One representative descriptor per identity: the first owner's (owners of one identity

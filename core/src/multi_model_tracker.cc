@@ -50,7 +50,7 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
   last_num_matches_.assign(database.num_models(), 0);
   last_ess_.assign(database.num_models(), 0.0);
   shared_rng_.seed(options_.seed ^ 0x5eedc0ffee123457ull);
-  if (options_.identity_matching) matcher_.UseIdentities(MatchFeatureIdentities(database, matcher_));
+  if (options_.identity_matching) matcher_.UseIdentities();
 }
 
 double MultiModelTracker::Update(const Measurement& measurement, const Eigen::Isometry3d& X_WC) {

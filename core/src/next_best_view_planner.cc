@@ -20,11 +20,6 @@ std::mt19937_64 StreamFor(std::uint64_t seed, std::uint64_t decision, std::uint6
 
 }  // namespace
 
-const CandidateAction& Decision::action() const {
-  NBV_DEMAND(has_action(), "Decision::action: u* is NULL (no candidate has a positive score)");
-  return candidates[chosen];
-}
-
 int SelectBestScore(const std::vector<double>& scores) {
   // Algorithm 1 lines 2-13: I_max = 0, u* = NULL; keep a candidate only if it beats I_max.
   double best = 0.0;
@@ -36,22 +31,6 @@ int SelectBestScore(const std::vector<double>& scores) {
     }
   }
   return chosen;
-}
-
-Decision ActionPlanner::Decide(const MultiModelTracker& state, const Odometry& odometry) {
-  Decision d = DoDecide(state, odometry);
-  NBV_DEMAND(!d.candidates.empty(), "planner '" + name() + "' returned no candidates");
-  NBV_DEMAND(d.score.size() == d.candidates.size(),
-             "planner '" + name() + "' returned a score count different from its candidates");
-  NBV_DEMAND(d.information_gain_bits.size() == d.candidates.size(),
-             "planner '" + name() + "' returned a gain count different from its candidates");
-  NBV_DEMAND(d.chosen >= -1 && d.chosen < static_cast<int>(d.candidates.size()),
-             "planner '" + name() + "' chose an index out of range");
-  if (d.expected_entropy_bits.size() != d.candidates.size()) {
-    d.expected_entropy_bits.assign(d.candidates.size(), std::numeric_limits<double>::quiet_NaN());
-  }
-  if (d.planner.empty()) d.planner = name();
-  return d;
 }
 
 void NextBestViewPlannerOptions::Validate() const {
@@ -70,34 +49,11 @@ void NextBestViewPlannerOptions::Validate() const {
     fail("fast_prune_probability", fast_prune_probability, "must be in [0, 1)");
 }
 
-NextBestViewPlanner::NextBestViewPlanner(const ModelDatabase& database,
-                                         std::unique_ptr<ActionSpace> actions,
-                                         const NextBestViewPlannerOptions& options,
-                                         const MultiModelTrackerOptions& tracker_options)
-    : database_(&database),
-      actions_(std::move(actions)),
-      options_(options),
-      tracker_(database, tracker_options) {
+NextBestViewPlanner::NextBestViewPlanner(std::unique_ptr<ActionSpace> actions,
+                                         const NextBestViewPlannerOptions& options)
+    : actions_(std::move(actions)), options_(options) {
   options_.Validate();
   if (!actions_) throw std::invalid_argument("NextBestViewPlanner: action space is null");
-  identities_ = std::make_unique<internal::FeatureIdentities>(
-      internal::ComputeFeatureIdentities(database, tracker_.matcher()));
-}
-
-NextBestViewPlanner::~NextBestViewPlanner() = default;
-
-const internal::FeatureIdentities& NextBestViewPlanner::IdentitiesFor(
-    const MultiModelTracker& state,
-    std::unique_ptr<internal::FeatureIdentities>* scratch) const {
-  if (&state.database() == database_) return *identities_;
-  *scratch = std::make_unique<internal::FeatureIdentities>(
-      internal::ComputeFeatureIdentities(state.database(), state.matcher()));
-  return **scratch;
-}
-
-double NextBestViewPlanner::CalcCurrentEntropy(const Measurement& D_k,
-                                               const Eigen::Isometry3d& X_WC) {
-  return tracker_.Update(D_k, X_WC);
 }
 
 std::vector<CandidateAction> NextBestViewPlanner::CalcPossibleControlActions(
@@ -111,13 +67,8 @@ double NextBestViewPlanner::CalcExpectedEntropy(const MultiModelTracker& state,
   if (options_.mode == NextBestViewPlannerOptions::Mode::kReference) {
     return internal::ExpectedEntropyReference(state, u, options_, rng);
   }
-  std::unique_ptr<internal::FeatureIdentities> scratch;
-  internal::FastExpectedEntropy fast(state, IdentitiesFor(state, &scratch), options_, rng);
+  internal::FastExpectedEntropy fast(state, options_, rng);
   return fast.Evaluate(u, rng);
-}
-
-Decision NextBestViewPlanner::SelectAction(const Odometry& odometry) {
-  return Decide(tracker_, odometry);
 }
 
 Decision NextBestViewPlanner::DoDecide(const MultiModelTracker& state, const Odometry& odometry) {
@@ -131,11 +82,9 @@ Decision NextBestViewPlanner::DoDecide(const MultiModelTracker& state, const Odo
   d.score.resize(n);
   const std::uint64_t decision = static_cast<std::uint64_t>(num_decisions_++);
   std::unique_ptr<internal::FastExpectedEntropy> fast;
-  std::unique_ptr<internal::FeatureIdentities> scratch;
   if (options_.mode == NextBestViewPlannerOptions::Mode::kFast) {
     std::mt19937_64 rng = StreamFor(options_.seed, decision, ~0ull);
-    fast = std::make_unique<internal::FastExpectedEntropy>(
-        state, IdentitiesFor(state, &scratch), options_, rng);
+    fast = std::make_unique<internal::FastExpectedEntropy>(state, options_, rng);
   }
   for (size_t m = 0; m < n; ++m) {  // lines 6-13
     std::mt19937_64 rng = StreamFor(options_.seed, decision, m);

@@ -239,11 +239,13 @@ ModelDatabase SyntheticWorld::BuildDatabase(const ViewTableGrid& grid,
   const int k = subsamples_per_axis;
   const double daz = 2.0 * M_PI / grid.num_azimuth;
   const double del = (grid.max_elevation_rad - grid.min_elevation_rad) / grid.num_elevation;
+  std::vector<std::vector<int>> identity(num_models());
   for (int mi = 0; mi < num_models(); ++mi) {
     const SyntheticModel& m = models_[mi];
     const int id = db.AddModel(m.name, m.prior);
     for (const SyntheticFeature& f : m.features) {
       db.AddFeature(id, f.p_O, Descriptor(f.identity), f.identity);
+      identity[mi].push_back(f.identity);
     }
     ViewTableBuilder builder(grid, static_cast<int>(m.features.size()));
     const Eigen::Vector3d target_O(0, 0, m.size_m.z() / 2);
@@ -270,6 +272,7 @@ ModelDatabase SyntheticWorld::BuildDatabase(const ViewTableGrid& grid,
     }
     db.SetViewTable(id, builder.Build());
   }
+  db.SetFeatureIdentities(identity);  // the world knows which features are one feature
   return db;
 }
 

@@ -343,6 +343,7 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
       summary->push_back(s);
     }
   }
+  ShareFeaturesAcrossModels(options.shared_features, &db);
   db.Validate();
   return db;
 }
@@ -368,6 +369,10 @@ std::string TrainingFingerprint(const TrainingOptions& o) {
   text << " m" << o.bounding_box_margin_m << " " << o.merge_distance_m << " "
        << o.merge_descriptor_distance << " " << o.min_views_per_feature << " "
        << o.share_features_across_models;
+  const ModelMatcherOptions& sm = o.shared_features.matcher;
+  text << " id" << static_cast<int>(sm.method) << " " << sm.max_checks << " " << sm.ratio << " "
+       << sm.max_distance << " " << sm.seed << " " << sm.unique_model_features << " "
+       << o.shared_features.max_point_distance_m;
   const ViewTableGrid& g = o.view_table_grid;
   text << " g" << g.num_azimuth << " " << g.num_elevation << " " << g.min_elevation_rad << " "
        << g.max_elevation_rad << " " << g.num_distance << " " << g.min_distance_m << " "

@@ -84,6 +84,7 @@ void TrainingOptions::Validate() const {
   }
   features.Validate();
   view_table_grid.Validate();
+  shared_features.Validate();
 }
 
 std::vector<Eigen::Isometry3d> TrainingViewpoints(const TrainingOptions& options) {

@@ -10,7 +10,7 @@
 
 #include "nbv/core/agent.h"
 #include "nbv/core/baseline_planners.h"
-#include "nbv/core/model_matcher.h"
+#include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/ring_training_stage.h"
 #include "nbv/core/stereo_feature_extractor.h"
 #include "nbv/core/training.h"
@@ -188,30 +188,20 @@ ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose) {
                              "; train it first (nbv train) — automatic training runs in "
                              "simulation only");
   }
-  ModelDatabase database = stale.empty() ? ModelDatabase::Load(config.database_path)
-                                         : TrainDatabase(config, config.database_path, verbose);
-  // Faces shared between models were trained separately: give them identical view-table
-  // statistics before any filter copies them, so that sampling noise of the training views
-  // cannot favour one model when only shared faces are seen.
-  const ModelMatcherOptions& matching = config.planner.tracker.matcher;
-  const int dropped = database.DropInconsistentlySharedFeatures(
-      MatchFeatureIdentities(database, ModelMatcher(database, matching)));
-  if (verbose) std::cerr << "nbv: " << dropped << " inconsistently shared features set aside\n";
-  const std::vector<std::vector<int>> identity =
-      MatchFeatureIdentities(database, ModelMatcher(database, matching));
-  database.UnifySharedFeatures(identity);
-  database.PoolSharedViewStatistics(identity);
-  return database;
+  return stale.empty() ? ModelDatabase::Load(config.database_path)
+                       : TrainDatabase(config, config.database_path, verbose);
 }
 
-std::unique_ptr<ActionPlanner> MakeBaselinePlanner(const ExperimentConfig& config,
-                                                   const ModelDatabase& database,
-                                                   const Eigen::Isometry3d& X_BC) {
+std::unique_ptr<ActionPlanner> MakePlanner(const ExperimentConfig& config,
+                                           const ModelDatabase& database,
+                                           const Eigen::Isometry3d& X_BC) {
   RingActionSpaceOptions ring = config.planner.ring;
   ring.X_BC = X_BC;
   auto actions = std::make_unique<RingActionSpace>(ring);
   const std::string& kind = config.planner.kind;
-  if (kind == "information_gain") return nullptr;
+  if (kind == "information_gain") {
+    return std::make_unique<NextBestViewPlanner>(std::move(actions), config.planner.nbv);
+  }
   if (kind == "random") return std::make_unique<RandomPlanner>(std::move(actions), config.seed);
   if (kind == "fixed_sweep") {
     return std::make_unique<FixedSweepPlanner>(std::move(actions), config.planner.fixed_sweep_step_rad);
@@ -262,12 +252,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   if (!options.record_dir.empty()) {
     backend = hw::MakeRecordingBackend(std::move(backend), options.record_dir);
   }
-  RingActionSpaceOptions ring = config.planner.ring;
-  ring.X_BC = backend->X_BC();
-  NextBestViewPlanner recognizer(database, std::make_unique<RingActionSpace>(ring),
-                                 config.planner.nbv, config.planner.tracker);
-  std::unique_ptr<ActionPlanner> baseline = MakeBaselinePlanner(config, database, backend->X_BC());
-  ActionPlanner& planner = baseline ? *baseline : recognizer;
+  const std::unique_ptr<ActionPlanner> planner = MakePlanner(config, database, backend->X_BC());
   const StereoFeatureExtractor extractor(config.training.features);
 
   AgentOptions agent_options;
@@ -276,10 +261,10 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     agent_options.duration_s = std::min(config.duration_s, hw::RecordingDuration(config.replay_dir));
   }
   agent_options.settle_frames = config.planner.settle_frames;
-  Agent agent(*backend, extractor, recognizer, planner, agent_options);
+  Agent agent(*backend, extractor, database, config.planner.tracker, *planner, agent_options);
   RunRecorder recorder(dir, config, options.progress);
   if (options.keep_frames) {
-    recorder.KeepFrames(std::make_unique<FrameKeeper>(dir.dir(), names, recognizer.tracker()));
+    recorder.KeepFrames(std::make_unique<FrameKeeper>(dir.dir(), names, agent.tracker()));
   }
   agent.Run(&recorder, stop);
   if (options.progress) std::cerr << "\n";
@@ -288,7 +273,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   outcome.out_dir = dir.dir();
   outcome.summary = Summarize(config.model_set, config.true_model, recorder.frames(),
                               recorder.decisions(), config.planner.identify_threshold);
-  outcome.summary.planner = planner.name();
+  outcome.summary.planner = planner->name();
   outcome.summary.seed = config.seed;
   outcome.summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -12,6 +12,7 @@
 #include "nbv/core/action_space.h"
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/synthetic_world.h"
+#include "planner_rig.h"
 #include "test_view_grid.h"
 
 namespace nbv {
@@ -48,7 +49,9 @@ Odometry AtRingAngle(double angle) {
 const Eigen::Isometry3d kX_WO = Pose6{0.02, -0.01, 0.0, 0.0, 0.0, 0.0}.ToIsometry();
 constexpr double kStartAngle = M_PI / 4;
 
-std::unique_ptr<NextBestViewPlanner> MakePlanner(const World& w, NextBestViewPlannerOptions::Mode mode,
+using Rig = test::PlannerRig;
+
+std::unique_ptr<Rig> MakePlanner(const World& w, NextBestViewPlannerOptions::Mode mode,
                                                  int num_particles, int num_samples,
                                                  int num_positions, bool evidence_weighting = true) {
   RingActionSpaceOptions ring;
@@ -60,12 +63,11 @@ std::unique_ptr<NextBestViewPlanner> MakePlanner(const World& w, NextBestViewPla
   MultiModelTrackerOptions to;
   to.filter.num_particles = num_particles;
   to.evidence.enabled = evidence_weighting;
-  auto planner = std::make_unique<NextBestViewPlanner>(w.db, std::make_unique<RingActionSpace>(ring),
-                                                       po, to);
+  auto planner = std::make_unique<Rig>(w.db, std::make_unique<RingActionSpace>(ring), po, to);
   const Eigen::Isometry3d X_WC = AtRingAngle(kStartAngle).X_WB * ring.X_BC;
   std::mt19937_64 rng(3);
   for (int k = 0; k < 3; ++k) {
-    planner->CalcCurrentEntropy(w.world.Observe(0, kX_WO, X_WC, 0.5 * k, rng), X_WC);
+    planner->tracker.Update(w.world.Observe(0, kX_WO, X_WC, 0.5 * k, rng), X_WC);
   }
   return planner;
 }
@@ -104,11 +106,11 @@ BENCHMARK(BM_DecisionFastIndependentPoints)->Arg(4)->Unit(benchmark::kMillisecon
 void ExpectedEntropyOneCandidate(benchmark::State& state, NextBestViewPlannerOptions::Mode mode) {
   const World& w = GetWorld(4);
   auto planner = MakePlanner(w, mode, 500, 100, 36);
-  const auto candidates = planner->CalcPossibleControlActions(AtRingAngle(kStartAngle));
+  const auto candidates = planner->planner.CalcPossibleControlActions(AtRingAngle(kStartAngle));
   const CandidateAction& u = candidates[18];  // +180 deg
   std::mt19937_64 rng(9);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(planner->CalcExpectedEntropy(planner->tracker(), u, rng));
+    benchmark::DoNotOptimize(planner->planner.CalcExpectedEntropy(planner->tracker, u, rng));
   }
 }
 void BM_ExpectedEntropyFast(benchmark::State& state) {
@@ -154,7 +156,7 @@ void BM_CalcCurrentEntropy(benchmark::State& state) {
   for (auto _ : state) {
     Measurement m = frames[k++ % frames.size()];
     m.stamp_s = (t += 0.1);
-    benchmark::DoNotOptimize(planner->CalcCurrentEntropy(m, X_WC));
+    benchmark::DoNotOptimize(planner->tracker.Update(m, X_WC));
   }
   state.counters["features"] = static_cast<double>(frames[0].features.size());
 }

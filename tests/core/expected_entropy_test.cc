@@ -69,6 +69,10 @@ ModelDatabase MakeDiscreteDatabase(const std::vector<DiscreteModel>& models) {
     b.AddExpectedObservation(Eigen::Isometry3d::Identity(), e);
     db.SetViewTable(m, b.Build());
   }
+  // Equal labels are one feature across models.
+  std::vector<std::vector<int>> identity;
+  for (const ModelEntry& m : db.models()) identity.push_back(m.labels);
+  db.SetFeatureIdentities(identity);
   return db;
 }
 
@@ -143,32 +147,30 @@ std::vector<DiscreteModel> ThreeModels() {
 
 struct DiscretePlanner {
   ModelDatabase db;
+  std::unique_ptr<MultiModelTracker> tracker;
   std::unique_ptr<NextBestViewPlanner> planner;
   CandidateAction u;
   DiscretePlanner(const std::vector<DiscreteModel>& models, Mode mode) : db(MakeDiscreteDatabase(models)) {
-    RingActionSpaceOptions ring;
-    ring.num_positions = 1;
     NextBestViewPlannerOptions po;
     po.mode = mode;
-    planner = std::make_unique<NextBestViewPlanner>(db, std::make_unique<RingActionSpace>(ring), po,
-                                                    DiscreteTrackerOptions());
+    planner = MakeNbvPlanner(po);
+    tracker = std::make_unique<MultiModelTracker>(db, DiscreteTrackerOptions());
     for (int i = 0; i < db.num_models(); ++i) {
-      planner->mutable_tracker().mutable_filter(i).SetParticles({Pose6{}}, {1.0});
+      tracker->mutable_filter(i).SetParticles({Pose6{}}, {1.0});
     }
     u.X_WC = LookAt(Eigen::Vector3d(1.0, 0.0, 0.1), Eigen::Vector3d(0, 0, 0.1));
+  }
+  static std::unique_ptr<NextBestViewPlanner> MakeNbvPlanner(const NextBestViewPlannerOptions& po) {
+    RingActionSpaceOptions ring;
+    ring.num_positions = 1;
+    return std::make_unique<NextBestViewPlanner>(std::make_unique<RingActionSpace>(ring), po);
   }
   double Estimate(int n, std::uint64_t seed) {
     NextBestViewPlannerOptions po = planner->options();
     po.num_samples = n;
-    // A fresh planner per N: options are fixed at construction.
-    RingActionSpaceOptions ring;
-    ring.num_positions = 1;
-    NextBestViewPlanner p(db, std::make_unique<RingActionSpace>(ring), po, DiscreteTrackerOptions());
-    for (int i = 0; i < db.num_models(); ++i) {
-      p.mutable_tracker().mutable_filter(i).SetParticles({Pose6{}}, {1.0});
-    }
+    // A fresh planner per N (options are fixed at construction), on the same state.
     std::mt19937_64 rng(seed);
-    return p.CalcExpectedEntropy(p.tracker(), u, rng);
+    return MakeNbvPlanner(po)->CalcExpectedEntropy(*tracker, u, rng);
   }
 };
 

@@ -60,7 +60,37 @@ TEST(ModelDatabase, SaveLoadRoundTripKeepsEverything) {
     EXPECT_EQ(cv::norm(a.descriptors, b.descriptors, cv::NORM_INF), 0.0);
     EXPECT_TRUE(a.view_table == b.view_table);
   }
+  // The cross-model feature identities travel with the file: the world's shared faces.
+  EXPECT_EQ(back.feature_identities().identity, db.feature_identities().identity);
+  EXPECT_EQ(back.feature_identities().owners, db.feature_identities().owners);
+  EXPECT_TRUE(back.IsSharedWithAnotherModel(0, 0));
   EXPECT_NO_THROW(back.CheckBuiltFrom(world.ToModelSet()));
+}
+
+TEST(ModelDatabase, FeatureIdentitiesAreCheckedRenumberedAndListTheirOwners) {
+  ModelDatabase db;
+  for (int m = 0; m < 2; ++m) {
+    const int i = db.AddModel("m" + std::to_string(m), 0.5);
+    for (int f = 0; f < 3; ++f) db.AddFeature(i, Eigen::Vector3d(f, 0, 0), cv::Mat::ones(1, 4, CV_32F));
+  }
+  // Built without identities, no feature is shared.
+  EXPECT_EQ(db.feature_identities().num_identities(), 6);
+  EXPECT_FALSE(db.IsSharedWithAnotherModel(0, 0));
+  // Identities 7 and 9 are renumbered in order of first appearance.
+  db.SetFeatureIdentities({{9, 7, 5}, {7, 9, 8}});
+  EXPECT_EQ(db.feature_identities().identity, (std::vector<std::vector<int>>{{0, 1, 2}, {1, 0, 3}}));
+  using Owners = std::vector<std::pair<int, int>>;
+  EXPECT_EQ(db.feature_identities().owners[0], (Owners{{0, 0}, {1, 1}}));
+  EXPECT_EQ(db.feature_identities().owners[2], (Owners{{0, 2}}));
+  EXPECT_TRUE(db.IsSharedWithAnotherModel(1, 0));
+  EXPECT_FALSE(db.IsSharedWithAnotherModel(0, 2));
+  // The one check of identity lists: count, sizes and sign.
+  EXPECT_THAT([&] { db.SetFeatureIdentities({{0, 1, 2}}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("1 identity lists for 2 models")));
+  EXPECT_THAT([&] { db.SetFeatureIdentities({{0, 1, 2}, {0, 1}}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("'m1' has 3 features but 2 identities")));
+  EXPECT_THAT([&] { db.SetFeatureIdentities({{0, 1, 2}, {0, -1, 2}}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("negative identity (-1)")));
 }
 
 class CorruptDatabase : public ::testing::Test {
@@ -96,6 +126,12 @@ TEST_F(CorruptDatabase, WrongVersion) {
   WriteAll(bad_, b);
   EXPECT_THAT([&] { ModelDatabase::Load(bad_); },
               ThrowsMessage<std::runtime_error>(AllOf(HasSubstr(bad_), HasSubstr("version 7"))));
+  // A file of the format before the identities were stored says to retrain.
+  b[8] = 1;
+  WriteAll(bad_, b);
+  EXPECT_THAT([&] { ModelDatabase::Load(bad_); },
+              ThrowsMessage<std::runtime_error>(AllOf(HasSubstr("version 1 is not supported"),
+                                                      HasSubstr("retrain the database"))));
 }
 
 TEST_F(CorruptDatabase, Truncated) {
@@ -164,8 +200,9 @@ TEST(ModelDatabase, DropInconsistentlySharedFeaturesKeepsEachFacesOwnersAndFeatu
     }
     db.SetViewTable(i, ViewTable::FromBins(Grid(), db.model(i).num_features(), std::move(bins)));
   }
+  db.SetFeatureIdentities(identity);
   // Model 0 loses x = 2, 3, 7; model 1 x = 2; model 2 x = 7.
-  EXPECT_EQ(db.DropInconsistentlySharedFeatures(identity), 3 + 1 + 1);
+  EXPECT_EQ(db.DropInconsistentlySharedFeatures(), 3 + 1 + 1);
   const std::vector<std::vector<double>> kept = {{0, 1, 4, 5, 6}, {0, 1, 4, 5, 6}, {0, 1, 4, 5, 6}};
   for (int m = 0; m < 3; ++m) {
     std::vector<double> xs;

@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "paper_box_world.h"
@@ -18,6 +19,8 @@ namespace {
 
 ViewTableGrid Grid() { return test::TestViewGrid(); }
 
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 using World = test::PaperBoxWorld;
 const World& GetWorld() { return test::SharedPaperBoxWorld(); }
 
@@ -130,8 +133,9 @@ TEST(MultiModelTracker, PooledViewStatisticsKeepSeparatelyTrainedSharedFacesEqua
     for (int i = 0; i < 4; ++i) worst = std::max(worst, std::abs(t.belief().probability(i) - 0.25));
     return worst;
   };
+  db.SetFeatureIdentities(identity);
   const double drift_raw = run(db);
-  db.PoolSharedViewStatistics(identity);
+  db.PoolSharedViewStatistics();
   const double drift_pooled = run(db);
   EXPECT_GT(drift_raw, 0.05) << "separately trained tables drift (else this test shows nothing)";
   EXPECT_LT(drift_pooled, 0.05);
@@ -142,7 +146,6 @@ TEST(MultiModelTracker, PooledViewStatisticsKeepSeparatelyTrainedSharedFacesEqua
                 db.model(3).view_table.DetectProbability(b, f));
     }
   }
-  EXPECT_THROW(db.PoolSharedViewStatistics({{0}}), std::invalid_argument);
 }
 
 TEST(MultiModelTracker, MalformedInputThrows) {
@@ -156,6 +159,22 @@ TEST(MultiModelTracker, MalformedInputThrows) {
   o.probability_floor = 0.3;  // 4 models: must be < 0.25
   EXPECT_THROW(MultiModelTracker(w.db, o), std::invalid_argument);
   EXPECT_THROW(t.filter(4), std::invalid_argument);
+  // Time going backwards.
+  Measurement later;
+  later.stamp_s = 5.0;
+  t.Update(later, Eigen::Isometry3d::Identity());
+  later.stamp_s = 4.0;
+  EXPECT_THAT([&] { t.Update(later, Eigen::Isometry3d::Identity()); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("before the previous")));
+  // Priors that do not sum to 1, and an empty model set.
+  std::vector<SyntheticModel> models;
+  for (int i = 0; i < 4; ++i) models.push_back(w.world.model(i));
+  models[0].prior = 0.4;
+  const ModelDatabase bad = SyntheticWorld(models, SyntheticWorldOptions{}).BuildDatabase(Grid(), 1);
+  EXPECT_THAT([&] { MultiModelTracker(bad, Options()); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("priors sum to 1.15")));
+  EXPECT_THAT([&] { MultiModelTracker(ModelDatabase{}, Options()); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("no models")));
 }
 
 // A stray match repeated in every frame of an unchanged view (a rendered static scene

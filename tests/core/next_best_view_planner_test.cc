@@ -10,9 +10,11 @@
 #include <gtest/gtest.h>
 
 #include "paper_box_world.h"
+#include "planner_rig.h"
 #include "test_view_grid.h"
 
 #include "nbv/core/action_space.h"
+#include "nbv/core/model_matcher.h"
 #include "nbv/core/synthetic_world.h"
 
 namespace nbv {
@@ -36,7 +38,10 @@ Odometry AtRingAngle(double angle) {
   return o;
 }
 
-std::unique_ptr<NextBestViewPlanner> MakePlanner(const ModelDatabase& db, Mode mode, int samples,
+using Rig = test::PlannerRig;
+
+
+std::unique_ptr<Rig> MakePlanner(const ModelDatabase& db, Mode mode, int samples,
                                                  int particles, int positions,
                                                  double cost_per_m = 0.0, std::uint64_t seed = 5,
                                                  bool symmetric_outliers = true) {
@@ -52,16 +57,16 @@ std::unique_ptr<NextBestViewPlanner> MakePlanner(const ModelDatabase& db, Mode m
   to.filter.num_particles = particles;
   to.seed = 3;
   to.measurement.symmetric_outliers = symmetric_outliers;
-  return std::make_unique<NextBestViewPlanner>(db, std::make_unique<RingActionSpace>(ring), po, to);
+  return std::make_unique<Rig>(db, std::make_unique<RingActionSpace>(ring), po, to);
 }
 
 // Feeds `frames` measurements of model `true_model` at X_WO from ring angle `angle`.
-void Observe(NextBestViewPlanner& planner, const SyntheticWorld& world, int true_model,
+void Observe(Rig& rig, const SyntheticWorld& world, int true_model,
              const Eigen::Isometry3d& X_WO, double angle, int frames, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const Eigen::Isometry3d X_WC = AtRingAngle(angle).X_WB * DefaultRingCameraMount();
   for (int k = 0; k < frames; ++k) {
-    planner.CalcCurrentEntropy(world.Observe(true_model, X_WO, X_WC, 0.2 * k, rng), X_WC);
+    rig.tracker.Update(world.Observe(true_model, X_WO, X_WC, 0.2 * k, rng), X_WC);  // F1
   }
 }
 
@@ -125,10 +130,10 @@ TEST(NextBestViewPlanner, FastPathAgreesWithReference) {
   }
 }
 
-TEST(NextBestViewPlanner, FaceLabelledDatabaseGivesTheSameDecision) {
-  // The training phase labels features by box face, not by identity: the fast path must
-  // then find the cross-model correspondences from the descriptors, and decide exactly as
-  // with identity labels.
+TEST(NextBestViewPlanner, DescriptorMatchedIdentitiesGiveTheSameDecision) {
+  // The training phase labels features by box face, not by identity, and finds the
+  // cross-model correspondences from the descriptors (MatchFeatureIdentities): with those
+  // identities in the database the fast path decides exactly as with the world's.
   const World& w = GetWorld();
   ModelDatabase faces;
   faces.set_model_set_fingerprint(w.db.model_set_fingerprint());
@@ -140,6 +145,7 @@ TEST(NextBestViewPlanner, FaceLabelledDatabaseGivesTheSameDecision) {
     }
     faces.SetViewTable(id, m.view_table);
   }
+  faces.SetFeatureIdentities(MatchFeatureIdentities(faces, ModelMatcher(faces, {})));
   const Eigen::Isometry3d X_WO = Pose6{0.0, 0.01, 0.0, 0.0, 0.0, 0.5}.ToIsometry();
   auto a = MakePlanner(w.db, Mode::kFast, 100, 50, 12);
   auto b = MakePlanner(faces, Mode::kFast, 100, 50, 12);
@@ -217,40 +223,15 @@ TEST(NextBestViewPlanner, BadInputThrowsNamingTheValue) {
   const World& w = GetWorld();
   NextBestViewPlannerOptions po;
   po.num_samples = 0;
-  EXPECT_THAT([&] { NextBestViewPlanner(w.db, std::make_unique<RingActionSpace>(RingActionSpaceOptions{}), po, MultiModelTrackerOptions{}); },
+  EXPECT_THAT([&] { NextBestViewPlanner(std::make_unique<RingActionSpace>(RingActionSpaceOptions{}), po); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("num_samples = 0")));
   po = NextBestViewPlannerOptions{};
-
-  {
-    // Rebuild with a negative prior through the builder: AddModel rejects it already.
-    ModelDatabase db2;
-    EXPECT_THAT([&] { db2.AddModel("x", -0.25); },
-                ThrowsMessage<std::invalid_argument>(HasSubstr("-0.25")));
-  }
-  // Priors that do not sum to 1.
-  std::vector<SyntheticModel> models;
-  for (int i = 0; i < 4; ++i) models.push_back(w.world.model(i));
-  models[0].prior = 0.4;
-  const ModelDatabase bad = SyntheticWorld(models, SyntheticWorldOptions{}).BuildDatabase(Grid(), 1);
-  EXPECT_THAT([&] { NextBestViewPlanner(bad, std::make_unique<RingActionSpace>(RingActionSpaceOptions{}), po, MultiModelTrackerOptions{}); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("priors sum to 1.15")));
-  // An empty model set.
-  EXPECT_THAT([&] { NextBestViewPlanner(ModelDatabase{}, std::make_unique<RingActionSpace>(RingActionSpaceOptions{}), po, MultiModelTrackerOptions{}); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("no models")));
   // No action space, and an action space without actions.
-  EXPECT_THROW(NextBestViewPlanner(w.db, nullptr, po, MultiModelTrackerOptions{}),
-               std::invalid_argument);
-  NextBestViewPlanner empty(w.db, std::make_unique<EmptyActionSpace>(), po, MultiModelTrackerOptions{});
-  EXPECT_THAT([&] { empty.SelectAction(AtRingAngle(0.0)); },
+  EXPECT_THROW(NextBestViewPlanner(nullptr, po), std::invalid_argument);
+  NextBestViewPlanner empty(std::make_unique<EmptyActionSpace>(), po);
+  const MultiModelTracker state(w.db, MultiModelTrackerOptions{});
+  EXPECT_THAT([&] { empty.Decide(state, AtRingAngle(0.0)); },
               ThrowsMessage<std::logic_error>(HasSubstr("no candidate actions")));
-  // Time going backwards.
-  auto p = MakePlanner(w.db, Mode::kFast, 10, 20, 4);
-  Measurement m;
-  m.stamp_s = 5.0;
-  p->CalcCurrentEntropy(m, AtRingAngle(0).X_WB * DefaultRingCameraMount());
-  m.stamp_s = 4.0;
-  EXPECT_THAT([&] { p->CalcCurrentEntropy(m, AtRingAngle(0).X_WB * DefaultRingCameraMount()); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("before the previous")));
 }
 
 TEST(RingActionSpace, CandidatesAreEvenlySpacedRingPosesLookingAtTheCentre) {

@@ -9,6 +9,7 @@
 #include "nbv/core/action_space.h"
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/synthetic_world.h"
+#include "planner_rig.h"
 #include "test_view_grid.h"
 
 namespace nbv {
@@ -29,9 +30,11 @@ MultiModelTrackerOptions TrackerOptions() {
   return o;
 }
 
-std::unique_ptr<NextBestViewPlanner> MakePlanner(const ModelDatabase& db,
-                                                 NextBestViewPlannerOptions::Mode mode,
-                                                 int num_samples) {
+using Rig = test::PlannerRig;
+
+
+std::unique_ptr<Rig> MakePlanner(const ModelDatabase& db, NextBestViewPlannerOptions::Mode mode,
+                                 int num_samples) {
   RingActionSpaceOptions ring;
   ring.ring_radius_m = kRingRadius;
   ring.num_positions = 36;
@@ -39,8 +42,7 @@ std::unique_ptr<NextBestViewPlanner> MakePlanner(const ModelDatabase& db,
   po.mode = mode;
   po.num_samples = num_samples;
   po.seed = 5;
-  return std::make_unique<NextBestViewPlanner>(db, std::make_unique<RingActionSpace>(ring), po,
-                                               TrackerOptions());
+  return std::make_unique<Rig>(db, std::make_unique<RingActionSpace>(ring), po, TrackerOptions());
 }
 
 Odometry AtRingAngle(double angle) {
@@ -82,10 +84,10 @@ TEST_P(PaperScenario, SharedFacesKeepModelsEqualThenBestViewIdentifiesTrueModel)
   std::mt19937_64 rng(100 + true_model);
   double t = 0.0;
   for (int k = 0; k < 6; ++k, t += 0.5) {
-    planner->CalcCurrentEntropy(world.Observe(true_model, X_WO, X_WC, t, rng), X_WC);
+    planner->tracker.Update(world.Observe(true_model, X_WO, X_WC, t, rng), X_WC);  // F1
   }
   for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(planner->tracker().belief().probability(i), 0.25, 0.05)
+    EXPECT_NEAR(planner->tracker.belief().probability(i), 0.25, 0.05)
         << "model " << i << " drifted although only shared faces were seen";
   }
 
@@ -99,11 +101,11 @@ TEST_P(PaperScenario, SharedFacesKeepModelsEqualThenBestViewIdentifiesTrueModel)
   EXPECT_LT(d.information_gain_bits[0], 0.2);
 
   for (int k = 0; k < 4; ++k, t += 0.5) {
-    planner->CalcCurrentEntropy(world.Observe(true_model, X_WO, u.X_WC, t + u.duration_s, rng),
-                                u.X_WC);
+    planner->tracker.Update(world.Observe(true_model, X_WO, u.X_WC, t + u.duration_s, rng),
+                            u.X_WC);
   }
-  EXPECT_GT(planner->tracker().belief().probability(true_model), 0.99);
-  EXPECT_LT(planner->tracker().entropy_bits(), 0.1);
+  EXPECT_GT(planner->tracker.belief().probability(true_model), 0.99);
+  EXPECT_LT(planner->tracker.entropy_bits(), 0.1);
 }
 
 INSTANTIATE_TEST_SUITE_P(EachTrueModel, PaperScenario, ::testing::Values(0, 1, 2, 3));

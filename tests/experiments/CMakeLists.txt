@@ -25,7 +25,8 @@ add_test(NAME train_box4_database
 set_tests_properties(train_box4_database PROPERTIES LABELS integration TIMEOUT 600
                      FIXTURES_SETUP box4_database)
 set_tests_properties(paper_box4_run_test PROPERTIES FIXTURES_REQUIRED box4_database)
-nbv_add_test(NAME box4_database_test SOURCES box4_database_test.cc LIBS nbv::core LABELS integration)
+nbv_add_test(NAME box4_database_test SOURCES box4_database_test.cc LIBS nbv::experiments
+             LABELS integration)
 set_tests_properties(box4_database_test PROPERTIES FIXTURES_REQUIRED box4_database)
 # The run viewer: its page writer (unit) and the page of a short real run opened in headless
 # Chromium (label browser; Debian's chromium, installed by make deps).

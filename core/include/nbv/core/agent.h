@@ -2,9 +2,11 @@
 
 #include <atomic>
 
+#include "nbv/core/action_planner.h"
 #include "nbv/core/agent_records.h"
 #include "nbv/core/backend.h"
-#include "nbv/core/next_best_view_planner.h"
+#include "nbv/core/model_database.h"
+#include "nbv/core/multi_model_tracker.h"
 #include "nbv/core/stereo_feature_extractor.h"
 
 namespace nbv {
@@ -41,12 +43,18 @@ class AgentObserver {
 /// the robot is idle (and has settled), let the planner decide (Algorithm 1 for the
 /// information-gain planner) and execute u*. The robot's motors are stopped on every way
 /// out of Run(), an exception included.
+///
+/// The agent owns the recognition state (the MultiModelTracker: one pose filter per model
+/// and the model probabilities, updated by F1 each frame); the planner is a strategy that
+/// reads it.
 class Agent {
  public:
-  /// `recognizer` owns the recognition state (F1); `planner` decides — it may be the same
-  /// object (the information-gain planner) or a baseline. All must outlive the agent.
+  /// Builds the tracker on `database` with `tracker_options` (throws
+  /// std::invalid_argument for either being invalid). `backend`, `extractor`, `database`
+  /// and `planner` must outlive the agent.
   Agent(Backend& backend, const StereoFeatureExtractor& extractor,
-        NextBestViewPlanner& recognizer, ActionPlanner& planner, const AgentOptions& options);
+        const ModelDatabase& database, const MultiModelTrackerOptions& tracker_options,
+        ActionPlanner& planner, const AgentOptions& options);
 
   /// Runs until the clock passes duration_s or `stop` becomes true (checked every frame).
   /// Returns the number of frames processed.
@@ -56,6 +64,8 @@ class Agent {
   /// Returns false when the duration has passed.
   bool Step(AgentObserver* observer);
 
+  /// The recognition state after the last frame.
+  const MultiModelTracker& tracker() const { return tracker_; }
   int frames() const { return frames_; }
   int decisions() const { return decisions_; }
 
@@ -64,7 +74,7 @@ class Agent {
 
   Backend& backend_;
   const StereoFeatureExtractor& extractor_;
-  NextBestViewPlanner& recognizer_;
+  MultiModelTracker tracker_;
   ActionPlanner& planner_;
   AgentOptions options_;
   int frames_ = 0;

@@ -7,7 +7,7 @@
 
 #include "nbv/core/action_space.h"
 #include "nbv/core/model_database.h"
-#include "nbv/core/next_best_view_planner.h"
+#include "nbv/core/action_planner.h"
 
 namespace nbv {
 
@@ -48,17 +48,15 @@ class FixedSweepPlanner final : public ActionPlanner {
 };
 
 /// Greedy most-likely-model: move to where the currently most probable model's
-/// distinguishing features (those with no near-identical descriptor in any other model)
+/// distinguishing features (those the database's feature identities give to no other model)
 /// would be seen best, from its pose estimate and view table — without expected entropy.
 /// Score of a candidate = sum of the view table's detection probabilities of those
 /// features at the candidate's relative pose. When every score is zero (no pose estimate
 /// yet) it moves to the farthest candidate.
 class GreedyMostLikelyPlanner final : public ActionPlanner {
  public:
-  /// `same_descriptor_distance`: descriptors closer than this (L2) count as the same
-  /// feature across models. Keeps a reference to `database`.
-  GreedyMostLikelyPlanner(const ModelDatabase& database, std::unique_ptr<ActionSpace> actions,
-                          double same_descriptor_distance = 1e-3);
+  /// Keeps a reference to `database`.
+  GreedyMostLikelyPlanner(const ModelDatabase& database, std::unique_ptr<ActionSpace> actions);
   /// Per model, whether each feature is distinguishing (for tests and logs).
   const std::vector<std::vector<bool>>& distinguishing() const { return distinguishing_; }
 

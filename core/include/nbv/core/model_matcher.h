@@ -54,14 +54,13 @@ class ModelMatcher {
   std::vector<FeatureMatch> MatchDescriptors(const cv::Mat& descriptors, int model) const;
 
   /// Identity-consistent matching: from now on Match() compares each measured descriptor
-  /// once with one representative descriptor per feature identity (identity[i][f] as from
-  /// MatchFeatureIdentities), the ratio test between the two nearest identities, and gives
+  /// once with one representative descriptor per feature identity (the database's
+  /// feature_identities(), as at construction), the ratio test between the two nearest identities, and gives
   /// the winning identity to every model that owns it. A feature on a face that several
   /// models share then counts for all of them or for none, instead of passing the ratio
   /// test against one model's features and failing it against another's — with ~100
   /// matches a frame such per-model differences alone would drive the probabilities.
-  /// Throws std::invalid_argument when `identity` does not fit the database.
-  void UseIdentities(const std::vector<std::vector<int>>& identity);
+  void UseIdentities();
   bool uses_identities() const;
 
   int num_models() const;
@@ -82,7 +81,9 @@ class ModelMatcher {
 /// distinguishing face and a shared face's feature next to it -- are different features,
 /// and joined they would hand one measured point to each model at a different place, so
 /// that a shared view favours one model. Identities are 0, 1, ... in order of first
-/// appearance (model 0's features first). Throws std::invalid_argument for a distance <= 0.
+/// appearance (model 0's features first). Training stores the result in the database
+/// (ShareFeaturesAcrossModels); nothing downstream calls this. Throws
+/// std::invalid_argument for a distance <= 0.
 std::vector<std::vector<int>> MatchFeatureIdentities(const ModelDatabase& database,
                                                      const ModelMatcher& matcher,
                                                      double max_point_distance_m = 0.015);

@@ -50,7 +50,7 @@ struct MultiModelTrackerOptions {
   /// independent particle filter per model (PoseFilter::Predict / Update).
   bool shared_support = true;
   /// Identity-consistent matching (ModelMatcher::UseIdentities with the database's
-  /// MatchFeatureIdentities): a measured feature on a shared face matches every model that
+  /// feature identities): a measured feature on a shared face matches every model that
   /// has that face, or none. false: each model matched on its own (the ratio test then
   /// depends on each model's other features).
   bool identity_matching = true;

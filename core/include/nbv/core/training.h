@@ -12,6 +12,7 @@
 #include "nbv/core/measurement.h"
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_set.h"
+#include "nbv/core/shared_features.h"
 #include "nbv/core/stereo_feature_extractor.h"
 #include "nbv/core/synthetic_world.h"  // LookAt
 #include "nbv/core/training_stage.h"
@@ -62,6 +63,11 @@ struct TrainingOptions {
   /// (paper Fig. 2); trained separately, training noise alone makes them differ by tens
   /// of nats per frame. false: every model is learned on its own views only.
   bool share_features_across_models = true;
+  /// The last step of training: which features are one physical feature across models,
+  /// decided once and stored in the database (ShareFeaturesAcrossModels). It runs whatever
+  /// share_features_across_models says, as the experiment runner did before the
+  /// identities were stored.
+  SharedFeatureOptions shared_features;
 
   /// How the view tables catalogue relative poses. The default suits the default views:
   /// 36 azimuth bins (10 degrees, one per azimuth), one elevation bin (a ring camera at
@@ -153,8 +159,10 @@ struct TrainingModelSummary {
 /// across views; then (share_features_across_models) groups features common to several
 /// models; and builds each model's view table from the training views (per bin of the
 /// relative pose X_CO: detection probability = detections / views, noise = RMS residual of
-/// the measured p_C against X_CO * p_O, pooled over the models sharing a feature). The
-/// database records set.Fingerprint(). Deterministic: the same stage output gives the same
+/// the measured p_C against X_CO * p_O, pooled over the models sharing a feature); finally
+/// decides the cross-model feature identities (ShareFeaturesAcrossModels), so that the
+/// database returned -- and saved -- is exactly the one a run uses. The database records
+/// set.Fingerprint(). Deterministic: the same stage output gives the same
 /// database.
 /// Throws std::invalid_argument for bad options or a set that fails Validate(), and
 /// std::runtime_error when a model yields no features (naming it).
@@ -166,8 +174,9 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
 /// Bumped whenever the training procedure changes what it writes for the same inputs, so
 /// that databases trained by an older procedure are retrained. 2: observations that are
 /// twins of another model's observation in the same view but went to another feature are
-/// not counted as detections (AmbiguousObservations in training.cc).
-inline constexpr int kTrainingAlgorithmVersion = 2;
+/// not counted as detections (AmbiguousObservations in training.cc). 3: the cross-model
+/// feature identities are decided in training and stored (ShareFeaturesAcrossModels).
+inline constexpr int kTrainingAlgorithmVersion = 3;
 
 /// A hash of everything in `options` that decides the trained database, and of
 /// kTrainingAlgorithmVersion. TrainModelDatabase stores it in the database's fingerprint,

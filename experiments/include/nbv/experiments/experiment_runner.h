@@ -61,16 +61,18 @@ ModelDatabase TrainDatabaseOnRing(const ExperimentConfig& config, const std::str
 OperatorPrompt StdinOperatorPrompt();
 
 /// The trained model database for the config's model set: loaded from
-/// config.database_path when it was built from this model set, otherwise trained on the
-/// config's backend (the simulator's training stage) and saved there first.
+/// config.database_path when it was built from this model set (and, in simulation, with
+/// these training options), otherwise trained on the config's backend (the simulator's
+/// training stage) and saved there first. The database is used as loaded: training wrote
+/// everything a run needs (its cross-model feature identities included).
 ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose);
 
-/// The planner config.planner.kind names. The information-gain planner is `recognizer`
-/// itself (nullptr is returned: use it); baselines are new objects deciding over the same
-/// action space.
-std::unique_ptr<ActionPlanner> MakeBaselinePlanner(const ExperimentConfig& config,
-                                                   const ModelDatabase& database,
-                                                   const Eigen::Isometry3d& X_BC);
+/// The planner config.planner.kind names (information_gain or a baseline), deciding over
+/// the config's ring action space with the camera mount X_BC. Throws std::runtime_error
+/// for an unknown kind.
+std::unique_ptr<ActionPlanner> MakePlanner(const ExperimentConfig& config,
+                                           const ModelDatabase& database,
+                                           const Eigen::Isometry3d& X_BC);
 
 /// Runs the experiment: database, backend, the Agent loop until duration_s or until `stop`
 /// turns true (Ctrl-C), writing the run directory as it goes, then summary.json and the
