@@ -177,82 +177,72 @@ struct BinStats {
   Eigen::Vector3d sum_sq = Eigen::Vector3d::Zero();
 };
 
-}  // namespace
-
-ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
-                                 const TrainingOptions& options,
-                                 const TrainingProgressCallback& progress,
-                                 std::vector<TrainingModelSummary>* summary) {
-  options.Validate();
-  set.Validate();
-  const std::vector<Eigen::Isometry3d> viewpoints = TrainingViewpoints(options);
+// Step 1 for one model: shows it, looks at it from every viewpoint and keeps the stereo
+// features inside its bounding box, in O; then merges them across views (every merged
+// feature for now: the views-per-feature threshold is applied after the grouping across
+// models, to the views of all models that have the feature).
+ModelViews ObserveModel(int m, const ModelSet& set, TrainingStage& stage,
+                        const std::vector<Eigen::Isometry3d>& viewpoints,
+                        const TrainingOptions& options, const TrainingProgressCallback& progress) {
+  const ModelSpec& spec = set.models[m];
   const StereoFeatureExtractor extractor(options.features);
   const Eigen::Isometry3d X_OW = options.X_WO.inverse();
-  const ViewTableGrid& grid = options.view_table_grid;
-  const int num_models = static_cast<int>(set.models.size());
+  ModelViews mv;
+  stage.ShowModel(m, options.X_WO);
+  const StereoCalibration calibration = stage.camera().calibration();
+  for (size_t v = 0; v < viewpoints.size(); ++v) {
+    const Eigen::Isometry3d X_WC = stage.MoveCameraTo(options.X_WO * viewpoints[v]);
+    const Eigen::Isometry3d X_OC = X_OW * X_WC;
+    mv.X_CO_of_view.push_back(X_OC.inverse());
+    mv.bin_of_view.push_back(options.view_table_grid.BinOfRelativePose(mv.X_CO_of_view.back()));
+    const Measurement meas = extractor.Extract(stage.camera().Grab(), calibration);
+    int on_model = 0;
+    for (size_t k = 0; k < meas.features.size(); ++k) {
+      const Eigen::Vector3d p_O = X_OC * meas.features[k].p_C;
+      if (!InsideBox(p_O, spec.size_m, options.bounding_box_margin_m)) continue;
+      TrainingObservation o;
+      o.view = static_cast<int>(v);
+      o.p_O = p_O;
+      o.p_C = meas.features[k].p_C;
+      o.descriptor = meas.descriptors.row(static_cast<int>(k)).clone();
+      mv.observations.push_back(std::move(o));
+      ++on_model;
+    }
+    if (progress) {
+      TrainingProgress p;
+      p.model = m;
+      p.num_models = static_cast<int>(set.models.size());
+      p.model_name = spec.name;
+      p.view = static_cast<int>(v) + 1;
+      p.num_views = static_cast<int>(viewpoints.size());
+      p.view_features = on_model;
+      progress(p);
+    }
+  }
   TrainingOptions every_feature = options;
   every_feature.min_views_per_feature = 1;
+  mv.merged = MergeObservations(mv.observations, every_feature);
+  return mv;
+}
 
-  // 1. Look at every model from every viewpoint; merge each model's features across views.
-  std::vector<ModelViews> models(num_models);
-  for (int m = 0; m < num_models; ++m) {
-    const ModelSpec& spec = set.models[m];
-    ModelViews& mv = models[m];
-    stage.ShowModel(m, options.X_WO);
-    const StereoCalibration calibration = stage.camera().calibration();
-    for (size_t v = 0; v < viewpoints.size(); ++v) {
-      const Eigen::Isometry3d X_WC = stage.MoveCameraTo(options.X_WO * viewpoints[v]);
-      const Eigen::Isometry3d X_OC = X_OW * X_WC;
-      mv.X_CO_of_view.push_back(X_OC.inverse());
-      mv.bin_of_view.push_back(grid.BinOfRelativePose(mv.X_CO_of_view.back()));
-      const Measurement meas = extractor.Extract(stage.camera().Grab(), calibration);
-      int on_model = 0;
-      for (size_t k = 0; k < meas.features.size(); ++k) {
-        const Eigen::Vector3d p_O = X_OC * meas.features[k].p_C;
-        if (!InsideBox(p_O, spec.size_m, options.bounding_box_margin_m)) continue;
-        TrainingObservation o;
-        o.view = static_cast<int>(v);
-        o.p_O = p_O;
-        o.p_C = meas.features[k].p_C;
-        o.descriptor = meas.descriptors.row(static_cast<int>(k)).clone();
-        mv.observations.push_back(std::move(o));
-        ++on_model;
-      }
-      if (progress) {
-        TrainingProgress p;
-        p.model = m;
-        p.num_models = num_models;
-        p.model_name = spec.name;
-        p.view = static_cast<int>(v) + 1;
-        p.num_views = static_cast<int>(viewpoints.size());
-        p.view_features = on_model;
-        progress(p);
-      }
-    }
-    // Every merged feature for now: the views-per-feature threshold is applied after the
-    // grouping across models, to the views of all models that have the feature.
-    mv.merged = MergeObservations(mv.observations, every_feature);
-  }
-
-  // 2. Features several models have (the box set's shared faces) become one feature; it is
-  // kept when seen from at least min_views_per_feature viewpoints by those models together
-  // (distinct viewpoints: a mis-triangulation repeated in two models' renders of one view
-  // is not confirmed).
-  std::vector<std::vector<int>> group_of;
-  const std::vector<SharedFeature> groups = GroupAcrossModels(models, options, &group_of);
-  std::vector<std::vector<int>> kept(num_models);  // per model: its merged features kept
+// Step 2: per model, its merged features whose group was seen from at least
+// min_views_per_feature distinct viewpoints by the models that have it together (a
+// mis-triangulation repeated in two models' renders of one view is not confirmed).
+// Throws, naming the model, when a model keeps none.
+std::vector<std::vector<int>> KeptFeatures(const ModelSet& set, const std::vector<ModelViews>& models,
+                                           const std::vector<SharedFeature>& groups,
+                                           const std::vector<std::vector<int>>& group_of,
+                                           const TrainingOptions& options,
+                                           const TrainingProgressCallback& progress,
+                                           int num_views) {
+  const int num_models = static_cast<int>(models.size());
+  std::vector<std::vector<int>> kept(num_models);
   for (int m = 0; m < num_models; ++m) {
     for (size_t f = 0; f < models[m].merged.size(); ++f) {
       if (static_cast<int>(groups[group_of[m][f]].viewpoints.size()) >= options.min_views_per_feature) {
         kept[m].push_back(static_cast<int>(f));
       }
     }
-  }
-  const std::vector<std::vector<char>> ambiguous =
-      options.share_features_across_models
-          ? AmbiguousObservations(models, group_of, kept, options)
-          : std::vector<std::vector<char>>(num_models);
-  for (int m = 0; m < num_models; ++m) {
     const ModelSpec& spec = set.models[m];
     if (kept[m].empty()) {
       throw std::runtime_error("training model '" + spec.name + "' (mesh '" + spec.mesh_path +
@@ -265,84 +255,124 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
       p.model = m;
       p.num_models = num_models;
       p.model_name = spec.name;
-      p.view = static_cast<int>(viewpoints.size());
-      p.num_views = static_cast<int>(viewpoints.size());
+      p.view = num_views;
+      p.num_views = num_views;
       p.model_done = true;
       p.model_features = static_cast<int>(kept[m].size());
       progress(p);
     }
   }
+  return kept;
+}
 
-  // 3. Write each model: canonical points and descriptors, and view tables whose statistics
-  // are pooled over every model that has the feature (so shared features get identical
-  // entries in every model that shares them).
+// Step 3 for one model: its kept features (each group's canonical point and descriptor)
+// and its view table, whose statistics are pooled over every model that has the feature
+// (so shared features get identical entries in every model that shares them).
+void WriteModel(int m, const ModelSet& set, const std::vector<ModelViews>& models,
+                const std::vector<SharedFeature>& groups,
+                const std::vector<std::vector<int>>& group_of,
+                const std::vector<std::vector<int>>& kept,
+                const std::vector<std::vector<char>>& ambiguous,
+                const std::vector<std::map<int, double>>& views_per_bin,
+                const TrainingOptions& options, ModelDatabase* db,
+                TrainingModelSummary* summary) {
+  const ModelSpec& spec = set.models[m];
+  const ModelViews& mv = models[m];
+  const int model = db->AddModel(spec.name, spec.prior);
+  // bin -> expected entries of this model's features in that bin.
+  std::map<int, std::vector<ViewTableBuilder::Expected>> expected;
+  int shared = 0;
+  std::vector<double> views_per_feature;
+  for (int f : kept[m]) {
+    const SharedFeature& g = groups[group_of[m][f]];
+    cv::Mat descriptor(1, static_cast<int>(g.descriptor.size()), CV_32F);
+    std::copy(g.descriptor.begin(), g.descriptor.end(), descriptor.ptr<float>(0));
+    const int feature = db->AddFeature(model, g.p_O, descriptor, BoxFaceLabel(g.p_O, spec.size_m));
+    if (g.members.size() > 1) ++shared;
+    views_per_feature.push_back(static_cast<double>(mv.merged[f].observations.size()));
+    std::map<int, BinStats> stats;
+    for (const auto& [k, member] : g.members) {
+      for (const auto& [bin, n] : views_per_bin[k]) stats[bin].views += n;
+      for (int i : models[k].merged[member].observations) {
+        if (!ambiguous[k].empty() && ambiguous[k][i]) continue;  // not this feature's evidence
+        const TrainingObservation& o = models[k].observations[i];
+        BinStats& s = stats[models[k].bin_of_view[o.view]];
+        s.detections += 1.0;
+        s.sum_sq += (o.p_C - models[k].X_CO_of_view[o.view] * g.p_O).cwiseAbs2();
+      }
+    }
+    for (const auto& [bin, s] : stats) {
+      if (s.detections <= 0.0 || s.views <= 0.0) continue;
+      ViewTableBuilder::Expected e;
+      e.feature = feature;
+      e.detect_probability = std::min(1.0, s.detections / s.views);
+      e.sigma_C = (s.sum_sq / s.detections).cwiseSqrt();
+      expected[bin].push_back(e);
+    }
+  }
+  ViewTableBuilder builder(options.view_table_grid, static_cast<int>(kept[m].size()),
+                           options.default_sigma_C);
+  // One expected observation per bin this model was viewed in, at one of its views there.
+  std::map<int, bool> added;
+  for (size_t v = 0; v < mv.X_CO_of_view.size(); ++v) {
+    const int bin = mv.bin_of_view[v];
+    if (added[bin]) continue;
+    added[bin] = true;
+    builder.AddExpectedObservation(mv.X_CO_of_view[v], expected[bin]);
+  }
+  db->SetViewTable(model, builder.Build());
+
+  summary->name = spec.name;
+  summary->views = static_cast<int>(mv.X_CO_of_view.size());
+  summary->observations = static_cast<int>(mv.observations.size());
+  summary->merged_features = static_cast<int>(kept[m].size());
+  summary->shared_features = shared;
+  std::nth_element(views_per_feature.begin(),
+                   views_per_feature.begin() + views_per_feature.size() / 2,
+                   views_per_feature.end());
+  summary->median_views_per_feature = views_per_feature[views_per_feature.size() / 2];
+}
+
+}  // namespace
+
+ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
+                                 const TrainingOptions& options,
+                                 const TrainingProgressCallback& progress,
+                                 std::vector<TrainingModelSummary>* summary) {
+  options.Validate();
+  set.Validate();
+  const std::vector<Eigen::Isometry3d> viewpoints = TrainingViewpoints(options);
+  const int num_models = static_cast<int>(set.models.size());
+
+  // 1. Look at every model from every viewpoint; merge each model's features across views.
+  std::vector<ModelViews> models;
+  for (int m = 0; m < num_models; ++m) {
+    models.push_back(ObserveModel(m, set, stage, viewpoints, options, progress));
+  }
+  // 2. Features several models have (the box set's shared faces) become one feature; it is
+  // kept when seen often enough by those models together.
+  std::vector<std::vector<int>> group_of;
+  const std::vector<SharedFeature> groups = GroupAcrossModels(models, options, &group_of);
+  const std::vector<std::vector<int>> kept = KeptFeatures(
+      set, models, groups, group_of, options, progress, static_cast<int>(viewpoints.size()));
+  const std::vector<std::vector<char>> ambiguous =
+      options.share_features_across_models
+          ? AmbiguousObservations(models, group_of, kept, options)
+          : std::vector<std::vector<char>>(num_models);
+  // 3. Write each model.
   ModelDatabase db;
   db.set_model_set_fingerprint(set.Fingerprint() + "/" + TrainingFingerprint(options));
-  if (summary != nullptr) summary->clear();
   std::vector<std::map<int, double>> views_per_bin(num_models);
   for (int m = 0; m < num_models; ++m) {
     for (int b : models[m].bin_of_view) views_per_bin[m][b] += 1.0;
   }
+  std::vector<TrainingModelSummary> summaries(num_models);
   for (int m = 0; m < num_models; ++m) {
-    const ModelSpec& spec = set.models[m];
-    const ModelViews& mv = models[m];
-    const int model = db.AddModel(spec.name, spec.prior);
-    // bin -> expected entries of this model's features in that bin.
-    std::map<int, std::vector<ViewTableBuilder::Expected>> expected;
-    int shared = 0;
-    std::vector<double> views_per_feature;
-    for (int f : kept[m]) {
-      const SharedFeature& g = groups[group_of[m][f]];
-      cv::Mat descriptor(1, static_cast<int>(g.descriptor.size()), CV_32F);
-      std::copy(g.descriptor.begin(), g.descriptor.end(), descriptor.ptr<float>(0));
-      const int feature = db.AddFeature(model, g.p_O, descriptor, BoxFaceLabel(g.p_O, spec.size_m));
-      if (g.members.size() > 1) ++shared;
-      views_per_feature.push_back(static_cast<double>(mv.merged[f].observations.size()));
-      std::map<int, BinStats> stats;
-      for (const auto& [k, member] : g.members) {
-        for (const auto& [bin, n] : views_per_bin[k]) stats[bin].views += n;
-        for (int i : models[k].merged[member].observations) {
-          if (!ambiguous[k].empty() && ambiguous[k][i]) continue;  // not this feature's evidence
-          const TrainingObservation& o = models[k].observations[i];
-          BinStats& s = stats[models[k].bin_of_view[o.view]];
-          s.detections += 1.0;
-          s.sum_sq += (o.p_C - models[k].X_CO_of_view[o.view] * g.p_O).cwiseAbs2();
-        }
-      }
-      for (const auto& [bin, s] : stats) {
-        if (s.detections <= 0.0 || s.views <= 0.0) continue;
-        ViewTableBuilder::Expected e;
-        e.feature = feature;
-        e.detect_probability = std::min(1.0, s.detections / s.views);
-        e.sigma_C = (s.sum_sq / s.detections).cwiseSqrt();
-        expected[bin].push_back(e);
-      }
-    }
-    ViewTableBuilder builder(grid, static_cast<int>(kept[m].size()), options.default_sigma_C);
-    // One expected observation per bin this model was viewed in, at one of its views there.
-    std::map<int, bool> added;
-    for (size_t v = 0; v < mv.X_CO_of_view.size(); ++v) {
-      const int bin = mv.bin_of_view[v];
-      if (added[bin]) continue;
-      added[bin] = true;
-      builder.AddExpectedObservation(mv.X_CO_of_view[v], expected[bin]);
-    }
-    db.SetViewTable(model, builder.Build());
-
-    if (summary != nullptr) {
-      TrainingModelSummary s;
-      s.name = spec.name;
-      s.views = static_cast<int>(viewpoints.size());
-      s.observations = static_cast<int>(mv.observations.size());
-      s.merged_features = static_cast<int>(kept[m].size());
-      s.shared_features = shared;
-      std::nth_element(views_per_feature.begin(),
-                       views_per_feature.begin() + views_per_feature.size() / 2,
-                       views_per_feature.end());
-      s.median_views_per_feature = views_per_feature[views_per_feature.size() / 2];
-      summary->push_back(s);
-    }
+    WriteModel(m, set, models, groups, group_of, kept, ambiguous, views_per_bin, options, &db,
+               &summaries[m]);
   }
+  if (summary != nullptr) *summary = std::move(summaries);
+  // 4. Which features are one feature across models, decided once, stored in the database.
   ShareFeaturesAcrossModels(options.shared_features, &db);
   db.Validate();
   return db;
