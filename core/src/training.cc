@@ -372,8 +372,9 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
                &summaries[m]);
   }
   if (summary != nullptr) *summary = std::move(summaries);
-  // 4. Which features are one feature across models, decided once, stored in the database.
-  ShareFeaturesAcrossModels(options.shared_features, &db);
+  // 4. Which features are one feature across models, decided once, stored in the database
+  // (learned apart, no feature is shared: each keeps an identity of its own).
+  if (options.share_features_across_models) ShareFeaturesAcrossModels(options.shared_features, &db);
   db.Validate();
   return db;
 }

@@ -240,6 +240,16 @@ TEST_F(Training, FeaturesOfSharedFacesAreLearnedJointlyAndWrittenIdentically) {
     for (const Eigen::Vector3d& q : apart.model(1).points_O) coincide += (p == q) ? 1 : 0;
   }
   EXPECT_EQ(coincide, 0);
+  // ... and the database says that no feature is shared.
+  for (int i = 0; i < 2; ++i) {
+    for (int f = 0; f < apart.model(i).num_features(); ++f) {
+      ASSERT_FALSE(apart.IsSharedWithAnotherModel(i, f)) << "model " << i << " feature " << f;
+    }
+  }
+  // With sharing, the stored identities join exactly the features written identically.
+  int shared_identities = 0;
+  for (int f = 0; f < a.num_features(); ++f) shared_identities += db.IsSharedWithAnotherModel(0, f);
+  EXPECT_GE(shared_identities, identical);
 }
 
 }  // namespace

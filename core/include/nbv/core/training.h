@@ -63,10 +63,9 @@ struct TrainingOptions {
   /// (paper Fig. 2); trained separately, training noise alone makes them differ by tens
   /// of nats per frame. false: every model is learned on its own views only.
   bool share_features_across_models = true;
-  /// The last step of training: which features are one physical feature across models,
-  /// decided once and stored in the database (ShareFeaturesAcrossModels). It runs whatever
-  /// share_features_across_models says, as the experiment runner did before the
-  /// identities were stored.
+  /// The last step of training when share_features_across_models: which features are one
+  /// physical feature across models, decided once and stored in the database
+  /// (ShareFeaturesAcrossModels). Without sharing every feature is its own identity.
   SharedFeatureOptions shared_features;
 
   /// How the view tables catalogue relative poses. The default suits the default views:
