@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -102,7 +103,9 @@ StereoFeatureExtractor::StereoFeatureExtractor(const StereoFeatureOptions& optio
   options_.Validate();
 }
 
-StereoMatches StereoFeatureExtractor::Match(const cv::Mat& left, const cv::Mat& right) const {
+namespace {
+
+void CheckStereoPair(const cv::Mat& left, const cv::Mat& right) {
   auto valid_type = [](const cv::Mat& m) {
     return !m.empty() && m.depth() == CV_8U && (m.channels() == 1 || m.channels() == 3);
   };
@@ -112,140 +115,180 @@ StereoMatches StereoFeatureExtractor::Match(const cv::Mat& left, const cv::Mat& 
         "stereo pair: left image is " + Describe(left) + ", right image is " + Describe(right) +
         "; both must be non-empty 8-bit grey or BGR images of the same size");
   }
-  const cv::Mat grey_left = ToGrey(left), grey_right = ToGrey(right);
-  const cv::Ptr<cv::SIFT> sift =
-      cv::SIFT::create(options_.sift_max_features, options_.sift_octave_layers,
-                       options_.sift_contrast_threshold, options_.sift_edge_threshold,
-                       options_.sift_sigma);
+}
+
+// SIFT keypoints and descriptors of both images.
+struct SiftPair {
   std::vector<cv::KeyPoint> kp_left, kp_right;
   cv::Mat desc_left, desc_right;
+};
+
+SiftPair DetectSift(const cv::Mat& grey_left, const cv::Mat& grey_right,
+                    const StereoFeatureOptions& o) {
+  const cv::Ptr<cv::SIFT> sift = cv::SIFT::create(o.sift_max_features, o.sift_octave_layers,
+                                                  o.sift_contrast_threshold,
+                                                  o.sift_edge_threshold, o.sift_sigma);
+  SiftPair s;
   // Left and right as two parallel tasks when OpenCV has threads (each then runs SIFT
   // serially inside: nested parallel_for_ is serial); the results do not depend on it.
   cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& range) {
     for (int side = range.start; side < range.end; ++side) {
       if (side == 0) {
-        sift->detectAndCompute(grey_left, cv::noArray(), kp_left, desc_left);
+        sift->detectAndCompute(grey_left, cv::noArray(), s.kp_left, s.desc_left);
       } else {
-        sift->detectAndCompute(grey_right, cv::noArray(), kp_right, desc_right);
+        sift->detectAndCompute(grey_right, cv::noArray(), s.kp_right, s.desc_right);
       }
     }
   });
+  return s;
+}
 
-  StereoMatches out;
-  out.left_keypoints = static_cast<int>(kp_left.size());
-  out.right_keypoints = static_cast<int>(kp_right.size());
-  out.descriptors = cv::Mat(0, 128, CV_32F);
-  if (kp_left.empty() || kp_right.empty()) return out;
-  NBV_DEMAND(desc_left.type() == CV_32F && desc_right.type() == CV_32F,
-             "SIFT descriptors are expected to be CV_32F");
+// Per left keypoint, the right keypoints within the row tolerance, disparity range and
+// scale ratio, with their descriptor distances; and, for the left-right check, the best
+// left keypoint of each right keypoint.
+struct EpipolarCandidates {
+  std::vector<std::vector<Candidate>> of_left;
+  std::vector<int> best_left_of_right;
+};
 
+EpipolarCandidates FindCandidates(const SiftPair& s, const StereoFeatureOptions& o) {
   // Right keypoints sorted by row, to find those within the row tolerance quickly.
-  std::vector<int> right_by_row(kp_right.size());
-  for (size_t j = 0; j < kp_right.size(); ++j) right_by_row[j] = static_cast<int>(j);
+  std::vector<int> right_by_row(s.kp_right.size());
+  for (size_t j = 0; j < s.kp_right.size(); ++j) right_by_row[j] = static_cast<int>(j);
   std::stable_sort(right_by_row.begin(), right_by_row.end(),
-                   [&](int a, int b) { return kp_right[a].pt.y < kp_right[b].pt.y; });
+                   [&](int a, int b) { return s.kp_right[a].pt.y < s.kp_right[b].pt.y; });
   std::vector<float> right_rows(right_by_row.size());
-  for (size_t k = 0; k < right_by_row.size(); ++k) right_rows[k] = kp_right[right_by_row[k]].pt.y;
+  for (size_t k = 0; k < right_by_row.size(); ++k) right_rows[k] = s.kp_right[right_by_row[k]].pt.y;
 
-  const int n_left = static_cast<int>(kp_left.size());
-  std::vector<std::vector<Candidate>> candidates(n_left);
-  // For the left-right check: the best left keypoint of each right keypoint.
-  std::vector<int> best_left_of_right(kp_right.size(), -1);
-  std::vector<float> best_left_distance(kp_right.size(), std::numeric_limits<float>::max());
-  const float tol = static_cast<float>(options_.row_tolerance_px);
-  for (int i = 0; i < n_left; ++i) {
-    const cv::KeyPoint& a = kp_left[i];
+  EpipolarCandidates out;
+  out.of_left.resize(s.kp_left.size());
+  out.best_left_of_right.assign(s.kp_right.size(), -1);
+  std::vector<float> best_left_distance(s.kp_right.size(), std::numeric_limits<float>::max());
+  const float tol = static_cast<float>(o.row_tolerance_px);
+  for (int i = 0; i < static_cast<int>(s.kp_left.size()); ++i) {
+    const cv::KeyPoint& a = s.kp_left[i];
     const auto lo = std::lower_bound(right_rows.begin(), right_rows.end(), a.pt.y - tol);
     const auto hi = std::upper_bound(right_rows.begin(), right_rows.end(), a.pt.y + tol);
-    const float* da = desc_left.ptr<float>(i);
+    const float* da = s.desc_left.ptr<float>(i);
     for (auto it = lo; it != hi; ++it) {
       const int j = right_by_row[it - right_rows.begin()];
-      const cv::KeyPoint& b = kp_right[j];
+      const cv::KeyPoint& b = s.kp_right[j];
       const double d = a.pt.x - b.pt.x;
       // Keypoint disparity may move by up to the correlation search under refinement.
-      if (d < options_.min_disparity_px - 1.0 || d > options_.max_disparity_px + 1.0) continue;
+      if (d < o.min_disparity_px - 1.0 || d > o.max_disparity_px + 1.0) continue;
       const double scale = std::max(a.size, b.size) / std::max(1e-6f, std::min(a.size, b.size));
-      if (scale > options_.max_scale_ratio) continue;
-      const float dist = L2(da, desc_right.ptr<float>(j), desc_left.cols);
-      candidates[i].push_back({j, dist});
+      if (scale > o.max_scale_ratio) continue;
+      const float dist = L2(da, s.desc_right.ptr<float>(j), s.desc_left.cols);
+      out.of_left[i].push_back({j, dist});
       if (dist < best_left_distance[j]) {
         best_left_distance[j] = dist;
-        best_left_of_right[j] = i;
+        out.best_left_of_right[j] = i;
       }
     }
   }
+  return out;
+}
 
+// Left keypoint i's match: its nearest candidate when it passes the distance, ratio and
+// left-right tests; none otherwise.
+std::optional<Candidate> AcceptedCandidate(int i, const EpipolarCandidates& c,
+                                           const StereoFeatureOptions& o) {
+  const std::vector<Candidate>& cands = c.of_left[i];
+  if (cands.empty()) return std::nullopt;
+  Candidate best{-1, std::numeric_limits<float>::max()};
+  float second = std::numeric_limits<float>::max();
+  for (const Candidate& k : cands) {
+    if (k.distance < best.distance) {
+      second = best.distance;
+      best = k;
+    } else if (k.distance < second) {
+      second = k.distance;
+    }
+  }
+  if (best.distance > o.max_descriptor_distance) return std::nullopt;
+  if (second < std::numeric_limits<float>::max() && !(best.distance < o.ratio * second)) {
+    return std::nullopt;
+  }
+  if (o.left_right_check && c.best_left_of_right[best.right] != i) return std::nullopt;
+  return best;
+}
+
+// The disparity of a keypoint pair refined by normalised cross-correlation along the row
+// (a parabola through the peak and its neighbours), or unchanged when the windows leave
+// the images or the peak is on the search's edge or weak.
+double RefineDisparity(const cv::Mat& grey_left_f, const cv::Mat& grey_right_f,
+                       const cv::Point2f& uv, double disparity, const StereoFeatureOptions& o) {
+  const int h = o.correlation_half_window_px;
+  const int search = o.correlation_search_px;
+  const cv::Size patch_size(2 * h + 1, 2 * h + 1);
+  const double width = grey_left_f.cols, height = grey_left_f.rows;
+  const double u = uv.x, v = uv.y;
+  const double margin = h + 1.0;
+  const double u_right_min = u - disparity - search - margin;
+  const double u_right_max = u - disparity + search + margin;
+  if (!(u - margin >= 0 && u + margin < width && v - margin >= 0 && v + margin < height &&
+        u_right_min >= 0 && u_right_max < width)) {
+    return disparity;
+  }
+  cv::Mat patch_left, patch_right;
+  cv::getRectSubPix(grey_left_f, patch_size, uv, patch_left);
+  std::vector<double> ncc(2 * search + 1);
+  for (int s = -search; s <= search; ++s) {
+    const float ur = static_cast<float>(u - (disparity + s));
+    cv::getRectSubPix(grey_right_f, patch_size, cv::Point2f(ur, uv.y), patch_right);
+    ncc[s + search] = Ncc(patch_left, patch_right);
+  }
+  const int peak = static_cast<int>(std::max_element(ncc.begin(), ncc.end()) - ncc.begin());
+  if (peak > 0 && peak < 2 * search && ncc[peak] >= o.min_correlation) {
+    const double cm = ncc[peak - 1], c0 = ncc[peak], cp = ncc[peak + 1];
+    const double denom = cm - 2.0 * c0 + cp;
+    const double offset = denom < 0 ? 0.5 * (cm - cp) / denom : 0.0;
+    disparity += (peak - search) + offset;
+  }
+  return disparity;
+}
+
+}  // namespace
+
+StereoMatches StereoFeatureExtractor::Match(const cv::Mat& left, const cv::Mat& right) const {
+  CheckStereoPair(left, right);
+  const cv::Mat grey_left = ToGrey(left), grey_right = ToGrey(right);
+  const SiftPair sift = DetectSift(grey_left, grey_right, options_);
+  StereoMatches out;
+  out.left_keypoints = static_cast<int>(sift.kp_left.size());
+  out.right_keypoints = static_cast<int>(sift.kp_right.size());
+  out.descriptors = cv::Mat(0, 128, CV_32F);
+  if (sift.kp_left.empty() || sift.kp_right.empty()) return out;
+  NBV_DEMAND(sift.desc_left.type() == CV_32F && sift.desc_right.type() == CV_32F,
+             "SIFT descriptors are expected to be CV_32F");
+  const EpipolarCandidates candidates = FindCandidates(sift, options_);
   cv::Mat grey_left_f, grey_right_f;
-  if (options_.subpixel == SubpixelMethod::kCorrelation) {
+  const bool refine = options_.subpixel == SubpixelMethod::kCorrelation;
+  if (refine) {
     grey_left.convertTo(grey_left_f, CV_32F);
     grey_right.convertTo(grey_right_f, CV_32F);
   }
-  const int h = options_.correlation_half_window_px;
-  const int search = options_.correlation_search_px;
-  const cv::Size patch_size(2 * h + 1, 2 * h + 1);
-  const double width = left.cols, height = left.rows;
-
   std::vector<int> kept_rows;
-  for (int i = 0; i < n_left; ++i) {
-    const std::vector<Candidate>& cands = candidates[i];
-    if (cands.empty()) continue;
-    Candidate best{-1, std::numeric_limits<float>::max()};
-    float second = std::numeric_limits<float>::max();
-    for (const Candidate& c : cands) {
-      if (c.distance < best.distance) {
-        second = best.distance;
-        best = c;
-      } else if (c.distance < second) {
-        second = c.distance;
-      }
-    }
-    if (best.distance > options_.max_descriptor_distance) continue;
-    if (second < std::numeric_limits<float>::max() && !(best.distance < options_.ratio * second))
-      continue;
-    if (options_.left_right_check && best_left_of_right[best.right] != i) continue;
-
-    const cv::KeyPoint& a = kp_left[i];
-    const cv::KeyPoint& b = kp_right[best.right];
-    double disparity = a.pt.x - b.pt.x;
-    if (options_.subpixel == SubpixelMethod::kCorrelation) {
-      const double u = a.pt.x, v = a.pt.y;
-      const double margin = h + 1.0;
-      const double u_right_min = u - disparity - search - margin;
-      const double u_right_max = u - disparity + search + margin;
-      if (u - margin >= 0 && u + margin < width && v - margin >= 0 && v + margin < height &&
-          u_right_min >= 0 && u_right_max < width) {
-        cv::Mat patch_left, patch_right;
-        cv::getRectSubPix(grey_left_f, patch_size, cv::Point2f(a.pt.x, a.pt.y), patch_left);
-        std::vector<double> ncc(2 * search + 1);
-        for (int s = -search; s <= search; ++s) {
-          const float ur = static_cast<float>(u - (disparity + s));
-          cv::getRectSubPix(grey_right_f, patch_size, cv::Point2f(ur, a.pt.y), patch_right);
-          ncc[s + search] = Ncc(patch_left, patch_right);
-        }
-        const int peak = static_cast<int>(std::max_element(ncc.begin(), ncc.end()) - ncc.begin());
-        if (peak > 0 && peak < 2 * search && ncc[peak] >= options_.min_correlation) {
-          const double cm = ncc[peak - 1], c0 = ncc[peak], cp = ncc[peak + 1];
-          const double denom = cm - 2.0 * c0 + cp;
-          const double offset = denom < 0 ? 0.5 * (cm - cp) / denom : 0.0;
-          disparity += (peak - search) + offset;
-        }
-      }
-    }
+  for (int i = 0; i < static_cast<int>(sift.kp_left.size()); ++i) {
+    const std::optional<Candidate> best = AcceptedCandidate(i, candidates, options_);
+    if (!best) continue;
+    const cv::KeyPoint& a = sift.kp_left[i];
+    double disparity = a.pt.x - sift.kp_right[best->right].pt.x;
+    if (refine) disparity = RefineDisparity(grey_left_f, grey_right_f, a.pt, disparity, options_);
     if (disparity < options_.min_disparity_px || disparity > options_.max_disparity_px) continue;
-
     StereoMatch m;
     m.uv = Eigen::Vector2d(a.pt.x, a.pt.y);
     m.disparity_px = disparity;
     m.left_index = i;
-    m.right_index = best.right;
+    m.right_index = best->right;
     m.size_px = a.size;
-    m.descriptor_distance = best.distance;
+    m.descriptor_distance = best->distance;
     out.matches.push_back(m);
     kept_rows.push_back(i);
   }
   out.descriptors = cv::Mat(static_cast<int>(kept_rows.size()), 128, CV_32F);
   for (size_t k = 0; k < kept_rows.size(); ++k) {
-    desc_left.row(kept_rows[k]).copyTo(out.descriptors.row(static_cast<int>(k)));
+    sift.desc_left.row(kept_rows[k]).copyTo(out.descriptors.row(static_cast<int>(k)));
   }
   return out;
 }
