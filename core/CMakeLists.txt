@@ -10,3 +10,4 @@ target_link_libraries(nbv_core PUBLIC Eigen3::Eigen opencv_core opencv_imgproc
                                       opencv_features2d opencv_calib3d opencv_flann
                                PRIVATE Threads::Threads)
 nbv_target_warnings(nbv_core)
+add_subdirectory(recording)

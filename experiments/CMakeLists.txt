@@ -16,7 +16,7 @@ target_include_directories(nbv_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                                                    ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(nbv_experiments nbv_version_header)
-target_link_libraries(nbv_experiments PUBLIC nbv::core nbv::sim nbv::hw
+target_link_libraries(nbv_experiments PUBLIC nbv::core nbv::recording nbv::sim nbv::hw
                       PRIVATE yaml-cpp opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(nbv_experiments PRIVATE NBV_SOURCE_DIR="${NBV_SOURCE_DIR}"
                                                    NBV_PLOTLY_JS="${NBV_PLOTLY_JS}")

@@ -17,7 +17,7 @@
 #include "nbv/experiments/frame_keeper.h"
 #include "nbv/experiments/run_directory.h"
 #include "nbv/hw/hw_backend.h"
-#include "nbv/hw/recording.h"
+#include "nbv/core/recording.h"
 #include "nbv/sim/sim_backend.h"
 
 namespace nbv::experiments {
@@ -88,7 +88,7 @@ std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config) {
     case BackendKind::kHw:
       return hw::MakeHwBackend(config.hw);
     case BackendKind::kReplay:
-      return hw::MakeReplayBackend(config.replay_dir);
+      return MakeReplayBackend(config.replay_dir);
   }
   throw std::runtime_error("unknown backend");
 }
@@ -250,7 +250,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
 
   if (!backend) backend = MakeBackend(config);
   if (!options.record_dir.empty()) {
-    backend = hw::MakeRecordingBackend(std::move(backend), options.record_dir);
+    backend = MakeRecordingBackend(std::move(backend), options.record_dir);
   }
   const std::unique_ptr<ActionPlanner> planner = MakePlanner(config, database, backend->X_BC());
   const StereoFeatureExtractor extractor(config.training.features);
@@ -258,7 +258,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   AgentOptions agent_options;
   agent_options.duration_s = config.duration_s;
   if (config.backend == BackendKind::kReplay) {
-    agent_options.duration_s = std::min(config.duration_s, hw::RecordingDuration(config.replay_dir));
+    agent_options.duration_s = std::min(config.duration_s, RecordingDuration(config.replay_dir));
   }
   agent_options.settle_frames = config.planner.settle_frames;
   Agent agent(*backend, extractor, database, config.planner.tracker, *planner, agent_options);

@@ -1,7 +1,7 @@
 # Hardware backend tests against emulated devices (issue 7), label hw.
 nbv_add_test(NAME er1_protocol_test SOURCES er1_protocol_test.cc LIBS nbv::hw LABELS hw TIMEOUT 60)
-nbv_add_test(NAME er1_driver_test SOURCES er1_driver_test.cc LIBS nbv::hw LABELS hw TIMEOUT 60)
-nbv_add_test(NAME er1_base_test SOURCES er1_base_test.cc LIBS nbv::hw LABELS hw TIMEOUT 60)
+nbv_add_test(NAME er1_driver_test SOURCES er1_driver_test.cc LIBS nbv::hw nbv::hw_testing LABELS hw TIMEOUT 60)
+nbv_add_test(NAME er1_base_test SOURCES er1_base_test.cc LIBS nbv::hw nbv::hw_testing LABELS hw TIMEOUT 60)
 nbv_add_test(NAME bumblebee2_frame_test SOURCES bumblebee2_frame_test.cc LIBS nbv::hw LABELS hw
              TIMEOUT 60)
 nbv_add_test(NAME stereo_calibrate_test SOURCES stereo_calibrate_test.cc
@@ -10,18 +10,18 @@ nbv_add_test(NAME stereo_calibrate_test SOURCES stereo_calibrate_test.cc
 nbv_add_test(NAME calibrate_command_test SOURCES calibrate_command_test.cc
              LIBS nbv::sim nbv::hw nbv_test_common LABELS hw render TIMEOUT 120)
 add_dependencies(calibrate_command_test nbv)
-nbv_add_test(NAME hw_backend_test SOURCES hw_backend_test.cc LIBS nbv::hw nbv_test_common
+nbv_add_test(NAME hw_backend_test SOURCES hw_backend_test.cc LIBS nbv::hw nbv::hw_testing nbv_test_common
              LABELS hw TIMEOUT 60)
-nbv_add_test(NAME emulated_rig_test SOURCES emulated_rig_test.cc LIBS nbv::sim nbv::hw
+nbv_add_test(NAME emulated_rig_test SOURCES emulated_rig_test.cc LIBS nbv::sim nbv::hw nbv::hw_testing
              LABELS hw render TIMEOUT 60)
 # End to end on the hardware code path: nbv's experiment runner on paper_box4.yaml with the
 # ER-1 emulator and a simulator-fed BumbleBee2 (tests/hw/emulated_rig.h).
 nbv_add_test(NAME hw_paper_box4_test SOURCES hw_paper_box4_test.cc
-             LIBS nbv::experiments nbv::sim nbv::hw nbv_test_common LABELS hw integration
+             LIBS nbv::experiments nbv::sim nbv::hw nbv::hw_testing nbv_test_common LABELS hw integration
              TIMEOUT 600)
 set_tests_properties(hw_paper_box4_test PROPERTIES FIXTURES_REQUIRED box4_database)
 # `nbv train` on the hardware code path: the robot drives round the ring to the training
 # views (operator callback places each model on the emulated turntable).
 nbv_add_test(NAME ring_training_test SOURCES ring_training_test.cc
-             LIBS nbv::experiments nbv::sim nbv::hw nbv_test_common LABELS hw integration
+             LIBS nbv::experiments nbv::sim nbv::hw nbv::hw_testing nbv_test_common LABELS hw integration
              TIMEOUT 600)

@@ -21,7 +21,7 @@ BackendKind ParseBackendKind(const std::string& text);
 
 /// One robot with its camera and clock. The Agent talks only to this interface, so the
 /// same loop runs in simulation, on hardware and on a recording. Created by a factory
-/// (`sim::MakeSimBackend`, `hw::MakeHwBackend`, `hw::MakeReplayBackend`).
+/// (`sim::MakeSimBackend`, `hw::MakeHwBackend`, `MakeReplayBackend` in recording.h).
 class Backend {
  public:
   virtual ~Backend() = default;

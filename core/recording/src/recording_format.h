@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-namespace nbv::hw::internal {
+namespace nbv::internal {
 
 // One rigid transform as its 3x4 matrix, row-major, in %.17g (so doubles round-trip
 // exactly and a replay sees bit-identical poses), or twelve "-" when absent.
@@ -42,4 +42,4 @@ inline std::string FrameName(const char* side, int index) {
   return buf;
 }
 
-}  // namespace nbv::hw::internal
+}  // namespace nbv::internal

@@ -6,10 +6,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "nbv/hw/recording.h"
+#include "nbv/core/recording.h"
 #include "recording_format.h"
 
-namespace nbv::hw {
+namespace nbv {
 namespace fs = std::filesystem;
 namespace {
 
@@ -153,4 +153,4 @@ std::unique_ptr<Backend> MakeReplayBackend(const std::string& dir) {
 
 double RecordingDuration(const std::string& dir) { return ReplayBackend(dir).last_stamp_s(); }
 
-}  // namespace nbv::hw
+}  // namespace nbv

@@ -4,10 +4,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "nbv/hw/recording.h"
+#include "nbv/core/recording.h"
 #include "recording_format.h"
 
-namespace nbv::hw {
+namespace nbv {
 namespace fs = std::filesystem;
 namespace {
 
@@ -118,4 +118,4 @@ std::unique_ptr<Backend> MakeRecordingBackend(std::unique_ptr<Backend> inner,
   return std::make_unique<RecordingBackend>(std::move(inner), dir);
 }
 
-}  // namespace nbv::hw
+}  // namespace nbv

@@ -5,7 +5,7 @@
 
 #include "nbv/core/backend.h"
 
-namespace nbv::hw {
+namespace nbv {
 
 /// Wraps `inner` and records, in folder `dir`, everything the agent reads from it, so that
 /// the run can be replayed offline (`nbv run --record DIR`, then `--backend replay`):
@@ -31,4 +31,4 @@ std::unique_ptr<Backend> MakeReplayBackend(const std::string& dir);
 /// long. Throws like MakeReplayBackend.
 double RecordingDuration(const std::string& dir);
 
-}  // namespace nbv::hw
+}  // namespace nbv
