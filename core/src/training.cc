@@ -12,6 +12,7 @@
 
 #include "nbv/core/check.h"
 #include "binary_io.h"
+#include "fingerprint_archive.h"
 
 namespace nbv {
 namespace {
@@ -347,33 +348,12 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
   return db;
 }
 
-std::string TrainingFingerprint(const TrainingOptions& o) {
-  std::ostringstream text;
-  text.precision(17);
-  text << "v" << kTrainingAlgorithmVersion;
-  for (double d : o.distances_m) text << " d" << d;
-  for (double h : o.heights_m) text << " h" << h;
-  text << " a" << o.num_azimuths << " " << o.first_azimuth_rad << " p" << o.pitch_down_rad;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 4; ++c) text << " " << o.X_WO.matrix()(r, c);
-  }
-  const StereoFeatureOptions& f = o.features;
-  text << " sift" << f.sift_max_features << " " << f.sift_octave_layers << " "
-       << f.sift_contrast_threshold << " " << f.sift_edge_threshold << " " << f.sift_sigma
-       << " st" << f.row_tolerance_px << " " << f.min_disparity_px << " " << f.max_disparity_px
-       << " " << f.ratio << " " << f.max_descriptor_distance << " " << f.max_scale_ratio << " "
-       << f.left_right_check << " sp" << static_cast<int>(f.subpixel) << " "
-       << f.correlation_half_window_px << " " << f.correlation_search_px << " "
-       << f.min_correlation << " n" << f.pixel_sigma_px << " " << f.disparity_sigma_px;
-  text << " m" << o.bounding_box_margin_m << " " << o.merge_distance_m << " "
-       << o.merge_descriptor_distance << " " << o.min_views_per_feature << " "
-       << o.share_features_across_models;
-  const ViewTableGrid& g = o.view_table_grid;
-  text << " g" << g.num_azimuth << " " << g.num_elevation << " " << g.min_elevation_rad << " "
-       << g.max_elevation_rad << " " << g.num_distance << " " << g.min_distance_m << " "
-       << g.max_distance_m;
-  for (int k = 0; k < 3; ++k) text << " s" << o.default_sigma_C[k];
-  const std::string bytes = text.str();
+std::string TrainingFingerprint(const TrainingOptions& options) {
+  // Every field TrainingOptions::Serialize lists, by name: all of them decide the database.
+  TrainingOptions o = options;
+  internal::FingerprintArchive archive;
+  o.Serialize(&archive);
+  const std::string bytes = "v" + std::to_string(kTrainingAlgorithmVersion) + archive.text();
   std::ostringstream hex;
   hex << std::hex << std::setw(16) << std::setfill('0')
       << internal::Fnv1a64(bytes.data(), bytes.size());

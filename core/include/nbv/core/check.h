@@ -1,5 +1,7 @@
 #pragma once
 
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace nbv::internal {
@@ -14,4 +16,17 @@ namespace nbv::internal {
     if (!(condition)) {                                                            \
       ::nbv::internal::AbortWithMessage(#condition, __FILE__, __LINE__, (message)); \
     }                                                                              \
+  } while (false)
+
+/// Bad-input check (a config value, an option, a file): throws std::invalid_argument
+/// "<message>" when `condition` is false. `message` is streamed, so it may mix text and
+/// values: NBV_THROW_UNLESS(x > 0, "x must be > 0, got " << x). An invariant of the code
+/// itself is NBV_DEMAND's, not this.
+#define NBV_THROW_UNLESS(condition, message)                 \
+  do {                                                       \
+    if (!(condition)) {                                      \
+      std::ostringstream nbv_throw_unless_text;              \
+      nbv_throw_unless_text << message;                      \
+      throw std::invalid_argument(nbv_throw_unless_text.str()); \
+    }                                                        \
   } while (false)

@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "nbv/core/measurement.h"
+#include "nbv/core/name_value.h"
 #include "nbv/core/stereo_calibration.h"
 #include "nbv/core/stereo_frame.h"
 
@@ -52,6 +53,30 @@ struct StereoFeatureOptions {
   // --- noise model for the covariance of p_C ---
   double pixel_sigma_px = 0.3;      ///< std. dev. of u and v (px), > 0
   double disparity_sigma_px = 0.2;  ///< std. dev. of the disparity (px), > 0
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(sift_max_features));
+    a->Visit(NBV_NVP(sift_octave_layers));
+    a->Visit(NBV_NVP(sift_contrast_threshold));
+    a->Visit(NBV_NVP(sift_edge_threshold));
+    a->Visit(NBV_NVP(sift_sigma));
+    a->Visit(NBV_NVP(row_tolerance_px));
+    a->Visit(NBV_NVP(min_disparity_px));
+    a->Visit(NBV_NVP(max_disparity_px));
+    a->Visit(NBV_NVP(ratio));
+    a->Visit(NBV_NVP(max_descriptor_distance));
+    a->Visit(NBV_NVP(max_scale_ratio));
+    a->Visit(NBV_NVP(left_right_check));
+    a->Visit(NBV_NVP(subpixel),
+             EnumNames<SubpixelMethod>{{{"keypoint", SubpixelMethod::kKeypoint},
+                                        {"correlation", SubpixelMethod::kCorrelation}}});
+    a->Visit(NBV_NVP(correlation_half_window_px));
+    a->Visit(NBV_NVP(correlation_search_px));
+    a->Visit(NBV_NVP(min_correlation));
+    a->Visit(NBV_NVP(pixel_sigma_px));
+    a->Visit(NBV_NVP(disparity_sigma_px));
+  }
 
   /// Throws std::invalid_argument naming the field, its value and what is allowed.
   void Validate() const;

@@ -12,6 +12,7 @@
 #include "nbv/core/measurement.h"
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_set.h"
+#include "nbv/core/name_value.h"
 #include "nbv/core/stereo_feature_extractor.h"
 #include "nbv/core/synthetic_world.h"  // LookAt
 #include "nbv/core/training_stage.h"
@@ -83,6 +84,27 @@ struct TrainingOptions {
     g.min_distance_m = 0.7;
     g.max_distance_m = 1.3;
     return g;
+  }
+
+  /// Visits every field with its name (name_value.h): the config's `training:` section
+  /// (bounds: what a config may ask for) and the training fingerprint are made from this
+  /// list, so a field added here is part of both.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(distances_m), Bounds{0.2, 20.0});
+    a->Visit(NBV_NVP(heights_m), Bounds{-3.0, 3.0});
+    a->Visit(MakeNameValue("views", &num_azimuths), Bounds{1, 3600});
+    a->Visit(NBV_NVP(first_azimuth_rad), Bounds{-1e6, 1e6});
+    a->Visit(NBV_NVP(pitch_down_rad), Bounds{-1.5, 1.5});
+    a->Visit(NBV_NVP(X_WO));
+    a->Visit(NBV_NVP(features));
+    a->Visit(NBV_NVP(bounding_box_margin_m), Bounds{0.0, 1.0});
+    a->Visit(NBV_NVP(merge_distance_m), Bounds{1e-4, 1.0});
+    a->Visit(NBV_NVP(merge_descriptor_distance), Bounds{1e-3, 1e4});
+    a->Visit(NBV_NVP(min_views_per_feature), Bounds{1, 1000});
+    a->Visit(NBV_NVP(share_features_across_models));
+    a->Visit(NBV_NVP(view_table_grid));
+    a->Visit(NBV_NVP(default_sigma_C));
   }
 
   /// Throws std::invalid_argument naming the field and value.

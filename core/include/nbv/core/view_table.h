@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "nbv/core/name_value.h"
+
 namespace nbv {
 
 /// How a ViewTable catalogues the relative camera<-object pose X_CO (paper Sec. IV-A:
@@ -25,6 +27,17 @@ struct ViewTableGrid {
   int num_distance = 3;             ///< bins over [min_distance_m, max_distance_m]
   double min_distance_m = 0.4;      ///< clamped below (m)
   double max_distance_m = 3.0;      ///< clamped above (m)
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(num_azimuth));
+    a->Visit(NBV_NVP(num_elevation));
+    a->Visit(NBV_NVP(min_elevation_rad));
+    a->Visit(NBV_NVP(max_elevation_rad));
+    a->Visit(NBV_NVP(num_distance));
+    a->Visit(NBV_NVP(min_distance_m));
+    a->Visit(NBV_NVP(max_distance_m));
+  }
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;
