@@ -1,7 +1,7 @@
 # The paper's first trial (Sec. IV-B, Fig. 2): model 2 of the four boxes is the unknown
 # object, turned by an operator who keeps its distinguishing face away from the robot.
 # One file for every backend: `sim:` is read only in simulation, `hw:` only on the robot.
-# Every key and its default: see experiments/include/nbv/experiments/experiment_config.h.
+# Every key, its default and range: the Serialize of each section's struct (README.md, configs).
 models: ../../assets/models/box4/models.yaml
 database: ../../build/databases/box4.nbvdb   # built by `nbv train` (or `nbv run`) if missing
 true_model: box2

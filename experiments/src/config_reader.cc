@@ -192,7 +192,10 @@ std::string ConfigReader::Path(const std::string& key) {
 std::string ConfigReader::Path(const std::string& key, const std::string& fallback) {
   if (!Has(key)) {
     read_.insert(key);
-    if (fallback.empty()) return Record(key, fallback);
+    if (fallback.empty()) {
+      resolved_[key] = YAML::Node(YAML::NodeType::Null);  // "~": no path, read back as absent
+      return fallback;
+    }
     fs::path p(fallback);
     if (p.is_relative()) p = fs::absolute(path_).parent_path() / p;
     return Record(key, p.lexically_normal().string());

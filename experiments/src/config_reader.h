@@ -40,7 +40,8 @@ class ConfigReader {
   /// A list of strings each in `allowed` (empty allowed = any).
   std::vector<std::string> Choices(const std::string& key, std::vector<std::string> fallback,
                                    std::initializer_list<const char*> allowed);
-  /// A path, resolved against the config file's folder when relative.
+  /// A path, resolved against the config file's folder when relative. An empty fallback is
+  /// recorded as null (~), which reads back as absent.
   std::string Path(const std::string& key, const std::string& fallback);
   std::string Path(const std::string& key);  ///< required
   /// A list of numbers each in [min, max] (empty when absent).

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/bounds_check.h"
+
 namespace nbv::hw {
 namespace {
 
@@ -34,15 +36,7 @@ class HwBackend final : public Backend {
 void HwBackendOptions::Validate() const {
   base.Validate();
   camera.Validate();
-  auto bad = [](const char* field, double value, const char* allowed) {
-    std::ostringstream os;
-    os << "hw." << field << " = " << value << " is invalid: " << allowed;
-    throw std::invalid_argument(os.str());
-  };
-  if (!(camera_height_m > 0 && camera_height_m < 3)) bad("camera_height_m", camera_height_m, "must be in (0, 3) m");
-  if (!(std::abs(camera_pitch_down_rad) < M_PI / 2)) {
-    bad("camera_pitch_down_rad", camera_pitch_down_rad, "must be in (-pi/2, pi/2)");
-  }
+  ThrowUnlessInBounds(*this, "hw.");
 }
 
 Eigen::Isometry3d HwBackendOptions::X_BC() const {

@@ -4,6 +4,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/bounds_check.h"
+#include "nbv/core/check.h"
+
 namespace nbv::sim {
 namespace {
 
@@ -47,36 +50,22 @@ OperatorKind ParseOperatorKind(const std::string& text) {
 }
 
 void OperatorOptions::Validate(double ring_radius_m, double robot_max_angular_speed_radps) const {
-  RequireNonNegative("operator_policy.walk_speed_sigma_mps", walk_speed_sigma_mps);
-  RequireNonNegative("operator_policy.walk_yaw_rate_sigma_radps", walk_yaw_rate_sigma_radps);
-  RequirePositive("operator_policy.change_period_s", change_period_s);
-  RequireNonNegative("operator_policy.max_offset_m", max_offset_m);
+  ThrowUnlessInBounds(*this, "SimOptions: operator_policy.");
   if (max_offset_m >= ring_radius_m) {
     Bad("operator_policy.max_offset_m", max_offset_m,
         "below ring_radius_m (" + std::to_string(ring_radius_m) + ")");
   }
-  RequirePositive("operator_policy.max_turn_rate_radps", max_turn_rate_radps);
   if (kind == OperatorKind::kAdversarial && max_turn_rate_radps >= robot_max_angular_speed_radps) {
     Bad("operator_policy.max_turn_rate_radps", max_turn_rate_radps,
         "below the robot's angular speed on the ring, max_wheel_speed_mps / ring_radius_m = " +
             std::to_string(robot_max_angular_speed_radps) + " rad/s, so the robot can win");
   }
-  RequireNonNegative("operator_policy.dead_band_rad", dead_band_rad);
-  if (kind == OperatorKind::kScripted && waypoints_path.empty()) {
-    throw std::invalid_argument(
-        "SimOptions: operator_policy.waypoints_path is empty; the scripted operator needs a "
-        "waypoint file");
-  }
+  NBV_THROW_UNLESS(kind != OperatorKind::kScripted || !waypoints_path.empty(),
+                   "SimOptions: operator_policy.waypoints_path is empty; the scripted operator "
+                   "needs a waypoint file");
 }
 
-void OdometryNoiseOptions::Validate() const {
-  RequireNonNegative("odometry.slip_mean", slip_mean);
-  if (slip_mean > 0.5) Bad("odometry.slip_mean", slip_mean, "in [0, 0.5]");
-  RequireNonNegative("odometry.slip_sigma", slip_sigma);
-  RequirePositive("odometry.slip_period_s", slip_period_s);
-  RequireNonNegative("odometry.encoder_sigma_m_per_sqrt_m", encoder_sigma_m_per_sqrt_m);
-  RequireNonNegative("odometry.scale_sigma", scale_sigma);
-}
+void OdometryNoiseOptions::Validate() const { ThrowUnlessInBounds(*this, "SimOptions: odometry."); }
 
 void SimOptions::Validate() const {
   if (model_set.models.empty()) {
@@ -88,42 +77,26 @@ void SimOptions::Validate() const {
     Bad("true_model_index", true_model_index,
         "in [0, " + std::to_string(model_set.models.size() - 1) + "]");
   }
-  if (!X_TO.matrix().allFinite()) {
-    throw std::invalid_argument("SimOptions: X_TO is not finite");
-  }
-  RequireFinite("base_position_W.x", base_position_W.x());
-  RequireFinite("base_position_W.y", base_position_W.y());
-  RequireFinite("base_yaw_rad", base_yaw_rad);
-  RequirePositive("base_height_m", base_height_m);
-  RequirePositive("base_radius_m", base_radius_m);
+  NBV_THROW_UNLESS(X_TO.matrix().allFinite(), "SimOptions: X_TO is not finite");
+  // The scene's fields, each in the range its Serialize gives (odometry and operator too).
+  ThrowUnlessInBounds(*this, "SimOptions: ");
+  NBV_THROW_UNLESS(base_position_W.allFinite(),
+                   "SimOptions: base_position_W = (" << base_position_W.transpose()
+                                                     << ") must be finite");
   RequirePositive("ring_radius_m", ring_radius_m);
   if (base_position_W.norm() + base_radius_m >= ring_radius_m - 0.15) {
     Bad("base_radius_m", base_radius_m,
         "such that |base_position_W| + base_radius_m stays 0.15 m inside ring_radius_m (" +
             std::to_string(ring_radius_m) + " m)");
   }
-  RequireFinite("robot_start_angle_rad", robot_start_angle_rad);
   if (calibration.size.area() > 0) calibration.Validate();
-  RequirePositive("camera_height_m", camera_height_m);
-  RequireFinite("camera_pitch_down_rad", camera_pitch_down_rad);
-  if (std::abs(camera_pitch_down_rad) > 1.2) {
-    Bad("camera_pitch_down_rad", camera_pitch_down_rad, "within [-1.2, 1.2] rad");
-  }
   RequirePositive("camera_rate_hz", camera_rate_hz);
-  RequireNonNegative("pixel_noise_sigma", pixel_noise_sigma);
-  RequirePositive("physics_step_s", physics_step_s);
-  if (physics_step_s > 0.02) Bad("physics_step_s", physics_step_s, "<= 0.02 s");
   if (1.0 / camera_rate_hz < physics_step_s) {
     Bad("camera_rate_hz", camera_rate_hz, "at most 1 / physics_step_s");
   }
-  RequirePositive("control_period_s", control_period_s);
   if (control_period_s < physics_step_s) {
     Bad("control_period_s", control_period_s, ">= physics_step_s");
   }
-  RequirePositive("max_wheel_speed_mps", max_wheel_speed_mps);
-  RequirePositive("axle_length_m", axle_length_m);
-  RequirePositive("wheel_radius_m", wheel_radius_m);
-  odometry.Validate();
   operator_policy.Validate(ring_radius_m, max_wheel_speed_mps / ring_radius_m);
   if ((operator_policy.kind == OperatorKind::kRandomWalk ||
        (operator_policy.kind == OperatorKind::kAdversarial &&

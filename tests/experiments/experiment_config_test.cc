@@ -6,8 +6,11 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+
+#include "nbv/core/training.h"
 
 namespace nbv::experiments {
 namespace {
@@ -138,6 +141,98 @@ TEST_F(ExperimentConfigTest, BadModelSetIsReportedThroughTheConfig) {
 TEST_F(ExperimentConfigTest, ScriptedOperatorNeedsWaypoints) {
   const std::string e = Error("true_model: a\nsim: {operator: {policy: scripted}}\n");
   EXPECT_NE(e.find("waypoints"), std::string::npos) << e;
+}
+
+// The shipped paper config resolves to the values the paper's run used (the loader reads
+// every section through the structs' Serialize; before, each key was read by hand).
+TEST(ExperimentConfigPaper, PaperBox4ResolvesToThePaperRun) {
+  const ExperimentConfig c =
+      LoadExperimentConfig(std::string(NBV_SOURCE_DIR) + "/experiments/configs/paper_box4.yaml");
+  EXPECT_EQ(c.model_set.models[c.true_model].name, "box2");
+  EXPECT_EQ(c.planner.ring.num_positions, 36);
+  EXPECT_DOUBLE_EQ(c.planner.ring.speed_mps, 0.25);
+  EXPECT_EQ(c.planner.nbv.num_samples, 100);
+  EXPECT_EQ(c.planner.nbv.mode, NextBestViewPlannerOptions::Mode::kFast);
+  EXPECT_EQ(c.planner.tracker.filter.num_particles, 500);
+  EXPECT_EQ(c.planner.tracker.matcher.method, ModelMatcherOptions::Method::kBestBinFirst);
+  EXPECT_EQ(c.sim.operator_policy.kind, sim::OperatorKind::kAdversarial);
+  EXPECT_DOUBLE_EQ(c.sim.operator_policy.max_turn_rate_radps, 0.15);
+  EXPECT_DOUBLE_EQ(c.sim.base_yaw_rad, 3.14159);
+  EXPECT_DOUBLE_EQ(c.sim.camera_rate_hz, 5.0);
+  EXPECT_EQ(c.training.num_azimuths, 36);
+  EXPECT_EQ(c.training.distances_m, (std::vector<double>{0.85, 1.0, 1.15}));
+  ASSERT_EQ(c.training.heights_m.size(), 1u);
+  EXPECT_NEAR(c.training.heights_m[0], 0.22, 1e-12);
+  // The ring radius is the experiment's, and every struct that needs it has it.
+  EXPECT_DOUBLE_EQ(c.sim.ring_radius_m, c.ring_radius_m);
+  EXPECT_DOUBLE_EQ(c.planner.ring.ring_radius_m, c.ring_radius_m);
+  EXPECT_DOUBLE_EQ(c.hw.base.follower.ring_radius_m, c.ring_radius_m);
+  EXPECT_DOUBLE_EQ(c.hw.base.er1.metres_per_tick, 5.8351e-6);
+}
+
+// The resolved config written into a run directory is itself a config that loads to the
+// same values: it lists every field the Serialize lists, with the value in force.
+TEST_F(ExperimentConfigTest, ResolvedConfigLoadsToTheSameConfig) {
+  const ExperimentConfig c = LoadExperimentConfig(Write(
+      "true_model: b\nseed: 3\nplanner: {particles: 70, mode: reference}\n"
+      "sim: {operator: {policy: random_walk}, object: {position: [0.05, 0.0, 0]}}\n"
+      "training: {views: 12, features: {sift_sigma: 1.5}}\n"));
+  const fs::path resolved = dir_ / "resolved.yaml";
+  std::ofstream(resolved) << c.resolved_yaml;
+  const ExperimentConfig again = LoadExperimentConfig(resolved.string());
+  EXPECT_EQ(again.true_model, 1);
+  EXPECT_EQ(again.planner.tracker.filter.num_particles, 70);
+  EXPECT_EQ(again.planner.nbv.mode, NextBestViewPlannerOptions::Mode::kReference);
+  EXPECT_DOUBLE_EQ(again.sim.base_position_W.x(), 0.05);
+  EXPECT_EQ(TrainingFingerprint(again.training), TrainingFingerprint(c.training));
+  // Apart from its first line (the file it was resolved from), the same text.
+  auto body = [](const std::string& yaml) { return yaml.substr(yaml.find('\n')); };
+  EXPECT_EQ(body(again.resolved_yaml), body(c.resolved_yaml));
+}
+
+// Every training option is a key of training: (from TrainingOptions::Serialize), and
+// changes the fingerprint that decides when the database is retrained.
+TEST_F(ExperimentConfigTest, EveryTrainingOptionIsAKeyAndInTheFingerprint) {
+  const ExperimentConfig base = LoadExperimentConfig(Write("true_model: a\n"));
+  const ExperimentConfig c = LoadExperimentConfig(
+      Write("true_model: a\ntraining: {features: {min_correlation: 0.7}, "
+            "view_table_grid: {num_azimuth: 18}, share_features_across_models: false}\n"));
+  EXPECT_DOUBLE_EQ(c.training.features.min_correlation, 0.7);
+  EXPECT_EQ(c.training.view_table_grid.num_azimuth, 18);
+  EXPECT_FALSE(c.training.share_features_across_models);
+  EXPECT_NE(TrainingFingerprint(c.training), TrainingFingerprint(base.training));
+  const std::string e = Error("true_model: a\ntraining: {features: {sift_sgima: 1}}\n");
+  EXPECT_NE(e.find("training.features.sift_sgima"), std::string::npos) << e;
+}
+
+// One range per field: the bounds a struct's Serialize gives are what the loader reports
+// (with file, line and key) and what the struct's Validate enforces on its own.
+TEST_F(ExperimentConfigTest, ARangeIsCheckedByTheLoaderAndValidateAlike) {
+  const std::string e = Error("true_model: a\nsim:\n  robot: {camera_height_m: 5}\n");
+  EXPECT_NE(e.find("exp.yaml:4"), std::string::npos) << e;
+  EXPECT_NE(e.find("sim.robot.camera_height_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0.05, 3]"), std::string::npos) << e;
+  sim::SimOptions o = LoadExperimentConfig(Write("true_model: a\n")).sim;
+  o.camera_height_m = 5;
+  try {
+    o.Validate();
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& v) {
+    EXPECT_NE(std::string(v.what()).find("camera_height_m = 5 is out of range [0.05, 3]"),
+              std::string::npos)
+        << v.what();
+  }
+}
+
+// sim.operator lists every operator option, adversarial_position_walk included.
+TEST_F(ExperimentConfigTest, OperatorKeysComeFromTheOperatorOptions) {
+  const ExperimentConfig c = LoadExperimentConfig(
+      Write("true_model: a\nsim: {operator: {policy: adversarial, adversarial_position_walk: true, "
+            "max_offset_m: 0.1}}\n"));
+  EXPECT_TRUE(c.sim.operator_policy.adversarial_position_walk);
+  const std::string e = Error("true_model: a\nsim: {operator: {policy: lazy}}\n");
+  EXPECT_NE(e.find("'lazy'"), std::string::npos) << e;
+  EXPECT_NE(e.find("random_walk"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,7 @@
 #include "nbv/core/backend.h"
 #include "nbv/core/model_set.h"
 #include "nbv/core/multi_model_tracker.h"
+#include "nbv/core/name_value.h"
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/stereo_calibration.h"
 #include "nbv/core/training.h"
@@ -22,7 +24,8 @@ inline constexpr const char* kPlannerKinds[] = {"information_gain", "random", "f
                                                 "greedy"};
 
 /// planner: — how the agent decides where to look next, and the recognition state it
-/// decides on. Fields map onto the option structs of core (see LoadExperimentConfig).
+/// decides on. One flat section over the option structs of core; Serialize names each
+/// key and the core field it sets.
 struct PlannerConfig {
   std::string kind = "information_gain";
   /// Planners a sweep compares (each model true, each of these deciding).
@@ -30,9 +33,66 @@ struct PlannerConfig {
   double fixed_sweep_step_rad = 1.0471975511965976;  ///< fixed_sweep: pi/3 per decision
   double identify_threshold = 0.95;  ///< P(true) at which a model counts as identified
   int settle_frames = 2;             ///< frames to take in after an action before planning
-  RingActionSpaceOptions ring;       ///< candidates, speed, action cost (X_BC from backend)
+  /// Candidates, speed (0.25 m/s in a config), action cost (X_BC from the backend).
+  RingActionSpaceOptions ring = [] {
+    RingActionSpaceOptions r;
+    r.speed_mps = 0.25;
+    return r;
+  }();
   NextBestViewPlannerOptions nbv;    ///< Monte Carlo samples, reference/fast mode, seed
   MultiModelTrackerOptions tracker;  ///< particles, noise, matcher, probability floor
+
+  /// The `planner:` keys (name_value.h) and what a config may ask for.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    const Choices kinds{
+        std::vector<std::string>(std::begin(kPlannerKinds), std::end(kPlannerKinds))};
+    a->Visit(NBV_NVP(kind), kinds);
+    a->Visit(NBV_NVP(compare), kinds);
+    a->Visit(NBV_NVP(fixed_sweep_step_rad), Bounds{1e-3, 2 * 3.14159265358979323846});
+    a->Visit(NBV_NVP(identify_threshold), Bounds{0.5, 1.0});
+    a->Visit(NBV_NVP(settle_frames), Bounds{0, 1000});
+    // Action space (Sec. IV-A: a discrete set of positions along the ring).
+    a->Visit(MakeNameValue("candidates", &ring.num_positions), Bounds{1, 3600});
+    a->Visit(MakeNameValue("speed_mps", &ring.speed_mps), Bounds{0.01, 0.5});
+    a->Visit(MakeNameValue("action_cost_lambda", &ring.cost_per_m), Bounds{0.0, 1e6});
+    a->Visit(MakeNameValue("include_current", &ring.include_current));
+    // F2 (Eq. 16-19).
+    a->Visit(MakeNameValue("monte_carlo_samples", &nbv.num_samples), Bounds{1, 1000000});
+    a->Visit(MakeNameValue("mode", &nbv.mode),
+             EnumNames<NextBestViewPlannerOptions::Mode>{
+                 {{"fast", NextBestViewPlannerOptions::Mode::kFast},
+                  {"reference", NextBestViewPlannerOptions::Mode::kReference}}});
+    // Pose filters (Eq. 11-13) and measurement model.
+    PoseFilterOptions& f = tracker.filter;
+    a->Visit(MakeNameValue("particles", &f.num_particles), Bounds{1, 10000000});
+    a->Visit(MakeNameValue("motion_sigma_per_sqrt_s", &f.motion_sigma_per_sqrt_s),
+             Bounds{0.0, 10.0});
+    a->Visit(MakeNameValue("init_spread", &f.init_spread), Bounds{0.0, 10.0});
+    a->Visit(MakeNameValue("reinitialize_when_lost", &f.reinitialize_when_lost));
+    a->Visit(MakeNameValue("regularize_resampling", &f.regularize));
+    // How much independent evidence a frame carries (EvidenceWeightOptions) and the
+    // random-walk intensity estimated from the tracked motion (MotionNoiseEstimator).
+    EvidenceWeightOptions& ev = tracker.evidence;
+    a->Visit(MakeNameValue("evidence_weighting", &ev.enabled));
+    a->Visit(MakeNameValue("frame_position_sigma_m", &ev.frame_position_sigma_m),
+             Bounds{1e-6, 1.0});
+    a->Visit(MakeNameValue("view_correlation_angle_rad", &ev.view_correlation_angle_rad),
+             Bounds{1e-4, 3.14159265358979323846});
+    a->Visit(MakeNameValue("view_correlation_time_s", &ev.view_correlation_time_s),
+             Bounds{1e-3, 1e6});
+    a->Visit(MakeNameValue("adapt_motion_noise", &tracker.adapt_motion_noise));
+    MeasurementModelOptions& m = tracker.measurement;
+    a->Visit(MakeNameValue("outlier_probability", &m.outlier_probability), Bounds{0.0, 0.99});
+    a->Visit(MakeNameValue("model_point_sigma_m", &m.model_point_sigma_m), Bounds{0.0, 1.0});
+    a->Visit(MakeNameValue("negative_information", &m.negative_information));
+    a->Visit(MakeNameValue("matcher", &tracker.matcher.method),
+             EnumNames<ModelMatcherOptions::Method>{
+                 {{"best_bin_first", ModelMatcherOptions::Method::kBestBinFirst},
+                  {"brute_force", ModelMatcherOptions::Method::kBruteForce}}});
+    a->Visit(MakeNameValue("matcher_checks", &tracker.matcher.max_checks), Bounds{1, 1000000});
+    a->Visit(MakeNameValue("probability_floor", &tracker.probability_floor), Bounds{0.0, 0.1});
+  }
 };
 
 /// A whole experiment, loaded from one YAML file (experiments/configs/*.yaml). The same
@@ -61,11 +121,22 @@ struct ExperimentConfig {
     double object_height_m = 0.10;  ///< O above the floor on the real rig (turntable top, m)
     double speed_mps = 0.15;        ///< along the ring between training views (m/s)
     int settle_frames = 3;          ///< frames grabbed after each drive before the view
+
+    /// The `hw.training:` keys.
+    template <typename Archive>
+    void Serialize(Archive* a) {
+      a->Visit(NBV_NVP(object_height_m), Bounds{0.0, 3.0});
+      a->Visit(NBV_NVP(speed_mps), Bounds{0.01, 0.5});
+      a->Visit(NBV_NVP(settle_frames), Bounds{0, 1000});
+    }
   } hw_training;
 };
 
 /// Loads `path`, applying each "dotted.key=value" of `overrides` first (as `nbv run --set`),
-/// and validates everything. Relative paths resolve against the config file's folder.
+/// and validates everything. Each section is read through its struct's Serialize
+/// (name_value.h): planner: PlannerConfig, sim: sim::SimOptions, training: TrainingOptions,
+/// hw: hw::HwBackendOptions and HwTraining; the bounds listed there are the ranges.
+/// Relative paths resolve against the config file's folder.
 /// Throws std::runtime_error naming the file, line, key, bad value and what is allowed.
 ExperimentConfig LoadExperimentConfig(const std::string& path,
                                       const std::vector<std::string>& overrides = {});

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "nbv/core/model_set.h"
+#include "nbv/core/name_value.h"
 #include "nbv/core/stereo_calibration.h"
 
 namespace nbv::sim {
@@ -50,6 +51,25 @@ struct OperatorOptions {
   /// waypoints and holds the last one.
   std::string waypoints_path;
 
+  /// The config's `sim.operator` section (name_value.h); its bounds are the ranges
+  /// Validate checks.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(MakeNameValue("policy", &kind),
+             EnumNames<OperatorKind>{{{"static", OperatorKind::kStatic},
+                                      {"random_walk", OperatorKind::kRandomWalk},
+                                      {"adversarial", OperatorKind::kAdversarial},
+                                      {"scripted", OperatorKind::kScripted}}});
+    a->Visit(NBV_NVP(walk_speed_sigma_mps), Bounds{0.0, 5.0});
+    a->Visit(NBV_NVP(walk_yaw_rate_sigma_radps), Bounds{0.0, 10.0});
+    a->Visit(NBV_NVP(change_period_s), Bounds{1e-3, 1e4});
+    a->Visit(NBV_NVP(max_offset_m), Bounds{0.0, 10.0});
+    a->Visit(NBV_NVP(max_turn_rate_radps), Bounds{1e-6, 10.0});
+    a->Visit(NBV_NVP(dead_band_rad), Bounds{0.0, 3.14159265358979323846});
+    a->Visit(NBV_NVP(adversarial_position_walk));
+    a->Visit(MakeNameValue("waypoints", &waypoints_path), IsPath{});
+  }
+
   /// Throws std::invalid_argument naming the field and value (`ring_radius_m` and the
   /// robot's angular speed bound the offset and the adversarial turn rate).
   void Validate(double ring_radius_m, double robot_max_angular_speed_radps) const;
@@ -67,6 +87,16 @@ struct OdometryNoiseOptions {
   double slip_period_s = 0.5;
   double encoder_sigma_m_per_sqrt_m = 0.002;
   double scale_sigma = 0.002;
+
+  /// The config's `sim.odometry` section; its bounds are the ranges Validate checks.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(slip_mean), Bounds{0.0, 0.5});
+    a->Visit(NBV_NVP(slip_sigma), Bounds{0.0, 0.5});
+    a->Visit(NBV_NVP(slip_period_s), Bounds{1e-3, 1e4});
+    a->Visit(NBV_NVP(encoder_sigma_m_per_sqrt_m), Bounds{0.0, 1.0});
+    a->Visit(NBV_NVP(scale_sigma), Bounds{0.0, 0.5});
+  }
 
   void Validate() const;  ///< throws std::invalid_argument naming the field and value
 };
@@ -119,6 +149,38 @@ struct SimOptions {
   OdometryNoiseOptions odometry;
   OperatorOptions operator_policy;
   std::uint64_t seed = 1;  ///< seeds every random draw of the trial
+
+  /// The config's `sim:` section (name_value.h): the scene (object, robot, operator,
+  /// odometry, noise, steps). Its bounds are the ranges Validate checks. The model set,
+  /// true model, seed, ring, camera and calibration are the experiment's own keys
+  /// (top level, `ring:`, `camera:`), shared by every backend; the experiment config
+  /// copies them in (ShareExperimentValues in experiments/src/experiment_config.cc).
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Section("object", [this](auto* o) {
+      // [x, y, z] of the base's centre; z is the ground's (0), not read.
+      Eigen::Vector3d position(base_position_W.x(), base_position_W.y(), 0.0);
+      o->Visit(MakeNameValue("position", &position));
+      base_position_W = position.head<2>();
+      o->Visit(MakeNameValue("yaw_rad", &base_yaw_rad), Bounds{-1e6, 1e6});
+      o->Visit(NBV_NVP(base_height_m), Bounds{1e-3, 2.0});
+      o->Visit(NBV_NVP(base_radius_m), Bounds{0.01, 2.0});
+    });
+    a->Section("robot", [this](auto* r) {
+      r->Visit(MakeNameValue("start_angle_rad", &robot_start_angle_rad), Bounds{-1e6, 1e6});
+      r->Visit(NBV_NVP(camera_height_m), Bounds{0.05, 3.0});
+      r->Visit(NBV_NVP(camera_pitch_down_rad), Bounds{-1.2, 1.2});
+      r->Visit(NBV_NVP(follow_true_pose));
+      r->Visit(NBV_NVP(max_wheel_speed_mps), Bounds{0.01, 5.0});
+      r->Visit(NBV_NVP(axle_length_m), Bounds{0.05, 2.0});
+      r->Visit(NBV_NVP(wheel_radius_m), Bounds{0.005, 1.0});
+    });
+    a->Visit(MakeNameValue("operator", &operator_policy));
+    a->Visit(NBV_NVP(odometry));
+    a->Visit(NBV_NVP(pixel_noise_sigma), Bounds{0.0, 100.0});
+    a->Visit(NBV_NVP(physics_step_s), Bounds{1e-4, 0.02});
+    a->Visit(NBV_NVP(control_period_s), Bounds{1e-3, 1.0});
+  }
 
   /// Throws std::invalid_argument naming the bad field and value.
   void Validate() const;
