@@ -14,7 +14,8 @@ void AddDoctorCommand(CLI::App& app, int& status);
 void AddRunCommand(CLI::App& app, int& status);
 /// `nbv sweep CONFIG --trials N [--jobs J] [--shard K/N] [--out DIR]` (sweep_command.cc).
 void AddSweepCommand(CLI::App& app, int& status);
-/// `nbv render CONFIG --out DIR [--frames N]` (render_command.cc).
+/// `nbv render CONFIG --out DIR [--frames N] [--set k=v]... [--drive-to RAD [--speed MPS]]`:
+/// the scene of an experiment config (render_command.cc).
 void AddRenderCommand(CLI::App& app, int& status);
 /// `nbv features --left L --right R [--calib C] --out F.csv` (features_command.cc).
 void AddFeaturesCommand(CLI::App& app, int& status);

@@ -1,38 +1,15 @@
-// nbv render CONFIG --out DIR [--frames N]: runs the simulated scene of CONFIG's `sim:`
-// section and writes, per frame, the left/right PNGs (with pixel noise, as the agent sees
-// them), the true depth and segmentation of the left view, and the true poses.
-//
-// CONFIG (YAML; other top-level sections are ignored). Its `sim:` schema is this command's
-// own, not the experiment config's (`nbv run`), so an experiment config is refused
-// (missing 'sim.model_set'); reading both with one loader is left open (issue #6 notes):
-//
-//   sim:
-//     model_set: ../assets/models/box4/models.yaml   # relative to CONFIG, required
-//     true_model: box2            # name or index (default 0)
-//     seed: 1
-//     ring_radius: 1.0            # m
-//     robot_start_angle: 0.0      # rad
-//     calibration: path.yaml      # default: BumbleBee2 320x240
-//     camera_height: 0.32         # m
-//     camera_pitch_down: 0.0      # rad
-//     camera_rate: 15             # Hz
-//     pixel_noise_sigma: 2.0
-//     physics_step: 0.0041667     # s
-//     control_period: 0.05        # s
-//     follow_true_pose: false
-//     object_yaw: 0.0             # yaw of O on the turntable (rad)
-//     base: {position: [0, 0], yaw: 0, height: 0.10, radius: 0.25}
-//     odometry: {slip_mean: 0.01, slip_sigma: 0.005, slip_period: 0.5,
-//                encoder_sigma: 0.002, scale_sigma: 0.002}
-//     operator: {policy: adversarial, max_turn_rate: 0.2, dead_band: 0.05,
-//                walk_speed_sigma: 0.02, walk_yaw_rate_sigma: 0.1, change_period: 1.0,
-//                max_offset: 0.15, position_walk: false, waypoints: path.txt}
-//   render:                       # optional
-//     action: {target_angle: 1.0, speed: 0.3}   # the robot drives while frames are taken
+// nbv render CONFIG --out DIR [--frames N] [--set k=v]... [--drive-to RAD --speed MPS]:
+// runs the simulated scene of the experiment config CONFIG (the file `nbv run`, `train`
+// and `sweep` read: the model set, true_model, seed, camera, ring and `sim:` section) and
+// writes, per frame, the left/right PNGs (with pixel noise, as the agent sees them), the
+// true depth and segmentation of the left view, and the true poses. The scene is always
+// simulated, whatever the config's backend. --drive-to makes the robot drive along the
+// ring to that angle while the frames are taken.
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -42,7 +19,7 @@
 #include "../src/yaml_errors.h"
 #include "commands.h"
 #include "nbv/core/ring_follower.h"
-#include "nbv/experiments/model_set_yaml.h"
+#include "nbv/experiments/experiment_config.h"
 #include "nbv/sim/sim_backend.h"
 
 namespace nbv::cli {
@@ -50,142 +27,41 @@ namespace {
 namespace fs = std::filesystem;
 namespace y = nbv::experiments::internal;
 
-template <typename T>
-void Optional(const std::string& path, const YAML::Node& map, const std::string& where,
-              const char* key, T* value) {
-  if (map[key]) *value = y::Get<T>(path, map, where, key);
-}
-
-fs::path Relative(const fs::path& config, const std::string& file) {
-  const fs::path p(file);
-  return p.is_absolute() ? p : (config.parent_path() / p).lexically_normal();
-}
-
-struct RenderConfig {
-  sim::SimOptions sim;
-  bool drive = false;
-  double target_angle_rad = 0.0;
-  double speed_mps = 0.0;
+struct RenderRequest {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string out_dir;
+  int frames = 1;
+  std::optional<double> drive_to_rad;  ///< ring angle to drive to while rendering
+  double speed_mps = 0.3;
 };
 
-RenderConfig LoadRenderConfig(const std::string& path) {
+// Before the experiment config, nbv render read a `sim:` section of its own (sim.model_set,
+// sim.true_model, ..., render.action). Such a file gets an error saying what to write now,
+// instead of "missing required key 'models'".
+void RefuseOldRenderConfig(const std::string& path) {
   const YAML::Node root = y::LoadYamlFile(path);
-  const fs::path config = fs::absolute(path);
-  if (!root.IsMap() || !root["sim"]) y::Fail(path, root, "missing section 'sim'");
-  const YAML::Node s = root["sim"];
-  y::RequireKeys(path, s, "sim", {"model_set"},
-                 {"model_set", "true_model", "seed", "ring_radius", "robot_start_angle",
-                  "calibration", "camera_height", "camera_pitch_down", "camera_rate",
-                  "pixel_noise_sigma", "physics_step", "control_period", "follow_true_pose",
-                  "object_yaw", "base", "odometry", "operator"});
-  RenderConfig out;
-  sim::SimOptions& o = out.sim;
-  o.model_set = experiments::LoadModelSet(
-      Relative(config, y::Get<std::string>(path, s, "sim", "model_set")).string());
-  if (s["true_model"]) {
-    const std::string name = y::Get<std::string>(path, s, "sim", "true_model");
-    bool found = false;
-    for (size_t i = 0; i < o.model_set.models.size(); ++i) {
-      if (o.model_set.models[i].name == name || std::to_string(i) == name) {
-        o.true_model_index = static_cast<int>(i);
-        found = true;
-      }
-    }
-    if (!found) {
-      y::Fail(path, s["true_model"], "sim.true_model '" + name +
-                                         "' is neither a model name nor an index of the set");
-    }
+  if (!root.IsMap()) return;
+  const char* now =
+      "nbv render now reads an experiment config, the file nbv run reads (e.g. "
+      "experiments/configs/paper_box4.yaml): write 'models: SET.yaml' and 'true_model: NAME' "
+      "at the top level, the scene under sim.object / sim.robot / sim.operator / "
+      "sim.odometry, the ring under ring.radius_m and the camera under camera.calibration / "
+      "camera.rate_hz; instead of render.action use --drive-to RAD --speed MPS";
+  const YAML::Node sim = root["sim"];
+  if (sim && sim.IsMap() && sim["model_set"]) {
+    y::Fail(path, sim["model_set"], std::string("'sim.model_set' is an old render config: ") + now);
   }
-  if (s["seed"]) {
-    const int seed = y::Get<int>(path, s, "sim", "seed");
-    if (seed < 0) y::Fail(path, s["seed"], "sim.seed must be >= 0");
-    o.seed = static_cast<std::uint64_t>(seed);
+  if (root["render"]) {
+    y::Fail(path, root["render"], std::string("'render:' is an old render config: ") + now);
   }
-  Optional(path, s, "sim", "ring_radius", &o.ring_radius_m);
-  Optional(path, s, "sim", "robot_start_angle", &o.robot_start_angle_rad);
-  if (s["calibration"]) {
-    o.calibration_path =
-        Relative(config, y::Get<std::string>(path, s, "sim", "calibration")).string();
-  }
-  Optional(path, s, "sim", "camera_height", &o.camera_height_m);
-  Optional(path, s, "sim", "camera_pitch_down", &o.camera_pitch_down_rad);
-  Optional(path, s, "sim", "camera_rate", &o.camera_rate_hz);
-  Optional(path, s, "sim", "pixel_noise_sigma", &o.pixel_noise_sigma);
-  Optional(path, s, "sim", "physics_step", &o.physics_step_s);
-  Optional(path, s, "sim", "control_period", &o.control_period_s);
-  Optional(path, s, "sim", "follow_true_pose", &o.follow_true_pose);
-  if (s["object_yaw"]) {
-    const double yaw = y::Get<double>(path, s, "sim", "object_yaw");
-    o.X_TO = Eigen::Isometry3d(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-  }
-  if (const YAML::Node b = s["base"]) {
-    y::RequireKeys(path, b, "sim.base", {}, {"position", "yaw", "height", "radius"});
-    if (b["position"]) {
-      if (!b["position"].IsSequence() || b["position"].size() != 2) {
-        y::Fail(path, b["position"], "sim.base.position must be a list of 2 numbers [x, y]");
-      }
-      for (int k = 0; k < 2; ++k) {
-        try {
-          o.base_position_W[k] = b["position"][k].as<double>();
-        } catch (const YAML::Exception&) {
-          y::Fail(path, b["position"][k], "sim.base.position[" + std::to_string(k) +
-                                              "] must be a number");
-        }
-      }
-    }
-    Optional(path, b, "sim.base", "yaw", &o.base_yaw_rad);
-    Optional(path, b, "sim.base", "height", &o.base_height_m);
-    Optional(path, b, "sim.base", "radius", &o.base_radius_m);
-  }
-  if (const YAML::Node d = s["odometry"]) {
-    y::RequireKeys(path, d, "sim.odometry", {},
-                   {"slip_mean", "slip_sigma", "slip_period", "encoder_sigma", "scale_sigma"});
-    Optional(path, d, "sim.odometry", "slip_mean", &o.odometry.slip_mean);
-    Optional(path, d, "sim.odometry", "slip_sigma", &o.odometry.slip_sigma);
-    Optional(path, d, "sim.odometry", "slip_period", &o.odometry.slip_period_s);
-    Optional(path, d, "sim.odometry", "encoder_sigma", &o.odometry.encoder_sigma_m_per_sqrt_m);
-    Optional(path, d, "sim.odometry", "scale_sigma", &o.odometry.scale_sigma);
-  }
-  if (const YAML::Node p = s["operator"]) {
-    y::RequireKeys(path, p, "sim.operator", {},
-                   {"policy", "walk_speed_sigma", "walk_yaw_rate_sigma", "change_period",
-                    "max_offset", "max_turn_rate", "dead_band", "position_walk", "waypoints"});
-    sim::OperatorOptions& op = o.operator_policy;
-    if (p["policy"]) {
-      try {
-        op.kind = sim::ParseOperatorKind(y::Get<std::string>(path, p, "sim.operator", "policy"));
-      } catch (const std::invalid_argument& e) {
-        y::Fail(path, p["policy"], std::string("sim.operator.policy: ") + e.what());
-      }
-    }
-    Optional(path, p, "sim.operator", "walk_speed_sigma", &op.walk_speed_sigma_mps);
-    Optional(path, p, "sim.operator", "walk_yaw_rate_sigma", &op.walk_yaw_rate_sigma_radps);
-    Optional(path, p, "sim.operator", "change_period", &op.change_period_s);
-    Optional(path, p, "sim.operator", "max_offset", &op.max_offset_m);
-    Optional(path, p, "sim.operator", "max_turn_rate", &op.max_turn_rate_radps);
-    Optional(path, p, "sim.operator", "dead_band", &op.dead_band_rad);
-    Optional(path, p, "sim.operator", "position_walk", &op.adversarial_position_walk);
-    if (p["waypoints"]) {
-      op.waypoints_path =
-          Relative(config, y::Get<std::string>(path, p, "sim.operator", "waypoints")).string();
-    }
-  }
-  if (const YAML::Node r = root["render"]) {
-    y::RequireKeys(path, r, "render", {}, {"action"});
-    if (const YAML::Node a = r["action"]) {
-      y::RequireKeys(path, a, "render.action", {"target_angle", "speed"},
-                     {"target_angle", "speed"});
-      out.drive = true;
-      out.target_angle_rad = y::Get<double>(path, a, "render.action", "target_angle");
-      out.speed_mps = y::Get<double>(path, a, "render.action", "speed");
-    }
-  }
-  try {
-    o.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
-  return out;
+}
+
+experiments::ExperimentConfig LoadSceneConfig(const RenderRequest& request) {
+  RefuseOldRenderConfig(request.config_path);
+  std::vector<std::string> overrides = request.overrides;
+  overrides.push_back("backend=sim");  // render always simulates: sim: is checked in full
+  return experiments::LoadExperimentConfig(request.config_path, overrides);
 }
 
 std::string PoseColumns(const Eigen::Isometry3d& X) {
@@ -202,13 +78,16 @@ void Write(const fs::path& file, const cv::Mat& image) {
   }
 }
 
-int RunRender(const std::string& config_path, const std::string& out_dir, int frames) {
-  const RenderConfig config = LoadRenderConfig(config_path);
+int RunRender(const RenderRequest& request) {
+  const experiments::ExperimentConfig config = LoadSceneConfig(request);
+  const std::string& config_path = request.config_path;
+  const std::string& out_dir = request.out_dir;
+  const int frames = request.frames;
   sim::SimBackend backend(config.sim);
-  if (config.drive) {
+  if (request.drive_to_rad) {
     backend.base().Execute(MakeRingAction(backend.base().GetOdometry().ring_angle_rad,
-                                          config.target_angle_rad, config.speed_mps,
-                                          config.sim.ring_radius_m));
+                                          *request.drive_to_rad, request.speed_mps,
+                                          config.ring_radius_m));
   }
   const fs::path out(out_dir);
   std::error_code ec;
@@ -265,16 +144,24 @@ int RunRender(const std::string& config_path, const std::string& out_dir, int fr
 void AddRenderCommand(CLI::App& app, int& status) {
   CLI::App* sub = app.add_subcommand(
       "render", "Render a simulated scene's stereo frames, depth, labels and true poses");
-  auto config = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
-  auto frames = std::make_shared<int>(1);
-  sub->add_option("config", *config, "YAML config with a 'sim:' section")->required();
-  sub->add_option("--out", *out, "output directory")->required();
-  sub->add_option("--frames", *frames, "number of frames (each 1 / camera_rate s apart)")
+  auto request = std::make_shared<RenderRequest>();
+  auto drive_to = std::make_shared<double>(0.0);
+  sub->add_option("config", request->config_path,
+                  "experiment config (YAML), as for nbv run")->required();
+  sub->add_option("--out", request->out_dir, "output directory")->required();
+  sub->add_option("--frames", request->frames,
+                  "number of frames (each 1 / camera.rate_hz s apart)")
       ->check(CLI::Range(1, 100000));
-  sub->callback([config, out, frames, &status] {
+  sub->add_option("--set", request->overrides,
+                  "override a config key: dotted.key=value (repeatable)");
+  CLI::Option* drive = sub->add_option(
+      "--drive-to", *drive_to, "drive along the ring to this angle (rad) while rendering");
+  sub->add_option("--speed", request->speed_mps, "speed of that drive (m/s)")
+      ->check(CLI::Range(0.01, 5.0));
+  sub->callback([request, drive_to, drive, &status] {
     try {
-      status = RunRender(*config, *out, *frames);
+      if (drive->count() > 0) request->drive_to_rad = *drive_to;
+      status = RunRender(*request);
     } catch (const std::exception& e) {
       std::cerr << "nbv render: error: " << e.what() << "\n";
       status = 1;

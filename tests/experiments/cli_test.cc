@@ -4,6 +4,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "run_command.h"
@@ -23,6 +24,11 @@ TEST(NbvCli, DoctorSucceedsAndReportsOffscreenGl) {
   EXPECT_NE(r.output.find("libdc1394"), std::string::npos) << r.output;
 }
 
+// An experiment config of the box4 set (calibration and everything else default).
+std::string Box4Config(const std::string& body) {
+  return "models: " + std::string(NBV_SOURCE_DIR) + "/assets/models/box4/models.yaml\n" + body;
+}
+
 // nbv render: a box4 scene with the robot driving; every frame's files and true poses.
 TEST(NbvCli, RenderWritesStereoDepthLabelsAndPosesPerFrame) {
   namespace fs = std::filesystem;
@@ -30,11 +36,11 @@ TEST(NbvCli, RenderWritesStereoDepthLabelsAndPosesPerFrame) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "scene.yaml")
-      << "sim:\n  model_set: " << NBV_SOURCE_DIR << "/assets/models/box4/models.yaml\n"
-      << "  true_model: box3\n  operator: {policy: random_walk}\n"
-      << "render:\n  action: {target_angle: 0.5, speed: 0.3}\n";
+      << Box4Config(
+             "true_model: box3\ncamera: {rate_hz: 15}\nsim:\n  operator: {policy: random_walk}\n");
   const auto r = RunCommand(std::string(NBV_EXE) + " render " + (dir / "scene.yaml").string() +
-                            " --out " + (dir / "out").string() + " --frames 3");
+                            " --out " + (dir / "out").string() +
+                            " --frames 3 --drive-to 0.5 --speed 0.3");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (int i = 0; i < 3; ++i) {
     const std::string n = "000" + std::to_string(i);
@@ -60,18 +66,54 @@ TEST(NbvCli, RenderWritesStereoDepthLabelsAndPosesPerFrame) {
   EXPECT_EQ(lines, 4);  // header + 3 frames
 }
 
+// The paper's experiment config drives nbv render as it drives nbv run: the stereo pair,
+// depth and labels of the paper scene (box2 at the ring centre, the robot on the 1 m ring).
+TEST(NbvCli, RenderTakesTheExperimentConfig) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "nbv_cli_render_paper";
+  fs::remove_all(out);
+  const auto r = RunCommand(std::string(NBV_EXE) + " render " + NBV_SOURCE_DIR +
+                            "/experiments/configs/paper_box4.yaml --out " + out.string() +
+                            " --frames 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("box2"), std::string::npos) << r.output;
+  for (const char* n : {"0000", "0001"}) {
+    const std::string tag = std::string(" frame ") + n;
+    for (const char* side : {"left_", "right_"}) {
+      const cv::Mat image = cv::imread((out / (side + std::string(n) + ".png")).string());
+      ASSERT_EQ(image.size(), cv::Size(320, 240)) << side << tag;
+      cv::Scalar mean, sigma;
+      cv::meanStdDev(image, mean, sigma);
+      EXPECT_GT(sigma[0], 5.0) << side << tag << ": a flat image, not a scene";
+    }
+    const cv::Mat depth =
+        cv::imread((out / ("depth_mm_" + std::string(n) + ".png")).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat labels =
+        cv::imread((out / ("labels_" + std::string(n) + ".png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(depth.size(), cv::Size(320, 240)) << tag;
+    ASSERT_EQ(depth.type(), CV_16U) << tag;
+    ASSERT_EQ(labels.size(), cv::Size(320, 240)) << tag;
+    ASSERT_EQ(labels.type(), CV_8U) << tag;
+    // The object in the middle of the view, nearer than the 1 m ring centre.
+    EXPECT_EQ(labels.at<uchar>(120, 160), 1) << tag;
+    EXPECT_GT(cv::countNonZero(labels == 1), 1000) << tag;
+    EXPECT_NEAR(depth.at<unsigned short>(120, 160), 850, 100) << tag;
+  }
+}
+
 TEST(NbvCli, RenderIsByteIdenticalAcrossProcesses) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "nbv_cli_render_twice";
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "scene.yaml")
-      << "sim:\n  model_set: " << NBV_SOURCE_DIR << "/assets/models/box4/models.yaml\n"
-      << "  seed: 5\n  operator: {policy: random_walk}\n"
-      << "render:\n  action: {target_angle: -0.5, speed: 0.3}\n";
+      << Box4Config(
+             "true_model: box1\nseed: 5\ncamera: {rate_hz: 15}\n"
+             "sim:\n  operator: {policy: random_walk}\n");
   for (const char* out : {"a", "b"}) {
     const auto r = RunCommand(std::string(NBV_EXE) + " render " + (dir / "scene.yaml").string() +
-                              " --out " + (dir / out).string() + " --frames 2");
+                              " --out " + (dir / out).string() +
+                              " --frames 2 --drive-to -0.5 --speed 0.3");
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   auto bytes = [](const fs::path& p) {
@@ -89,14 +131,28 @@ TEST(NbvCli, RenderWithABadConfigNamesFileAndLine) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "nbv_cli_render_bad";
   fs::create_directories(dir);
-  std::ofstream(dir / "bad.yaml")
-      << "sim:\n  model_set: " << NBV_SOURCE_DIR << "/assets/models/box4/models.yaml\n"
-      << "  ring_radius: wide\n";
+  std::ofstream(dir / "bad.yaml") << Box4Config("true_model: box1\nring:\n  radius_m: wide\n");
   const auto r = RunCommand(std::string(NBV_EXE) + " render " + (dir / "bad.yaml").string() +
                             " --out " + (dir / "out").string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find((dir / "bad.yaml").string() + ":3"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("ring_radius"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find((dir / "bad.yaml").string() + ":4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ring.radius_m"), std::string::npos) << r.output;
+}
+
+// A render config of the old schema (its own sim.model_set) is told what to write now.
+TEST(NbvCli, RenderWithAnOldRenderConfigSaysWhatToWriteNow) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "nbv_cli_render_old";
+  fs::create_directories(dir);
+  std::ofstream(dir / "old.yaml")
+      << "sim:\n  model_set: " << NBV_SOURCE_DIR << "/assets/models/box4/models.yaml\n"
+      << "  true_model: box3\n";
+  const auto r = RunCommand(std::string(NBV_EXE) + " render " + (dir / "old.yaml").string() +
+                            " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find((dir / "old.yaml").string() + ":2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("experiment config"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("models: SET.yaml"), std::string::npos) << r.output;
 }
 
 TEST(NbvCli, NoSubcommandIsAnError) {
