@@ -353,7 +353,9 @@ std::string TrainingFingerprint(const TrainingOptions& options) {
   TrainingOptions o = options;
   internal::FingerprintArchive archive;
   o.Serialize(&archive);
-  const std::string bytes = "v" + std::to_string(kTrainingAlgorithmVersion) + archive.text();
+  std::ostringstream text;
+  text << "v" << kTrainingAlgorithmVersion << archive.text();
+  const std::string bytes = text.str();
   std::ostringstream hex;
   hex << std::hex << std::setw(16) << std::setfill('0')
       << internal::Fnv1a64(bytes.data(), bytes.size());

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
 #include "nbv/core/training.h"
 
@@ -13,12 +14,6 @@
 
 namespace nbv {
 namespace {
-
-[[noreturn]] void BadOption(const std::string& field, double value, const std::string& allowed) {
-  std::ostringstream os;
-  os << "TrainingOptions." << field << " = " << value << " is invalid: " << allowed;
-  throw std::invalid_argument(os.str());
-}
 
 float DescriptorDistance(const float* a, const float* b, int n) {
   float sum = 0.0f;
@@ -59,29 +54,13 @@ struct Track {
 }  // namespace
 
 void TrainingOptions::Validate() const {
-  if (distances_m.empty()) BadOption("distances_m (count)", 0, "needs at least one distance");
-  for (double d : distances_m) {
-    if (!(d > 0) || !std::isfinite(d)) BadOption("distances_m[]", d, "must be finite and > 0");
-  }
-  if (heights_m.empty()) BadOption("heights_m (count)", 0, "needs at least one height");
-  for (double h : heights_m) {
-    if (!std::isfinite(h)) BadOption("heights_m[]", h, "must be finite");
-  }
-  if (num_azimuths < 1) BadOption("num_azimuths", num_azimuths, "must be >= 1");
-  if (!std::isfinite(first_azimuth_rad)) BadOption("first_azimuth_rad", first_azimuth_rad, "must be finite");
-  if (!(std::abs(pitch_down_rad) < M_PI / 2 - 1e-3))
-    BadOption("pitch_down_rad", pitch_down_rad, "must be within (-pi/2, pi/2)");
-  if (!(bounding_box_margin_m >= 0) || !std::isfinite(bounding_box_margin_m))
-    BadOption("bounding_box_margin_m", bounding_box_margin_m, "must be finite and >= 0");
-  if (!(merge_distance_m > 0) || !std::isfinite(merge_distance_m))
-    BadOption("merge_distance_m", merge_distance_m, "must be finite and > 0");
-  if (!(merge_descriptor_distance > 0))
-    BadOption("merge_descriptor_distance", merge_descriptor_distance, "must be > 0");
-  if (min_views_per_feature < 1) BadOption("min_views_per_feature", min_views_per_feature, "must be >= 1");
-  for (int k = 0; k < 3; ++k) {
-    if (!(default_sigma_C[k] > 0) || !std::isfinite(default_sigma_C[k]))
-      BadOption("default_sigma_C[" + std::to_string(k) + "]", default_sigma_C[k], "must be finite and > 0");
-  }
+  NBV_THROW_UNLESS(!distances_m.empty(),
+                   "TrainingOptions: distances_m needs at least one distance");
+  NBV_THROW_UNLESS(!heights_m.empty(), "TrainingOptions: heights_m needs at least one height");
+  ThrowUnlessInBounds(*this, "TrainingOptions: ");
+  NBV_THROW_UNLESS(default_sigma_C.allFinite() && (default_sigma_C.array() > 0).all(),
+                   "TrainingOptions: default_sigma_C = (" << default_sigma_C.transpose()
+                                                          << ") must be finite and > 0");
   features.Validate();
   view_table_grid.Validate();
 }

@@ -16,18 +16,6 @@ namespace {
   throw std::invalid_argument(os.str());
 }
 
-void RequirePositive(const std::string& field, double value) {
-  if (!(value > 0) || !std::isfinite(value)) Bad(field, value, "> 0 and finite");
-}
-
-void RequireNonNegative(const std::string& field, double value) {
-  if (!(value >= 0) || !std::isfinite(value)) Bad(field, value, ">= 0 and finite");
-}
-
-void RequireFinite(const std::string& field, double value) {
-  if (!std::isfinite(value)) Bad(field, value, "finite");
-}
-
 }  // namespace
 
 std::string ToString(OperatorKind kind) {
@@ -83,14 +71,16 @@ void SimOptions::Validate() const {
   NBV_THROW_UNLESS(base_position_W.allFinite(),
                    "SimOptions: base_position_W = (" << base_position_W.transpose()
                                                      << ") must be finite");
-  RequirePositive("ring_radius_m", ring_radius_m);
+  NBV_THROW_UNLESS(ring_radius_m > 0 && std::isfinite(ring_radius_m),
+                   "SimOptions: ring_radius_m = " << ring_radius_m << ", must be > 0 and finite");
   if (base_position_W.norm() + base_radius_m >= ring_radius_m - 0.15) {
     Bad("base_radius_m", base_radius_m,
         "such that |base_position_W| + base_radius_m stays 0.15 m inside ring_radius_m (" +
             std::to_string(ring_radius_m) + " m)");
   }
   if (calibration.size.area() > 0) calibration.Validate();
-  RequirePositive("camera_rate_hz", camera_rate_hz);
+  NBV_THROW_UNLESS(camera_rate_hz > 0 && std::isfinite(camera_rate_hz),
+                   "SimOptions: camera_rate_hz = " << camera_rate_hz << ", must be > 0 and finite");
   if (1.0 / camera_rate_hz < physics_step_s) {
     Bad("camera_rate_hz", camera_rate_hz, "at most 1 / physics_step_s");
   }

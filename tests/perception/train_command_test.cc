@@ -58,7 +58,8 @@ TEST_F(TrainCommand, BadOptionIsNamed) {
   const auto r = RunCommand(Nbv("--models " + models_ + " --out " + (dir_ / "x.nbvdb").string() +
                                 " --azimuths 0"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("num_azimuths"), std::string::npos) << r.output;
+  // Named as TrainingOptions::Serialize names it: the config key training.views.
+  EXPECT_NE(r.output.find("views = 0 is out of range [1, 3600]"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -86,13 +86,13 @@ struct TrainingOptions {
     return g;
   }
 
-  /// Visits every field with its name (name_value.h): the config's `training:` section
-  /// (bounds: what a config may ask for) and the training fingerprint are made from this
-  /// list, so a field added here is part of both.
+  /// Visits every field with its name (name_value.h): the config's `training:` section,
+  /// the training fingerprint and the ranges Validate checks are made from this list, so a
+  /// field added here is part of all three.
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit(NBV_NVP(distances_m), Bounds{0.2, 20.0});
-    a->Visit(NBV_NVP(heights_m), Bounds{-3.0, 3.0});
+    a->Visit(NBV_NVP(heights_m), Bounds{-10.0, 10.0});
     a->Visit(MakeNameValue("views", &num_azimuths), Bounds{1, 3600});
     a->Visit(NBV_NVP(first_azimuth_rad), Bounds{-1e6, 1e6});
     a->Visit(NBV_NVP(pitch_down_rad), Bounds{-1.5, 1.5});
@@ -107,7 +107,9 @@ struct TrainingOptions {
     a->Visit(NBV_NVP(default_sigma_C));
   }
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// Throws std::invalid_argument naming the field and value: outside the Bounds Serialize
+  /// lists, an empty list of distances or heights, a non-positive default_sigma_C, bad
+  /// features or view_table_grid.
   void Validate() const;
   int num_views() const {
     return static_cast<int>(distances_m.size() * heights_m.size()) * num_azimuths;
