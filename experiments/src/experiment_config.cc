@@ -78,7 +78,7 @@ void ReadTrueModel(ConfigReader& r, ExperimentConfig& c) {
 
 // training: — the views default to the ring: distances around the ring radius, the
 // camera's height above the object's bottom face (the object stands on the turntable).
-void ReadTraining(ConfigReader r, ExperimentConfig& c) {
+void ReadTraining(ConfigReader& r, ExperimentConfig& c) {
   TrainingOptions& t = c.training;
   const double R = c.ring_radius_m;
   // Three rings in simulation, where the camera flies; on hardware the robot cannot leave
@@ -87,11 +87,11 @@ void ReadTraining(ConfigReader r, ExperimentConfig& c) {
                                                 : std::vector<double>{R - 0.15, R, R + 0.15};
   t.heights_m = {c.sim.camera_height_m - c.sim.base_height_m};
   t.pitch_down_rad = c.sim.camera_pitch_down_rad;
-  YamlReadArchive::Read(r, &t);
+  YamlReadArchive::Read(r.Sub("training"), &t);
   try {
-    t.Validate();
+    t.Validate();  // the checks across fields, and features: / view_table_grid: ranges
   } catch (const std::invalid_argument& e) {
-    r.Fail("views", e.what());
+    r.Fail("training", e.what());
   }
 }
 
@@ -169,7 +169,7 @@ ExperimentConfig LoadExperimentConfig(const std::string& path,
   ReadTrueModel(r, c);
   // Backend sections: each used only by its backend, but read (and checked for typos) always.
   YamlReadArchive::Read(r.Sub("sim"), &c.sim);
-  ReadTraining(r.Sub("training"), c);
+  ReadTraining(r, c);
   ReadHw(r.Sub("hw"), c);
   YamlReadArchive(&r).Section("replay", [&c](auto* rep) {
     rep->Visit(MakeNameValue("dir", &c.replay_dir), IsPath{});

@@ -201,8 +201,12 @@ TEST_F(ExperimentConfigTest, EveryTrainingOptionIsAKeyAndInTheFingerprint) {
   EXPECT_EQ(c.training.view_table_grid.num_azimuth, 18);
   EXPECT_FALSE(c.training.share_features_across_models);
   EXPECT_NE(TrainingFingerprint(c.training), TrainingFingerprint(base.training));
-  const std::string e = Error("true_model: a\ntraining: {features: {sift_sgima: 1}}\n");
+  std::string e = Error("true_model: a\ntraining: {features: {sift_sgima: 1}}\n");
   EXPECT_NE(e.find("training.features.sift_sgima"), std::string::npos) << e;
+  // A range its struct's Validate owns is reported at the section, naming the field.
+  e = Error("true_model: a\ntraining: {features: {ratio: 2}}\n");
+  EXPECT_NE(e.find("key 'training'"), std::string::npos) << e;
+  EXPECT_NE(e.find("ratio"), std::string::npos) << e;
 }
 
 // One range per field: the bounds a struct's Serialize gives are what the loader reports
