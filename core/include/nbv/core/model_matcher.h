@@ -7,6 +7,7 @@
 
 #include "nbv/core/measurement.h"
 #include "nbv/core/model_database.h"
+#include "nbv/core/name_value.h"
 
 namespace nbv {
 
@@ -29,6 +30,17 @@ struct ModelMatcherOptions {
   unsigned int seed = 42;     ///< seeds FLANN's tree construction (reproducible trees)
   /// A model feature may be matched by at most one measured feature (the closest).
   bool unique_model_features = true;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(method), EnumNames<Method>{{{"best_bin_first", Method::kBestBinFirst},
+                                                 {"brute_force", Method::kBruteForce}}});
+    a->Visit(NBV_NVP(max_checks), Bounds{1, 1000000});
+    a->Visit(NBV_NVP(ratio), Bounds{1e-6, 1.0});
+    a->Visit(NBV_NVP(max_distance), Bounds{1e-6, 1e30});
+    a->Visit(NBV_NVP(seed));
+    a->Visit(NBV_NVP(unique_model_features));
+  }
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;

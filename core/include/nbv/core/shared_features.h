@@ -2,6 +2,7 @@
 
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_matcher.h"
+#include "nbv/core/name_value.h"
 
 namespace nbv {
 
@@ -13,6 +14,12 @@ struct SharedFeatureOptions {
   /// Matched features are one feature only when their points in O are at most this far
   /// apart (m), > 0.
   double max_point_distance_m = 0.015;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(matcher));
+    a->Visit(NBV_NVP(max_point_distance_m), Bounds{1e-6, 1.0});
+  }
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;
