@@ -2,7 +2,7 @@ nbv_add_test(NAME stereo_calibration_test SOURCES stereo_calibration_test.cc
              LIBS nbv::core nbv_test_common LABELS unit)
 nbv_add_test(NAME paper_scenario_test SOURCES paper_scenario_test.cc
              LIBS nbv::core nbv_test_common LABELS unit)
-foreach(name pose6 model_belief view_table model_database)
+foreach(name pose6 pose_algebra model_belief view_table model_database)
   nbv_add_test(NAME ${name}_test SOURCES ${name}_test.cc LIBS nbv::core nbv_test_common LABELS unit)
 endforeach()
 nbv_add_test(NAME model_matcher_test SOURCES model_matcher_test.cc LIBS nbv::core nbv_test_common LABELS unit)
