@@ -44,6 +44,8 @@ namespace nbv::internal {
 namespace {
 
 constexpr double kLn2 = 0.69314718055994530942;
+// A predicted point not yet computed (FastExpectedEntropy::PredictedPoint).
+constexpr double kNotComputed = std::numeric_limits<double>::infinity();
 
 Pose6 AddScaled(const Pose6& p, const Vector6d& sigma, const Vector6d& z) {
   Vector6d v = p.ToVector() + sigma.cwiseProduct(z);
@@ -273,140 +275,40 @@ FastExpectedEntropy::FastExpectedEntropy(const MultiModelTracker& state,
   }
 }
 
-double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& rng) const {
-  const MultiModelTracker& state = *state_;
-  const ModelDatabase& db = state.database();
-  const FeatureIdentities& ids = *identities_;
-  const int M = state.num_models();
-  if (sources_.empty() || source_weight_sum_ <= 0.0) return state.belief().EntropyBits();
-  const double horizon = PredictionHorizon(u, options_);
-  const Eigen::Isometry3d X_CW = u.X_WC.inverse();
-  const double log_c = state.filter(0).measurement_model().log_unmatched();
-  // The simulated frame's evidence exponent.
-  const int best = MostProbableInitializedModel(state);
-  const double kappa =
-      PlanningEvidenceExponent(state, u, best, best >= 0 ? mean_[best] : Pose6{});
-  const double s2_model = state.options().measurement.model_point_sigma_m *
-                          state.options().measurement.model_point_sigma_m;
-
-  // Per hypothesis model j (A2): pose at the mean of bel_k+1,j, its bin, baseline B_j and
-  // predicted points.
-  std::vector<Eigen::Isometry3d> X_CO(M);
-  std::vector<int> bin(M, 0);
-  std::vector<double> base(M);  // b_j = log p_j + B_j
+// The per-candidate state of Evaluate: model j's predicted pose, bin and baseline under
+// candidate u, and the caches its steps fill on first use.
+struct FastExpectedEntropy::Candidate {
+  double horizon = 0.0;
+  Eigen::Isometry3d X_CW = Eigen::Isometry3d::Identity();
+  double log_c = 0.0;   // log density of an unmatched (clutter) point
+  double kappa = 1.0;   // the simulated frame's evidence exponent
+  std::vector<Eigen::Isometry3d> X_CO;  // [model] pose at the mean of bel_k+1,j (A2)
+  std::vector<int> bin;                 // [model] its view-table bin
+  std::vector<double> base;             // [model] b_j = log p_j + B_j
   // Predicted points X_CO^j p_O, computed on first use (most are never needed).
-  constexpr double kNotComputed = std::numeric_limits<double>::infinity();
-  std::vector<std::vector<Eigen::Vector3d>> mu(M);
-  auto point = [&](int j, int g) -> const Eigen::Vector3d& {
-    Eigen::Vector3d& p = mu[j][g];
-    if (p.x() == kNotComputed) p = X_CO[j] * db.model(j).points_O[g];
-    return p;
-  };
-  for (int j = 0; j < M; ++j) {
-    base[j] = log_p_[j];
-    if (!initialized_[j]) continue;
-    X_CO[j] = X_CW * mean_[j].ToIsometry();
-    const MeasurementModel& mm = state.filter(j).measurement_model();
-    bin[j] = db.model(j).view_table.grid().BinOfRelativePose(X_CO[j]);
-    base[j] += kappa * mm.LogMissSum(bin[j]);
-    mu[j].assign(db.model(j).points_O.size(), Eigen::Vector3d::Constant(kNotComputed));
-  }
-  // Covariance inflation of model j's predicted points (A2): isotropic, position variance
-  // plus rotation variance times the squared lever arm, both after the random walk.
-  std::vector<double> inflate0(M, 0.0), inflate_rot(M, 0.0);
-  for (int j = 0; j < M; ++j) {
-    if (!initialized_[j]) continue;
-    const Vector6d step = StepSigma(state.filter(j).options(), horizon);
-    inflate0[j] = s2_model + var_position_[j] + step.head<3>().squaredNorm() / 3.0;
-    inflate_rot[j] = var_rotation_[j] + step.tail<3>().squaredNorm() / 3.0;
-  }
-  // Contribution (relative to clutter) of model j's feature g when D~ holds it at `p`
-  // with per-axis noise sigma (A3). Inputs first, so equal inputs can skip the logs.
-  struct DeltaInputs {
-    double hit_bonus;
-    Eigen::Vector3d variance;
-    Eigen::Vector3d d;
-    bool operator==(const DeltaInputs& o) const {
-      return hit_bonus == o.hit_bonus && variance == o.variance && d == o.d;
-    }
-  };
-  auto delta_inputs = [&](int j, int g, const Eigen::Vector3d& p, const Eigen::Vector3f& sigma) {
-    const double inflate = inflate0[j] + inflate_rot[j] * db.model(j).points_O[g].squaredNorm();
-    DeltaInputs in;
-    in.hit_bonus = state.filter(j).measurement_model().HitBonus(bin[j], g);
-    in.variance = sigma.cast<double>().cwiseAbs2() + Eigen::Vector3d::Constant(inflate);
-    in.d = p - point(j, g);
-    return in;
-  };
-  const MeasurementModel& mm0 = state.filter(0).measurement_model();
-  auto delta_of = [&](const DeltaInputs& in) {
-    double m2 = 0.0, log_det = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      m2 += in.d[k] * in.d[k] / in.variance[k];
-      log_det += std::log(in.variance[k]);
-    }
-    const double log_norm = -0.5 * (3.0 * std::log(2.0 * M_PI) + log_det);
-    // Every model shares the measurement options, so model 0's density serves all.
-    return mm0.LogMatchTerm(in.hit_bonus, m2, log_norm) - log_c;
-  };
-  auto delta = [&](int j, int g, const Eigen::Vector3d& p, const Eigen::Vector3f& sigma) {
-    return delta_of(delta_inputs(j, g, p, sigma));
-  };
-
-  // Precomputed sums over all hypotheses for the sparse entropy update (A5).
-  const double m0 = *std::max_element(base.begin(), base.end());
-  double Z0 = 0.0, S0 = 0.0;
-  for (int j = 0; j < M; ++j) {
-    const double e = std::exp(base[j] - m0);
-    Z0 += e;
-    S0 += e * (base[j] - m0);
-  }
-  const double H_base_nats = std::log(Z0) - S0 / Z0;
-
-  // Informative identities (A5): decided at the probability-weighted consensus point.
-  // informative[u]: -1 unknown, 0 no, 1 yes.
-  std::vector<signed char> informative(ids.num_identities(), -1);
+  std::vector<std::vector<Eigen::Vector3d>> mu;
+  // Isotropic covariance inflation of model j's predicted points (A2).
+  std::vector<double> inflate0, inflate_rot;
+  // Sums over all hypotheses for the sparse entropy update (A5).
+  double m0 = 0.0, Z0 = 0.0, S0 = 0.0, H_base_nats = 0.0;
+  // informative[identity]: -1 unknown, 0 no, 1 yes (A5).
+  std::vector<signed char> informative;
   int num_initialized = 0;
-  for (int j = 0; j < M; ++j) num_initialized += initialized_[j] ? 1 : 0;
-  auto is_informative = [&](int identity, const Eigen::Vector3f& sigma) -> bool {
-    signed char& flag = informative[identity];
-    if (flag >= 0) return flag == 1;
-    // Owners are listed in model order; an identity is uninformative only when every
-    // initialised model owns it exactly once and contributes the same.
-    const auto& owners = ids.owners[identity];
-    bool result = true;
-    if (static_cast<int>(owners.size()) == num_initialized) {
-      bool distinct_initialized = true;
-      Eigen::Vector3d consensus = Eigen::Vector3d::Zero();
-      double wsum = 0.0;
-      for (size_t k = 0; k < owners.size(); ++k) {
-        const int j = owners[k].first;
-        if (!initialized_[j] || (k > 0 && owners[k - 1].first == j)) {
-          distinct_initialized = false;
-          break;
-        }
-        consensus += p_[j] * point(j, owners[k].second);
-        wsum += p_[j];
-      }
-      if (distinct_initialized && wsum > 0.0) {
-        consensus /= wsum;
-        const DeltaInputs first = delta_inputs(owners[0].first, owners[0].second, consensus, sigma);
-        const double v0 = delta_of(first);
-        double lo = v0, hi = v0;
-        for (size_t k = 1; k < owners.size(); ++k) {
-          const DeltaInputs in = delta_inputs(owners[k].first, owners[k].second, consensus, sigma);
-          if (in == first) continue;  // identical inputs, identical contribution
-          const double v = delta_of(in);
-          lo = std::min(lo, v);
-          hi = std::max(hi, v);
-        }
-        result = hi - lo > options_.fast_uninformative_tolerance_nats;
-      }
-    }
-    flag = result ? 1 : 0;
-    return result;
-  };
+};
 
+// Contribution inputs of model j's feature g when D~ holds it at a point (A3); equal inputs
+// give equal contributions, so they can skip the logs.
+struct FastExpectedEntropy::MatchInputs {
+  double hit_bonus;
+  Eigen::Vector3d variance;
+  Eigen::Vector3d d;
+  bool operator==(const MatchInputs& o) const {
+    return hit_bonus == o.hit_bonus && variance == o.variance && d == o.d;
+  }
+};
+
+// The informative entries of D~'s distribution at each pose sample of one source model.
+struct FastExpectedEntropy::SourceEntries {
   struct Touch {
     int model;
     double delta;
@@ -415,106 +317,270 @@ double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& 
     std::uint64_t threshold;  // detected when rng() < threshold, i.e. P_d * 2^64
     int begin, end;           // range in `touches`
   };
-  static_assert(std::mt19937_64::min() == 0 && std::mt19937_64::max() == ~0ull);
   struct EntryList {
     int bin = -1;
     std::vector<Entry> entries;
   };
-  std::vector<double> accum(M, 0.0);
-  std::vector<int> touched_list;
-  std::vector<char> touched(M, 0);
   std::vector<Touch> touches;
   std::vector<EntryList> lists;
-  std::vector<int> list_of_sample;
+  std::vector<int> list_of_sample;  // [sample] index into lists
+};
+
+// Per-draw scratch of the sparse entropy update, reused across sources.
+struct FastExpectedEntropy::Scratch {
+  explicit Scratch(int M) : accum(M, 0.0), touched(M, 0) {}
+  std::vector<double> accum;
+  std::vector<int> touched_list;
+  std::vector<char> touched;
+};
+
+static_assert(std::mt19937_64::min() == 0 && std::mt19937_64::max() == ~0ull);
+
+double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& rng) const {
+  if (sources_.empty() || source_weight_sum_ <= 0.0) return state_->belief().EntropyBits();
+  Candidate c = PredictHypotheses(u);
+  InflatePointCovariances(&c);
+  SumBaselines(&c);
+  SourceEntries entries;
+  Scratch scratch(state_->num_models());
   double H_plus = 0.0;
-  const int S = options_.fast_pose_samples;
   for (int i : sources_) {
-    const ModelEntry& mi = db.model(i);
-    const Vector6d step = StepSigma(state.filter(i).options(), horizon);
-    // The informative entries of D~'s distribution at each source pose sample; they
-    // depend on the pose only through its bin, so samples in one bin share one list.
-    touches.clear();
-    lists.clear();
-    list_of_sample.assign(S, -1);
-    for (int s = 0; s < S; ++s) {
-      const Pose6 x = AddScaled(pose_samples_[i][s], step, unit_noise_[i][s]);
-      const int b = mi.view_table.grid().BinOfRelativePose(X_CW * x.ToIsometry());
-      for (size_t l = 0; l < lists.size(); ++l) {
-        if (lists[l].bin == b) list_of_sample[s] = static_cast<int>(l);
-      }
-      if (list_of_sample[s] >= 0) continue;
-      list_of_sample[s] = static_cast<int>(lists.size());
-      EntryList list;
-      list.bin = b;
-      for (const ViewEntry& e : mi.view_table.Entries(b)) {
-        const int identity = ids.identity[i][e.feature];
-        if (!is_informative(identity, e.sigma_C)) continue;
-        const Eigen::Vector3d p_i = point(i, e.feature);
-        const double p = std::clamp(static_cast<double>(e.detect_probability), 0.0, 1.0);
-        const std::uint64_t threshold =
-            p >= 1.0 ? ~0ull : static_cast<std::uint64_t>(std::ldexp(p, 64));
-        Entry entry{threshold, static_cast<int>(touches.size()), 0};
-        for (const auto& [j, g] : ids.owners[identity]) {
-          if (!initialized_[j]) continue;
-          touches.push_back({j, kappa * delta(j, g, p_i, e.sigma_C)});
-        }
-        entry.end = static_cast<int>(touches.size());
-        list.entries.push_back(entry);
-      }
-      lists.push_back(std::move(list));
-    }
-    double G = 0.0;
-    for (int n = 0; n < options_.num_samples; ++n) {
-      const auto& list = lists[list_of_sample[n % S]].entries;
-      if (list.empty()) {
-        G += H_base_nats;
-        continue;
-      }
-      touched_list.clear();
-      for (const Entry& e : list) {
-        if (rng() >= e.threshold) continue;
-        for (int t = e.begin; t < e.end; ++t) {
-          const Touch& touch = touches[t];
-          if (!touched[touch.model]) {
-            touched[touch.model] = 1;
-            touched_list.push_back(touch.model);
-            accum[touch.model] = 0.0;
-          }
-          accum[touch.model] += touch.delta;
-        }
-      }
-      if (touched_list.empty()) {
-        G += H_base_nats;
-        continue;
-      }
-      double m = m0;
-      for (int j : touched_list) m = std::max(m, base[j] + accum[j]);
-      const double scale = std::exp(m0 - m);
-      double Z = Z0 * scale;
-      double Sm = scale * (S0 + (m0 - m) * Z0);
-      double removed = 0.0;
-      for (int j : touched_list) {
-        const double lb = base[j] - m, ll = base[j] + accum[j] - m;
-        const double eb = std::exp(lb), el = std::exp(ll);
-        Z += el - eb;
-        Sm += el * ll - eb * lb;
-        removed += eb;
-      }
-      double h;
-      if (Z < 1e-9 * removed || !(Z > 0.0)) {
-        // Cancellation would lose precision: recompute over every model.
-        std::vector<double> l(base);
-        for (int j : touched_list) l[j] += accum[j];
-        h = ModelBelief::EntropyBitsFromLog(l) * kLn2;
-      } else {
-        h = std::log(Z) - Sm / Z;
-      }
-      G += std::max(0.0, h);
-      for (int j : touched_list) touched[j] = 0;
-    }
-    H_plus += (G / options_.num_samples) * p_[i];
+    ListInformativeEntries(i, &c, &entries);
+    H_plus += SampleSourceEntropyNats(c, entries, &scratch, rng) * p_[i];
   }
   return H_plus / source_weight_sum_ / kLn2;
+}
+
+FastExpectedEntropy::Candidate FastExpectedEntropy::PredictHypotheses(
+    const CandidateAction& u) const {
+  const MultiModelTracker& state = *state_;
+  const ModelDatabase& db = state.database();
+  const int M = state.num_models();
+  Candidate c;
+  c.horizon = PredictionHorizon(u, options_);
+  c.X_CW = u.X_WC.inverse();
+  c.log_c = state.filter(0).measurement_model().log_unmatched();
+  const int best = MostProbableInitializedModel(state);
+  c.kappa = PlanningEvidenceExponent(state, u, best, best >= 0 ? mean_[best] : Pose6{});
+  // Per hypothesis model j (A2): pose at the mean of bel_k+1,j, its bin, baseline B_j.
+  c.X_CO.resize(M);
+  c.bin.assign(M, 0);
+  c.base.resize(M);
+  c.mu.resize(M);
+  for (int j = 0; j < M; ++j) {
+    c.base[j] = log_p_[j];
+    if (!initialized_[j]) continue;
+    c.X_CO[j] = c.X_CW * mean_[j].ToIsometry();
+    const MeasurementModel& mm = state.filter(j).measurement_model();
+    c.bin[j] = db.model(j).view_table.grid().BinOfRelativePose(c.X_CO[j]);
+    c.base[j] += c.kappa * mm.LogMissSum(c.bin[j]);
+    c.mu[j].assign(db.model(j).points_O.size(), Eigen::Vector3d::Constant(kNotComputed));
+  }
+  c.informative.assign(identities_->num_identities(), -1);
+  for (int j = 0; j < M; ++j) c.num_initialized += initialized_[j] ? 1 : 0;
+  return c;
+}
+
+void FastExpectedEntropy::InflatePointCovariances(Candidate* c) const {
+  // Isotropic: position variance plus rotation variance times the squared lever arm, both
+  // after the random walk (A2).
+  const MultiModelTracker& state = *state_;
+  const int M = state.num_models();
+  const double s2_model = state.options().measurement.model_point_sigma_m *
+                          state.options().measurement.model_point_sigma_m;
+  c->inflate0.assign(M, 0.0);
+  c->inflate_rot.assign(M, 0.0);
+  for (int j = 0; j < M; ++j) {
+    if (!initialized_[j]) continue;
+    const Vector6d step = StepSigma(state.filter(j).options(), c->horizon);
+    c->inflate0[j] = s2_model + var_position_[j] + step.head<3>().squaredNorm() / 3.0;
+    c->inflate_rot[j] = var_rotation_[j] + step.tail<3>().squaredNorm() / 3.0;
+  }
+}
+
+void FastExpectedEntropy::SumBaselines(Candidate* c) const {
+  const int M = state_->num_models();
+  c->m0 = *std::max_element(c->base.begin(), c->base.end());
+  c->Z0 = 0.0;
+  c->S0 = 0.0;
+  for (int j = 0; j < M; ++j) {
+    const double e = std::exp(c->base[j] - c->m0);
+    c->Z0 += e;
+    c->S0 += e * (c->base[j] - c->m0);
+  }
+  c->H_base_nats = std::log(c->Z0) - c->S0 / c->Z0;
+}
+
+const Eigen::Vector3d& FastExpectedEntropy::PredictedPoint(Candidate* c, int j, int g) const {
+  Eigen::Vector3d& p = c->mu[j][g];
+  if (p.x() == kNotComputed) p = c->X_CO[j] * state_->database().model(j).points_O[g];
+  return p;
+}
+
+FastExpectedEntropy::MatchInputs FastExpectedEntropy::MatchContributionInputs(
+    Candidate* c, int j, int g, const Eigen::Vector3d& p, const Eigen::Vector3f& sigma) const {
+  const double inflate =
+      c->inflate0[j] + c->inflate_rot[j] * state_->database().model(j).points_O[g].squaredNorm();
+  MatchInputs in;
+  in.hit_bonus = state_->filter(j).measurement_model().HitBonus(c->bin[j], g);
+  in.variance = sigma.cast<double>().cwiseAbs2() + Eigen::Vector3d::Constant(inflate);
+  in.d = p - PredictedPoint(c, j, g);
+  return in;
+}
+
+double FastExpectedEntropy::MatchContribution(const Candidate& c, const MatchInputs& in) const {
+  double m2 = 0.0, log_det = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    m2 += in.d[k] * in.d[k] / in.variance[k];
+    log_det += std::log(in.variance[k]);
+  }
+  const double log_norm = -0.5 * (3.0 * std::log(2.0 * M_PI) + log_det);
+  // Every model shares the measurement options, so model 0's density serves all.
+  return state_->filter(0).measurement_model().LogMatchTerm(in.hit_bonus, m2, log_norm) - c.log_c;
+}
+
+bool FastExpectedEntropy::IsInformative(Candidate* c, int identity,
+                                        const Eigen::Vector3f& sigma) const {
+  // Decided at the probability-weighted consensus point (A5).
+  signed char& flag = c->informative[identity];
+  if (flag >= 0) return flag == 1;
+  // Owners are listed in model order; an identity is uninformative only when every
+  // initialised model owns it exactly once and contributes the same.
+  const auto& owners = identities_->owners[identity];
+  bool result = true;
+  if (static_cast<int>(owners.size()) == c->num_initialized) {
+    bool distinct_initialized = true;
+    Eigen::Vector3d consensus = Eigen::Vector3d::Zero();
+    double wsum = 0.0;
+    for (size_t k = 0; k < owners.size(); ++k) {
+      const int j = owners[k].first;
+      if (!initialized_[j] || (k > 0 && owners[k - 1].first == j)) {
+        distinct_initialized = false;
+        break;
+      }
+      consensus += p_[j] * PredictedPoint(c, j, owners[k].second);
+      wsum += p_[j];
+    }
+    if (distinct_initialized && wsum > 0.0) {
+      consensus /= wsum;
+      const MatchInputs first =
+          MatchContributionInputs(c, owners[0].first, owners[0].second, consensus, sigma);
+      const double v0 = MatchContribution(*c, first);
+      double lo = v0, hi = v0;
+      for (size_t k = 1; k < owners.size(); ++k) {
+        const MatchInputs in =
+            MatchContributionInputs(c, owners[k].first, owners[k].second, consensus, sigma);
+        if (in == first) continue;  // identical inputs, identical contribution
+        const double v = MatchContribution(*c, in);
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      result = hi - lo > options_.fast_uninformative_tolerance_nats;
+    }
+  }
+  flag = result ? 1 : 0;
+  return result;
+}
+
+void FastExpectedEntropy::ListInformativeEntries(int i, Candidate* c, SourceEntries* out) const {
+  // They depend on the pose only through its bin, so samples in one bin share one list.
+  const MultiModelTracker& state = *state_;
+  const FeatureIdentities& ids = *identities_;
+  const ModelEntry& mi = state.database().model(i);
+  const int S = options_.fast_pose_samples;
+  const Vector6d step = StepSigma(state.filter(i).options(), c->horizon);
+  out->touches.clear();
+  out->lists.clear();
+  out->list_of_sample.assign(S, -1);
+  for (int s = 0; s < S; ++s) {
+    const Pose6 x = AddScaled(pose_samples_[i][s], step, unit_noise_[i][s]);
+    const int b = mi.view_table.grid().BinOfRelativePose(c->X_CW * x.ToIsometry());
+    for (size_t l = 0; l < out->lists.size(); ++l) {
+      if (out->lists[l].bin == b) out->list_of_sample[s] = static_cast<int>(l);
+    }
+    if (out->list_of_sample[s] >= 0) continue;
+    out->list_of_sample[s] = static_cast<int>(out->lists.size());
+    SourceEntries::EntryList list;
+    list.bin = b;
+    for (const ViewEntry& e : mi.view_table.Entries(b)) {
+      const int identity = ids.identity[i][e.feature];
+      if (!IsInformative(c, identity, e.sigma_C)) continue;
+      const Eigen::Vector3d p_i = PredictedPoint(c, i, e.feature);
+      const double p = std::clamp(static_cast<double>(e.detect_probability), 0.0, 1.0);
+      const std::uint64_t threshold =
+          p >= 1.0 ? ~0ull : static_cast<std::uint64_t>(std::ldexp(p, 64));
+      SourceEntries::Entry entry{threshold, static_cast<int>(out->touches.size()), 0};
+      for (const auto& [j, g] : ids.owners[identity]) {
+        if (!initialized_[j]) continue;
+        out->touches.push_back(
+            {j, c->kappa * MatchContribution(*c, MatchContributionInputs(c, j, g, p_i, e.sigma_C))});
+      }
+      entry.end = static_cast<int>(out->touches.size());
+      list.entries.push_back(entry);
+    }
+    out->lists.push_back(std::move(list));
+  }
+}
+
+double FastExpectedEntropy::SampleSourceEntropyNats(const Candidate& c,
+                                                    const SourceEntries& entries,
+                                                    Scratch* scratch, std::mt19937_64& rng) const {
+  // Lines 6-15 of F2 for one source: draw the detections of D~, update the posterior's
+  // entropy from the baseline sums in O(touched models) (A5).
+  const int S = options_.fast_pose_samples;
+  std::vector<double>& accum = scratch->accum;
+  std::vector<int>& touched_list = scratch->touched_list;
+  std::vector<char>& touched = scratch->touched;
+  double G = 0.0;
+  for (int n = 0; n < options_.num_samples; ++n) {
+    const auto& list = entries.lists[entries.list_of_sample[n % S]].entries;
+    if (list.empty()) {
+      G += c.H_base_nats;
+      continue;
+    }
+    touched_list.clear();
+    for (const SourceEntries::Entry& e : list) {
+      if (rng() >= e.threshold) continue;
+      for (int t = e.begin; t < e.end; ++t) {
+        const SourceEntries::Touch& touch = entries.touches[t];
+        if (!touched[touch.model]) {
+          touched[touch.model] = 1;
+          touched_list.push_back(touch.model);
+          accum[touch.model] = 0.0;
+        }
+        accum[touch.model] += touch.delta;
+      }
+    }
+    if (touched_list.empty()) {
+      G += c.H_base_nats;
+      continue;
+    }
+    double m = c.m0;
+    for (int j : touched_list) m = std::max(m, c.base[j] + accum[j]);
+    const double scale = std::exp(c.m0 - m);
+    double Z = c.Z0 * scale;
+    double Sm = scale * (c.S0 + (c.m0 - m) * c.Z0);
+    double removed = 0.0;
+    for (int j : touched_list) {
+      const double lb = c.base[j] - m, ll = c.base[j] + accum[j] - m;
+      const double eb = std::exp(lb), el = std::exp(ll);
+      Z += el - eb;
+      Sm += el * ll - eb * lb;
+      removed += eb;
+    }
+    double h;
+    if (Z < 1e-9 * removed || !(Z > 0.0)) {
+      // Cancellation would lose precision: recompute over every model.
+      std::vector<double> l(c.base);
+      for (int j : touched_list) l[j] += accum[j];
+      h = ModelBelief::EntropyBitsFromLog(l) * kLn2;
+    } else {
+      h = std::log(Z) - Sm / Z;
+    }
+    G += std::max(0.0, h);
+    for (int j : touched_list) touched[j] = 0;
+  }
+  return G / options_.num_samples;
 }
 
 }  // namespace nbv::internal

@@ -60,6 +60,34 @@ class FastExpectedEntropy {
   double Evaluate(const CandidateAction& u, std::mt19937_64& rng) const;
 
  private:
+  // Evaluate's steps, in order (expected_entropy.cc); the state of one candidate lives in
+  // a Candidate, the entries of one source model in a SourceEntries.
+  struct Candidate;
+  struct MatchInputs;
+  struct SourceEntries;
+  struct Scratch;
+  /// Model j's pose at the mean of bel_k+1,j under u, its bin and baseline b_j (A2).
+  Candidate PredictHypotheses(const CandidateAction& u) const;
+  /// The isotropic inflation of each model's predicted point covariances (A2).
+  void InflatePointCovariances(Candidate* c) const;
+  /// The sums over all hypotheses that the sparse entropy update starts from (A5).
+  void SumBaselines(Candidate* c) const;
+  /// Model j's predicted point g in C, cached in c.
+  const Eigen::Vector3d& PredictedPoint(Candidate* c, int j, int g) const;
+  /// The contribution (relative to clutter) of model j's feature g detected at p_C with
+  /// per-axis noise sigma (A3): its inputs, then its value.
+  MatchInputs MatchContributionInputs(Candidate* c, int j, int g, const Eigen::Vector3d& p_C,
+                                      const Eigen::Vector3f& sigma) const;
+  double MatchContribution(const Candidate& c, const MatchInputs& in) const;
+  /// Whether a feature identity changes the posterior (A5), cached in c.
+  bool IsInformative(Candidate* c, int identity, const Eigen::Vector3f& sigma) const;
+  /// D~'s informative entries at each pose sample of source model i (A4, A5).
+  void ListInformativeEntries(int i, Candidate* c, SourceEntries* out) const;
+  /// G / num_samples of F2 for one source (nats): the mean entropy of the posterior over
+  /// num_samples draws of D~.
+  double SampleSourceEntropyNats(const Candidate& c, const SourceEntries& entries,
+                                 Scratch* scratch, std::mt19937_64& rng) const;
+
   const MultiModelTracker* state_;
   const FeatureIdentities* identities_;
   NextBestViewPlannerOptions options_;
