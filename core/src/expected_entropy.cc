@@ -39,6 +39,7 @@
 
 #include "nbv/core/check.h"
 #include "nbv/core/model_belief.h"
+#include "nbv/core/pose_algebra.h"
 
 namespace nbv::internal {
 namespace {
@@ -47,13 +48,9 @@ constexpr double kLn2 = 0.69314718055994530942;
 // A predicted point not yet computed (FastExpectedEntropy::PredictedPoint).
 constexpr double kNotComputed = std::numeric_limits<double>::infinity();
 
-Pose6 AddScaled(const Pose6& p, const Vector6d& sigma, const Vector6d& z) {
-  Vector6d v = p.ToVector() + sigma.cwiseProduct(z);
-  Pose6 out = Pose6::FromVector(v);
-  out.alpha = WrapAngle(out.alpha);
-  out.beta = WrapAngle(out.beta);
-  out.gamma = WrapAngle(out.gamma);
-  return out;
+// p (+) (sigma .* z): the random walk of PoseFilter::RandomWalk with given unit noise z.
+Eigen::Isometry3d AddScaled(const Pose6& p, const Vector6d& sigma, const Vector6d& z) {
+  return PosePlus(p.ToIsometry(), sigma.cwiseProduct(z));
 }
 
 Vector6d StepSigma(const PoseFilterOptions& o, double horizon_s) {
@@ -493,8 +490,8 @@ void FastExpectedEntropy::ListInformativeEntries(int i, Candidate* c, SourceEntr
   out->lists.clear();
   out->list_of_sample.assign(S, -1);
   for (int s = 0; s < S; ++s) {
-    const Pose6 x = AddScaled(pose_samples_[i][s], step, unit_noise_[i][s]);
-    const int b = mi.view_table.grid().BinOfRelativePose(c->X_CW * x.ToIsometry());
+    const Eigen::Isometry3d X_WO = AddScaled(pose_samples_[i][s], step, unit_noise_[i][s]);
+    const int b = mi.view_table.grid().BinOfRelativePose(c->X_CW * X_WO);
     for (size_t l = 0; l < out->lists.size(); ++l) {
       if (out->lists[l].bin == b) out->list_of_sample[s] = static_cast<int>(l);
     }

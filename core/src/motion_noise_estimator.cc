@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/pose_algebra.h"
+
 namespace nbv {
 
 void MotionNoiseEstimatorOptions::Validate() const {
@@ -54,7 +56,7 @@ void MotionNoiseEstimator::Observe(double stamp_s, const Pose6& X_WO) {
   }
   if (base < 0) return;
   const double lag = stamp_s - history_[base].first;
-  const Eigen::Matrix<double, 6, 1> d = PoseDifference(X_WO, history_[base].second);
+  const Eigen::Matrix<double, 6, 1> d = PoseMinus(X_WO, history_[base].second);
   const Eigen::Matrix<double, 6, 1> rate_sq = d.cwiseAbs2() / lag;
   // Exponential average in time: an observation spaced dt after the last one has weight
   // 1 - exp(-dt / T); the first one sets the value.

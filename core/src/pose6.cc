@@ -72,11 +72,4 @@ double WrapAngle(double a) {
 
 double AngleDifference(double a, double b) { return WrapAngle(a - b); }
 
-Eigen::Matrix<double, 6, 1> PoseDifference(const Pose6& a, const Pose6& b) {
-  Eigen::Matrix<double, 6, 1> d;
-  d << a.x - b.x, a.y - b.y, a.z - b.z, AngleDifference(a.alpha, b.alpha),
-      AngleDifference(a.beta, b.beta), AngleDifference(a.gamma, b.gamma);
-  return d;
-}
-
 }  // namespace nbv

@@ -70,9 +70,9 @@ Pose6 PoseMean(const std::vector<Pose6>& poses, const std::vector<double>& weigh
   return Pose6::FromIsometry(X);
 }
 
-Matrix6d PoseCovariance(const std::vector<Pose6>& poses, const std::vector<double>& weights,
+Matrix6d PoseResidualCovariance(const std::vector<Pose6>& poses, const std::vector<double>& weights,
                         const Pose6& mean) {
-  NBV_DEMAND(poses.size() == weights.size(), "PoseCovariance: poses and weights differ in size");
+  NBV_DEMAND(poses.size() == weights.size(), "PoseResidualCovariance: poses and weights differ in size");
   const Eigen::Isometry3d M = mean.ToIsometry();
   Matrix6d cov = Matrix6d::Zero();
   double sum = 0.0;
@@ -81,7 +81,7 @@ Matrix6d PoseCovariance(const std::vector<Pose6>& poses, const std::vector<doubl
     cov += weights[i] * d * d.transpose();
     sum += weights[i];
   }
-  NBV_DEMAND(sum > 0.0, "PoseCovariance: the weights sum to 0");
+  NBV_DEMAND(sum > 0.0, "PoseResidualCovariance: the weights sum to 0");
   return cov / sum;
 }
 

@@ -23,46 +23,12 @@ void CheckVector(const char* field, const Vector6d& v) {
   }
 }
 
-// (x, y, z, alpha, beta, gamma) as a pose with its angles wrapped.
-Pose6 WrappedPose(const Vector6d& v) {
-  Pose6 out = Pose6::FromVector(v);
-  out.alpha = WrapAngle(out.alpha);
-  out.beta = WrapAngle(out.beta);
-  out.gamma = WrapAngle(out.gamma);
-  return out;
-}
-
+// p (+) tau with tau drawn from N(0, diag(sigma^2)) in the tangent space.
 Pose6 AddNoise(const Pose6& p, const Vector6d& sigma, std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
-  Vector6d v = p.ToVector();
-  for (int k = 0; k < 6; ++k) v[k] += sigma[k] * n(rng);
-  return WrappedPose(v);
-}
-
-// The weighted mean (angles by circular mean) and covariance (angle residuals wrapped) of
-// poses with normalised weights.
-Pose6 WeightedMean(const std::vector<Pose6>& particles, const std::vector<double>& weights) {
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Vector3d s = Eigen::Vector3d::Zero(), c = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < particles.size(); ++i) {
-    const Pose6& p = particles[i];
-    const double w = weights[i];
-    t += w * Eigen::Vector3d(p.x, p.y, p.z);
-    s += w * Eigen::Vector3d(std::sin(p.alpha), std::sin(p.beta), std::sin(p.gamma));
-    c += w * Eigen::Vector3d(std::cos(p.alpha), std::cos(p.beta), std::cos(p.gamma));
-  }
-  return Pose6{t.x(), t.y(), t.z(), std::atan2(s.x(), c.x()), std::atan2(s.y(), c.y()),
-               std::atan2(s.z(), c.z())};
-}
-
-Matrix6d WeightedCovariance(const std::vector<Pose6>& particles, const std::vector<double>& weights,
-                            const Pose6& mean) {
-  Matrix6d cov = Matrix6d::Zero();
-  for (size_t i = 0; i < particles.size(); ++i) {
-    const Vector6d d = PoseDifference(particles[i], mean);
-    cov += weights[i] * d * d.transpose();
-  }
-  return cov;
+  Vector6d tau;
+  for (int k = 0; k < 6; ++k) tau[k] = sigma[k] * n(rng);
+  return PosePlus(p, tau);
 }
 
 }  // namespace
@@ -105,7 +71,7 @@ void PoseFilter::Initialize(const Pose6& X_WO, const Vector6d& spread) {
   for (Pose6& p : particles_) p = AddNoise(X_WO, spread, rng_);
   // The hypothesis itself is kept as one particle: in 6-D a few hundred particles rarely
   // land as close to it as a good hypothesis already is.
-  particles_[0] = WrappedPose(X_WO.ToVector());
+  particles_[0] = Pose6::FromIsometry(X_WO.ToIsometry());
   initialized_ = true;
 }
 
@@ -131,8 +97,8 @@ void PoseFilter::Regularize(const std::vector<Pose6>& particles, const std::vect
   if (!options.regularize || particles.empty() || support->empty()) return;
   NBV_DEMAND(particles.size() == weights.size(), "Regularize: particles and weights differ in size");
   // Weighted mean and covariance before resampling.
-  const Pose6 mean = WeightedMean(particles, weights);
-  Matrix6d cov = WeightedCovariance(particles, weights, mean);
+  const Pose6 mean = PoseMean(particles, weights);
+  Matrix6d cov = PoseResidualCovariance(particles, weights, mean);
   cov += options.min_step_sigma.cwiseAbs2().asDiagonal();
   const Eigen::LLT<Matrix6d> llt(cov);
   if (llt.info() != Eigen::Success) return;
@@ -141,10 +107,11 @@ void PoseFilter::Regularize(const std::vector<Pose6>& particles, const std::vect
   const double h = std::pow(4.0 / (N * 8.0), 1.0 / 10.0);
   const double a = std::sqrt(1.0 - h * h);
   std::normal_distribution<double> normal(0.0, 1.0);
+  const Eigen::Isometry3d X_mean = mean.ToIsometry();
   for (Pose6& x : *support) {
     Vector6d z;
     for (int k = 0; k < 6; ++k) z[k] = normal(rng);
-    x = WrappedPose(mean.ToVector() + a * PoseDifference(x, mean) + h * (L * z));
+    x = Pose6::FromIsometry(PosePlus(X_mean, a * PoseMinus(x.ToIsometry(), X_mean) + h * (L * z)));
   }
 }
 
@@ -300,11 +267,11 @@ double PoseFilter::EffectiveSampleSize() const {
 
 Pose6 PoseFilter::Mean() const {
   NBV_DEMAND(initialized_, "PoseFilter::Mean on an uninitialised filter");
-  return WeightedMean(particles_, weights_);
+  return PoseMean(particles_, weights_);
 }
 
 Matrix6d PoseFilter::Covariance() const {
-  return WeightedCovariance(particles_, weights_, Mean());
+  return PoseResidualCovariance(particles_, weights_, Mean());
 }
 
 void PoseFilter::SetParticles(std::vector<Pose6> particles, std::vector<double> weights) {

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "nbv/core/pose6.h"
+#include "nbv/core/pose_algebra.h"
 #include "nbv/experiments/nees.h"
 
 namespace nbv::experiments {
@@ -111,7 +112,8 @@ void Consistency(const std::vector<FrameRecord>& frames, int true_model, RunSumm
     if (m.particles > 0) min_distinct = std::min(min_distinct, m.distinct_particles);
     const auto& ref = f.reference_X_WO ? f.reference_X_WO : f.true_X_WO;
     if (!ref) continue;
-    const PoseVector e = PoseDifference(Pose6::FromVector(m.mean_X_WO), Pose6::FromVector(*ref));
+    // In the covariance's tangent coordinates (PoseFilter::Covariance).
+    const PoseVector e = PoseMinus(Pose6::FromVector(m.mean_X_WO), Pose6::FromVector(*ref));
     nees_sum += Nees(e, m.covariance_X_WO);
     ++s->pose_nees_frames;
   }

@@ -57,7 +57,7 @@ Run Track(std::uint64_t seed, bool evidence_weighting, double object_sigma_xy,
     t.Update(m, X_WC);
     if (k >= 50 && k % 50 == 0) {
       const ModelEstimate e = t.Estimate(0);
-      const Vector6d err = PoseDifference(e.mean_X_WO, truth);
+      const Vector6d err = PoseMinus(e.mean_X_WO, truth);
       r.nees.push_back(err.dot(e.covariance.ldlt().solve(err)));
 
     }

@@ -45,7 +45,7 @@ TEST(MultiModelTracker, EveryModelHasAPoseEstimateAndProbabilityEachFrame) {
       EXPECT_GT(e.num_matches, 3);
       EXPECT_TRUE(std::isfinite(e.log_likelihood));
       EXPECT_GE(e.covariance.diagonal().minCoeff(), 0.0);
-      EXPECT_NEAR(PoseDifference(e.mean_X_WO, truth).head<3>().norm(), 0.0, 0.03) << "model " << i;
+      EXPECT_NEAR(PoseMinus(e.mean_X_WO, truth).head<3>().norm(), 0.0, 0.03) << "model " << i;
       sum += e.probability;
     }
     EXPECT_NEAR(sum, 1.0, 1e-12);

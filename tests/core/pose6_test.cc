@@ -46,10 +46,6 @@ TEST(Pose6, WrapAngleMapsIntoHalfOpenInterval) {
   EXPECT_NEAR(WrapAngle(-3 * M_PI / 2), M_PI / 2, 1e-12);
   EXPECT_NEAR(WrapAngle(0.25), 0.25, 0.0);
   EXPECT_NEAR(AngleDifference(3.1, -3.1), 6.2 - 2 * M_PI, 1e-12);
-  const Eigen::Matrix<double, 6, 1> d =
-      PoseDifference(Pose6{1, 2, 3, 3.1, 0, -3.1}, Pose6{0, 0, 0, -3.1, 0, 3.1});
-  EXPECT_NEAR(d[3], 6.2 - 2 * M_PI, 1e-12);
-  EXPECT_NEAR(d[5], -(6.2 - 2 * M_PI), 1e-12);
 }
 
 }  // namespace

@@ -142,7 +142,7 @@ TEST(PoseAlgebra, MeanAcrossTheYawCutIsTheMidpoint) {
   const Pose6 mean = PoseMean(poses, {1.0, 1.0});
   EXPECT_NEAR(mean.x, 2.0, kTight);
   EXPECT_NEAR(std::abs(mean.gamma), M_PI, kLoose);
-  const Matrix6d cov = PoseCovariance(poses, {0.5, 0.5}, mean);
+  const Matrix6d cov = PoseResidualCovariance(poses, {0.5, 0.5}, mean);
   EXPECT_NEAR(cov(0, 0), 1.0, kTight);
   EXPECT_NEAR(cov(5, 5), 0.01, kLoose);
   EXPECT_NEAR(cov(0, 5), 0.1, kLoose);
@@ -174,7 +174,7 @@ TEST(PoseAlgebra, MeanIsTheWeightedKarcherMean) {
   EXPECT_TRUE(CompareMatrices(residual / sum, Vector6d::Zero(), 1e-10));
   EXPECT_TRUE(CompareMatrices(mean.ToIsometry().translation(), t / sum, kTight));
   // The covariance is that of those residuals: its trace is their mean squared norm.
-  const Matrix6d cov = PoseCovariance(poses, weights, mean);
+  const Matrix6d cov = PoseResidualCovariance(poses, weights, mean);
   double msq = 0.0;
   for (size_t k = 0; k < poses.size(); ++k) msq += weights[k] * PoseMinus(poses[k], mean).squaredNorm();
   EXPECT_NEAR(cov.trace(), msq / sum, 1e-12);

@@ -100,7 +100,7 @@ TEST(PoseFilter, InitialisesItselfFromTheFirstMeasurement) {
   ASSERT_FALSE(f.initialized());
   f.Update(m, w.matcher.MatchModel(m, 1), Camera());
   ASSERT_TRUE(f.initialized());
-  const Vector6d err = PoseDifference(f.Mean(), truth);
+  const Vector6d err = PoseMinus(f.Mean(), truth);
   EXPECT_LT(err.head<3>().norm(), 0.02);
   EXPECT_LT(err.tail<3>().cwiseAbs().maxCoeff(), 0.05);
   // With nothing matched it stays uninitialised and reports the clutter-only likelihood.
@@ -154,7 +154,7 @@ TrackResult Track(int frames, int kidnap_frame, bool reinitialize, std::uint64_t
     const Measurement m = w.world.Observe(0, truth.ToIsometry(), X_WC, k * dt, rng);
     f.Predict(dt);
     f.Update(m, w.matcher.MatchModel(m, 0), X_WC);
-    const Vector6d err = PoseDifference(f.Mean(), truth);
+    const Vector6d err = PoseMinus(f.Mean(), truth);
     if (k >= 5 && (kidnap_frame < 0 || k < kidnap_frame)) {
       se_pos += err.head<3>().squaredNorm();
       se_rot += err.tail<3>().squaredNorm() / 3.0;

@@ -13,7 +13,10 @@ namespace nbv {
 /// A pose as the paper plots it: (x, y, z, alpha, beta, gamma) in metres and radians,
 /// R = Rz(gamma) Ry(beta) Rx(alpha).
 using PoseVector = Eigen::Matrix<double, 6, 1>;
-/// A covariance of a PoseVector: (x, y, z, alpha, beta, gamma), angle residuals wrapped.
+/// A pose covariance in the tangent coordinates of the pose algebra (pose_algebra.h): the
+/// residuals X (-) mean = (x, y, z m; rotation vector about W's x, y, z rad), not Euler
+/// angles (the last entry is the yaw gamma's, the others agree to first order at alpha =
+/// beta = 0).
 using PoseCovariance = Eigen::Matrix<double, 6, 6>;
 
 /// One model's state estimate and probability after a frame (paper Fig. 2).

@@ -24,7 +24,8 @@ struct MotionNoiseEstimatorOptions {
 /// shipped default works with every operator instead of a per-scenario guess. A random walk
 /// of intensity q (per axis, units^2/s) moves the pose by d with E[d^2] = q lag over a lag;
 /// Observe() feeds the filter's pose estimates and keeps a running average of
-/// d^2 / lag per axis (angles wrapped). An operator turning the object at w rad/s gives
+/// d^2 / lag per axis, d = X_WO(t) (-) X_WO(t - lag) in the tangent coordinates of the
+/// random walk (pose_algebra.h). An operator turning the object at w rad/s gives
 /// sigma = w sqrt(lag) on that axis: the random walk that covers the turn over the lag.
 /// The estimate's own noise only raises the value (the safe side for a prediction).
 class MotionNoiseEstimator {
@@ -40,7 +41,7 @@ class MotionNoiseEstimator {
   /// the next observations, not across a jump (the filter re-initialised elsewhere).
   void Restart();
 
-  /// Per-axis sigma (x, y, z m; alpha, beta, gamma rad, per sqrt(s)); zero before the
+  /// Per-axis sigma (x, y, z m; rotations about W's x, y, z rad, per sqrt(s)); zero before the
   /// first displacement over a full lag.
   Eigen::Matrix<double, 6, 1> SigmaPerSqrtS() const;
   /// Whether any displacement has been averaged yet.

@@ -62,8 +62,8 @@ struct MultiModelTrackerOptions {
 /// What Fig. 2 plots for one model at one time: its pose estimate and probability.
 struct ModelEstimate {
   bool initialized = false;
-  Pose6 mean_X_WO;                                ///< weighted mean of the particles
-  Matrix6d covariance = Matrix6d::Zero();         ///< of (x, y, z, alpha, beta, gamma)
+  Pose6 mean_X_WO;                                ///< weighted Karcher mean (PoseMean)
+  Matrix6d covariance = Matrix6d::Zero();         ///< of X_p (-) mean, tangent coordinates
   double probability = 0.0;                       ///< p_k,i
   double log_likelihood = 0.0;                    ///< last log p(D_k | D_1:k-1, M_i)
   int num_matches = 0;                            ///< matches in the last measurement

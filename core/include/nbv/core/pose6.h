@@ -9,7 +9,9 @@ namespace nbv {
 
 /// The paper's object state X = (x, y, z, alpha, beta, gamma) (Sec. III-B, Eq. 1): a
 /// translation (m) and Z-Y-X Euler angles (rad) with R = Rz(gamma) * Ry(beta) * Rx(alpha).
-/// In the filters it is the object frame O in the world frame W (X_WO).
+/// In the filters it is the object frame O in the world frame W (X_WO). Only the configs,
+/// records and plots use the angles; differences, perturbations and means of poses go
+/// through the pose algebra (pose_algebra.h).
 struct Pose6 {
   double x = 0.0;      ///< m
   double y = 0.0;      ///< m
@@ -35,8 +37,6 @@ struct Pose6 {
 double WrapAngle(double angle_rad);
 /// Shortest signed difference a - b, wrapped into (-pi, pi].
 double AngleDifference(double a_rad, double b_rad);
-/// Difference of two poses: translation difference and wrapped angle differences.
-Eigen::Matrix<double, 6, 1> PoseDifference(const Pose6& a, const Pose6& b);
 
 /// Rz(gamma) * Ry(beta) * Rx(alpha).
 Eigen::Matrix3d EulerZyxToRotation(double alpha, double beta, double gamma);

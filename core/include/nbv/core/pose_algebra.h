@@ -57,7 +57,7 @@ Pose6 PoseMean(const std::vector<Pose6>& poses, const std::vector<double>& weigh
                int max_iterations = 10);
 /// The weighted covariance sum_i w_i d_i d_i^T / sum_i w_i of the residuals
 /// d_i = X_i (-) mean in tangent coordinates (Vector6d). NBV_DEMAND on mismatched input.
-Matrix6d PoseCovariance(const std::vector<Pose6>& poses, const std::vector<double>& weights,
+Matrix6d PoseResidualCovariance(const std::vector<Pose6>& poses, const std::vector<double>& weights,
                         const Pose6& mean);
 
 }  // namespace nbv

@@ -11,24 +11,24 @@
 #include "nbv/core/measurement_model.h"
 #include "nbv/core/model_matcher.h"
 #include "nbv/core/pose6.h"
+#include "nbv/core/pose_algebra.h"
 
 namespace nbv {
-
-using Vector6d = Eigen::Matrix<double, 6, 1>;
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 struct PoseFilterOptions {
   int num_particles = 500;  ///< > 0
   /// Random-walk motion model (Eq. 1 with A = identity, the paper's "simple random walk"):
-  /// per-axis standard deviation of X_WO per sqrt(second), (x, y, z m; alpha, beta, gamma
-  /// rad), >= 0. With MultiModelTrackerOptions::adapt_motion_noise (the default) this is
+  /// X_WO (+) tau with tau = (rho, theta) Gaussian in the tangent space (pose_algebra.h), per
+  /// axis standard deviation per sqrt(second), (x, y, z m; rotations about W's x, y, z
+  /// rad; the last is the Euler yaw gamma's increment), >= 0. With MultiModelTrackerOptions::adapt_motion_noise (the default) this is
   /// the floor under the intensity estimated from the tracked motion, so it is small: an
   /// object at rest gets little more, one an operator turns gets what the turn needs.
   Vector6d motion_sigma_per_sqrt_s = (Vector6d() << 0.005, 0.005, 0.002, 0.005, 0.005, 0.01).finished();
-  /// Additional per-step jitter (same units, not scaled by time), >= 0; also the floor of
-  /// the regularised resampling kernel (PoseFilter::Regularize).
+  /// Additional per-step jitter (same tangent axes and units, not scaled by time), >= 0;
+  /// also the floor of the regularised resampling kernel (PoseFilter::Regularize).
   Vector6d min_step_sigma = (Vector6d() << 0.001, 0.001, 0.0005, 0.001, 0.001, 0.002).finished();
-  /// Spread (standard deviation per axis) of the particles around a pose hypothesis, >= 0.
+  /// Spread (standard deviation per tangent axis) of the particles around a pose
+  /// hypothesis, >= 0.
   Vector6d init_spread = (Vector6d() << 0.03, 0.03, 0.01, 0.03, 0.03, 0.08).finished();
   /// Resample when the effective sample size drops below this fraction of the particles.
   double resample_ess_fraction = 0.5;  ///< in (0, 1]
@@ -58,8 +58,8 @@ class PoseFilter {
   PoseFilter(const ModelEntry& model, const PoseFilterOptions& options,
              const MeasurementModelOptions& measurement_options, std::uint64_t seed);
 
-  /// Particles drawn around `X_WO` with per-axis standard deviation `spread` (particle 0 is
-  /// X_WO itself), equal weights.
+  /// Particles X_WO (+) tau drawn with per-axis standard deviation `spread` of tau (particle 0
+  /// is X_WO itself), equal weights.
   void Initialize(const Pose6& X_WO, const Vector6d& spread);
   void Initialize(const Pose6& X_WO) { Initialize(X_WO, options_.init_spread); }
   /// Initialises from the measurement (RANSAC rigid alignment of the matched points);
@@ -90,8 +90,10 @@ class PoseFilter {
   std::vector<double> ParticleLogLikelihoods(const PreparedMeasurement& prepared,
                                              const Eigen::Isometry3d& X_WC) const;
 
-  /// Weighted mean (angles by circular mean) and covariance (angle residuals wrapped) of
-  /// X_WO. Aborts if uninitialised.
+  /// The weighted Karcher mean of the particles (PoseMean, from the particle of largest
+  /// weight) and the covariance of their residuals X_p (-) mean in tangent coordinates
+  /// (rho m, theta rad about W's axes; PoseResidualCovariance), not of Euler angles: an error to
+  /// test against it (NEES) is estimate (-) truth. Abort if uninitialised.
   Pose6 Mean() const;
   Matrix6d Covariance() const;
   double EffectiveSampleSize() const;
@@ -116,11 +118,12 @@ class PoseFilter {
                                              std::mt19937_64& rng);
 
   /// Regularised resampling (Musso et al. 2001, with Liu and West's shrinkage): moves the
-  /// resampled `support` off its duplicates by a Gaussian kernel of covariance h^2 Sigma,
-  /// Sigma the weighted covariance of (`particles`, normalised `weights`) before resampling plus
-  /// options.min_step_sigma^2 (so a set that collapsed onto one particle spreads again),
-  /// h = (4 / (N (d + 2)))^(1 / (d + 4)) (Silverman's rule, d = 6), each particle first
-  /// shrunk towards the mean by sqrt(1 - h^2) so that mean and covariance are kept.
+  /// resampled `support` off its duplicates by a Gaussian kernel of covariance h^2 Sigma in
+  /// the tangent space at the mean, Sigma the weighted covariance of (`particles`, normalised
+  /// `weights`) before resampling plus options.min_step_sigma^2 (so a set that collapsed onto
+  /// one particle spreads again), h = (4 / (N (d + 2)))^(1 / (d + 4)) (Silverman's rule,
+  /// d = 6), each particle first shrunk towards the mean by sqrt(1 - h^2) so that mean and
+  /// covariance are kept: x <- mean (+) (sqrt(1 - h^2) (x (-) mean) + h L z).
   static void Regularize(const std::vector<Pose6>& particles, const std::vector<double>& weights,
                          const PoseFilterOptions& options, std::vector<Pose6>* support,
                          std::mt19937_64& rng);
@@ -129,7 +132,8 @@ class PoseFilter {
   /// motion). Each entry finite and >= 0.
   void set_motion_sigma_per_sqrt_s(const Vector6d& sigma);
 
-  /// One random-walk step of `dt_s` applied to `pose` (the motion model of Predict).
+  /// One random-walk step of `dt_s` applied to `pose` (the motion model of Predict):
+  /// pose (+) tau, tau ~ N(0, diag(motion_sigma^2 dt_s + min_step_sigma^2)).
   static Pose6 RandomWalk(const Pose6& pose, double dt_s, const PoseFilterOptions& options,
                           std::mt19937_64& rng);
 

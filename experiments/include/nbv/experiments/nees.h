@@ -12,8 +12,9 @@ namespace nbv::experiments {
 inline constexpr double kCovarianceEigenvalueFloor = 1e-12;
 
 /// Normalised estimation error squared e^T Sigma^-1 e of an error e with the covariance
-/// Sigma claimed for it, both in the same (x, y, z, alpha, beta, gamma) parametrisation
-/// (angle differences wrapped, PoseDifference). Sigma is symmetrised and its eigenvalues
+/// Sigma claimed for it, both in the same coordinates: the tangent coordinates (rho m,
+/// theta rad about W's axes) of the pose algebra, e = estimate (-) truth (PoseMinus), as
+/// PoseFilter::Covariance reports Sigma. Sigma is symmetrised and its eigenvalues
 /// are floored at kCovarianceEigenvalueFloor. Throws std::invalid_argument for a
 /// non-finite error or covariance.
 double Nees(const PoseVector& error, const PoseCovariance& covariance);

@@ -56,8 +56,8 @@ struct RunSummary {
   /// from the first in which it had matches (matches > 0) and an initialised filter on,
   /// where its filter is initialised. pose_nees_mean is the mean over those of them with a
   /// reference (reference_X_WO, else true_X_WO, as for position_error_m) of
-  /// Nees(PoseDifference(estimate, reference), covariance_X_WO): the covariance the filter
-  /// reports, eigenvalues floored at kCovarianceEigenvalueFloor (nees.h).
+  /// Nees(PoseMinus(estimate, reference), covariance_X_WO): the covariance the filter
+  /// reports (tangent coordinates, PoseFilter::Covariance), eigenvalues floored at kCovarianceEigenvalueFloor (nees.h).
   std::optional<double> pose_nees_mean;
   int pose_nees_frames = 0;  ///< frames averaged in pose_nees_mean
   /// MeanNeesBand(pose_nees_frames): the two-sided 95% band of pose_nees_mean for a
