@@ -18,8 +18,10 @@ struct AlignmentResult {
 };
 
 /// RANSAC over minimal triples of matches (Eigen::umeyama, no scale), scored by the
-/// measurement model's Mahalanobis inlier test, refitted on the inliers. The filter's own
-/// re-initialisation hypothesis; draws from `rng`. nullopt with fewer than 3 matches.
+/// measurement model's Mahalanobis inlier test, refitted on the inliers. The core's one
+/// RANSAC: PoseFilter's initialisation and re-initialisation hypothesis (tested through
+/// PoseFilter::InitializeFromMeasurement in pose_filter_test and rendered_perception_test);
+/// draws from `rng`. nullopt with fewer than 3 matches.
 std::optional<AlignmentResult> RansacAlign(const MeasurementModel& model,
                                            const PreparedMeasurement& prepared,
                                            const Eigen::Isometry3d& X_WC, int iterations,

@@ -190,6 +190,69 @@ TEST(PoseFilter, RecoversAfterAKidnap) {
   EXPECT_GT(stuck.final_position_error, 0.05);
 }
 
+// Matched points of model 0 seen at X_CO (2 mm noise), then `num_wrong` wrong matches:
+// model features paired with measured points anywhere in front of the camera.
+struct SyntheticMatches {
+  Measurement measurement;
+  std::vector<FeatureMatch> matches;
+};
+SyntheticMatches MatchesWithOutliers(const ModelEntry& model, const Eigen::Isometry3d& X_CO,
+                                     int num_true, int num_wrong, std::mt19937_64& rng) {
+  std::normal_distribution<double> noise(0.0, 0.002);
+  std::uniform_real_distribution<double> anywhere(-0.5, 0.5);
+  std::uniform_int_distribution<int> feature(0, model.num_features() - 1);
+  SyntheticMatches out;
+  auto add = [&](int f, const Eigen::Vector3d& p_C) {
+    StereoFeature sf;
+    sf.p_C = p_C;
+    sf.cov_C = 0.002 * 0.002 * Eigen::Matrix3d::Identity();
+    out.matches.push_back({static_cast<int>(out.measurement.features.size()), f, 0.0f});
+    out.measurement.features.push_back(sf);
+  };
+  for (int k = 0; k < num_true; ++k) {
+    const int f = feature(rng);
+    add(f, X_CO * model.points_O[f] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  for (int k = 0; k < num_wrong; ++k) {
+    add(feature(rng), Eigen::Vector3d(anywhere(rng), anywhere(rng), 1.0 + anywhere(rng)));
+  }
+  return out;
+}
+
+// The filter's RANSAC (rigid_alignment.cc) through InitializeFromMeasurement, which keeps
+// its hypothesis as particle 0.
+TEST(PoseFilter, InitialisationFindsThePoseAmongOutliers) {
+  const World& w = GetWorld();
+  const Pose6 truth{0.03, -0.02, 0.01, 0.1, -0.05, 2.5};
+  std::mt19937_64 rng(2);
+  const SyntheticMatches s = MatchesWithOutliers(
+      w.db.model(0), Camera().inverse() * truth.ToIsometry(), 60, 40, rng);  // 40 % wrong
+  PoseFilter f(w.db.model(0), PoseFilterOptions{}, MeasurementModelOptions{}, 7);
+  ASSERT_TRUE(f.InitializeFromMeasurement(s.measurement, s.matches, Camera()));
+  // 2 mm noise on 60 points: the fit is good to a few millimetres and below a degree.
+  const Vector6d err = PoseMinus(f.particles()[0], truth);
+  EXPECT_LT(err.head<3>().norm(), 0.004) << err.transpose();
+  EXPECT_LT(err.tail<3>().norm(), 0.015) << err.transpose();
+  // The same seed gives the same hypothesis.
+  PoseFilter g(w.db.model(0), PoseFilterOptions{}, MeasurementModelOptions{}, 7);
+  ASSERT_TRUE(g.InitializeFromMeasurement(s.measurement, s.matches, Camera()));
+  EXPECT_EQ(f.particles()[0].ToVector(), g.particles()[0].ToVector());
+}
+
+TEST(PoseFilter, InitialisationNeedsEnoughConsistentMatches) {
+  const World& w = GetWorld();
+  std::mt19937_64 rng(5);
+  PoseFilter f(w.db.model(0), PoseFilterOptions{}, MeasurementModelOptions{}, 3);
+  // Fewer matches than min_hypothesis_inliers (5).
+  const SyntheticMatches few = MatchesWithOutliers(w.db.model(0), Camera().inverse(), 4, 0, rng);
+  EXPECT_FALSE(f.InitializeFromMeasurement(few.measurement, few.matches, Camera()));
+  EXPECT_FALSE(f.initialized());
+  // Only wrong matches: no hypothesis explains min_hypothesis_inliers of them.
+  const SyntheticMatches wrong = MatchesWithOutliers(w.db.model(0), Camera().inverse(), 0, 40, rng);
+  EXPECT_FALSE(f.InitializeFromMeasurement(wrong.measurement, wrong.matches, Camera()));
+  EXPECT_FALSE(f.initialized());
+}
+
 TEST(PoseFilter, SameSeedSameParticles) {
   const World& w = GetWorld();
   std::mt19937_64 rng(9);

@@ -1,8 +1,6 @@
 # Perception and training tests (issue 5).
 nbv_add_test(NAME stereo_feature_extractor_test SOURCES stereo_feature_extractor_test.cc
              LIBS nbv::core nbv_test_common LABELS unit)
-nbv_add_test(NAME pose_hypothesis_test SOURCES pose_hypothesis_test.cc
-             LIBS nbv::core nbv_test_common LABELS unit)
 nbv_add_test(NAME features_command_test SOURCES features_command_test.cc
              LIBS nbv::core nbv_test_common opencv_imgcodecs LABELS integration)
 add_dependencies(features_command_test nbv)

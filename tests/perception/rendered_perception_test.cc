@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,7 +16,7 @@
 
 #include "nbv/core/measurement_model.h"
 #include "nbv/core/model_matcher.h"
-#include "nbv/core/pose_hypothesis.h"
+#include "nbv/core/pose_filter.h"
 #include "nbv/core/stereo_feature_extractor.h"
 #include "nbv/core/training.h"
 #include "nbv/experiments/model_set_yaml.h"
@@ -62,15 +63,19 @@ class RenderedPerception : public ::testing::Test {
     return test::Render(calib_, set_->models[model].mesh_path, X_WO, X_WC);
   }
 
-  std::vector<PointCorrespondence> Correspondences(const Measurement& m, int model,
-                                                   std::vector<FeatureMatch>* matches_out = nullptr) {
-    const std::vector<FeatureMatch> matches = matcher_->MatchModel(m, model);
-    std::vector<PointCorrespondence> c;
-    for (const FeatureMatch& f : matches) {
-      c.push_back({database_->model(model).points_O[f.model_feature], m.features[f.measured].p_C});
-    }
-    if (matches_out != nullptr) *matches_out = matches;
-    return c;
+  std::vector<FeatureMatch> Matches(const Measurement& m, int model) const {
+    return matcher_->MatchModel(m, model);
+  }
+
+  // The pose filter's RANSAC hypothesis X_WO (InitializeFromMeasurement keeps it as
+  // particle 0), nullopt when it finds none.
+  std::optional<Eigen::Isometry3d> RansacPose(const Measurement& m,
+                                              const std::vector<FeatureMatch>& matches,
+                                              const Eigen::Isometry3d& X_WC,
+                                              std::uint64_t seed) const {
+    PoseFilter f(database_->model(0), PoseFilterOptions{}, MeasurementModelOptions{}, seed);
+    if (!f.InitializeFromMeasurement(m, matches, X_WC)) return std::nullopt;
+    return f.particles()[0].ToIsometry();
   }
 
   static ModelSet* set_;
@@ -91,28 +96,31 @@ TEST_F(RenderedPerception, RansacPoseFromARenderedFrameIsWithinOneCentimetreAndT
   const Eigen::Isometry3d X_WC = CameraAround(X_WO, 2.0, 0.95);
   const Scene s = Render(0, X_WO, X_WC);
   const Measurement m = extractor_.Extract(s.frame, calib_);
-  std::vector<FeatureMatch> matches;
-  const std::vector<PointCorrespondence> c = Correspondences(m, 0, &matches);
-  ASSERT_GE(c.size(), 10u);
-  std::mt19937_64 rng(1);
-  const std::vector<PoseHypothesis> h =
-      EstimatePoseHypotheses(m, matches, database_->model(0), PoseRansacOptions{}, rng);
-  ASSERT_FALSE(h.empty());
-  const Eigen::Isometry3d truth = X_WC.inverse() * X_WO;
-  const double dt = (h[0].X_CO.translation() - truth.translation()).norm();
-  const double dr = Eigen::AngleAxisd(h[0].X_CO.linear().transpose() * truth.linear()).angle();
-  std::cout << "RANSAC pose: " << h[0].inliers.size() << " inliers of " << c.size()
-            << " matches, translation error " << dt << " m, rotation error "
-            << dr * 180.0 / M_PI << " deg\n";
-  EXPECT_LT(dt, 0.01) << "translation error (m); " << h[0].inliers.size() << " inliers of " << c.size();
+  const std::vector<FeatureMatch> matches = Matches(m, 0);
+  ASSERT_GE(matches.size(), 10u);
+  const std::optional<Eigen::Isometry3d> X = RansacPose(m, matches, X_WC, 1);
+  ASSERT_TRUE(X.has_value());
+  const double dt = (X->translation() - X_WO.translation()).norm();
+  const double dr = Eigen::AngleAxisd(X->linear().transpose() * X_WO.linear()).angle();
+  std::cout << "RANSAC pose: " << matches.size() << " matches, translation error " << dt
+            << " m, rotation error " << dr * 180.0 / M_PI << " deg\n";
+  EXPECT_LT(dt, 0.01) << "translation error (m); " << matches.size() << " matches";
   EXPECT_LT(dr, 2.0 * M_PI / 180.0) << "rotation error (rad)";
 }
 
-// The face the matches' RANSAC inliers lie on, by majority.
-int DominantFace(const std::vector<FeatureMatch>& matches, const PoseHypothesis& h,
+// The face the inliers of the RANSAC pose X_WO lie on, by majority (the inlier test of the
+// measurement model, PoseFilterOptions::inlier_chi2).
+int DominantFace(const Measurement& m, const std::vector<FeatureMatch>& matches,
+                 const Eigen::Isometry3d& X_WC, const Eigen::Isometry3d& X_WO,
                  const ModelEntry& model) {
+  const MeasurementModel mm(model, MeasurementModelOptions{});
+  const PreparedMeasurement prepared = mm.Prepare(m, matches);
+  const Eigen::Isometry3d X_CO = X_WC.inverse() * X_WO;
   std::map<int, int> votes;
-  for (int i : h.inliers) ++votes[model.labels[matches[i].model_feature]];
+  for (const PreparedMeasurement::Term& t : prepared.matched) {
+    const Eigen::Vector3d r = t.p_C - X_CO * model.points_O[t.model_feature];
+    if (r.dot(t.information * r) < PoseFilterOptions{}.inlier_chi2) ++votes[model.labels[t.model_feature]];
+  }
   int best = -1, count = 0;
   for (const auto& [face, n] : votes) {
     if (n > count) {
@@ -128,16 +136,16 @@ TEST_F(RenderedPerception, TheFaceInViewIsRecognisedFromTheMatches) {
   const std::vector<std::pair<double, int>> views = {
       {0.05, kPlusX}, {M_PI + 0.05, kMinusX}, {M_PI / 2 - 0.05, kPlusY}, {-M_PI / 2 + 0.1, kMinusY}};
   for (const auto& [azimuth, face] : views) {
-    const Scene s = Render(0, X_WO, CameraAround(X_WO, azimuth, 1.0));
+    const Eigen::Isometry3d X_WC = CameraAround(X_WO, azimuth, 1.0);
+    const Scene s = Render(0, X_WO, X_WC);
     const Measurement m = extractor_.Extract(s.frame, calib_);
-    std::vector<FeatureMatch> matches;
-    const std::vector<PointCorrespondence> c = Correspondences(m, 0, &matches);
-    std::mt19937_64 rng(2);
-    const std::vector<PoseHypothesis> h = EstimatePoseHypotheses(c, PoseRansacOptions{}, rng);
-    ASSERT_FALSE(h.empty()) << "azimuth " << azimuth;
-    std::cout << "azimuth " << azimuth << ": " << h[0].inliers.size() << " inliers, face "
-              << DominantFace(matches, h[0], database_->model(0)) << " (expected " << face << ")\n";
-    EXPECT_EQ(DominantFace(matches, h[0], database_->model(0)), face) << "azimuth " << azimuth;
+    const std::vector<FeatureMatch> matches = Matches(m, 0);
+    const std::optional<Eigen::Isometry3d> X = RansacPose(m, matches, X_WC, 2);
+    ASSERT_TRUE(X.has_value()) << "azimuth " << azimuth;
+    const int dominant = DominantFace(m, matches, X_WC, *X, database_->model(0));
+    std::cout << "azimuth " << azimuth << ": " << matches.size() << " matches, face " << dominant
+              << " (expected " << face << ")\n";
+    EXPECT_EQ(dominant, face) << "azimuth " << azimuth;
   }
 }
 
@@ -148,9 +156,7 @@ TEST_F(RenderedPerception, SharedFacesMatchAcrossModelsAndTheDistinguishingFaceD
   {
     const Scene s = Render(0, X_WO, CameraAround(X_WO, M_PI, 1.0));
     const Measurement m = extractor_.Extract(s.frame, calib_);
-    std::vector<FeatureMatch> to1, to2;
-    const auto c1 = Correspondences(m, 0, &to1);
-    const auto c2 = Correspondences(m, 1, &to2);
+    const std::vector<FeatureMatch> to1 = Matches(m, 0), to2 = Matches(m, 1);
     ASSERT_GT(to1.size(), 20u);
     EXPECT_GT(to2.size(), to1.size() * 7 / 10) << "box2 shares the face: it should match as well";
     std::map<int, Eigen::Vector3d> p1;
@@ -171,9 +177,7 @@ TEST_F(RenderedPerception, SharedFacesMatchAcrossModelsAndTheDistinguishingFaceD
   {
     const Scene s = Render(0, X_WO, CameraAround(X_WO, 0.0, 1.0));
     const Measurement m = extractor_.Extract(s.frame, calib_);
-    std::vector<FeatureMatch> to1, to2;
-    const auto c1 = Correspondences(m, 0, &to1);
-    const auto c2 = Correspondences(m, 1, &to2);
+    const std::vector<FeatureMatch> to1 = Matches(m, 0), to2 = Matches(m, 1);
     std::cout << "distinguishing face: " << to1.size() << " matches to box1, " << to2.size()
               << " to box2\n";
     ASSERT_GT(to1.size(), 20u);
