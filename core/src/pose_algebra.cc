@@ -70,9 +70,10 @@ Pose6 PoseMean(const std::vector<Pose6>& poses, const std::vector<double>& weigh
   return Pose6::FromIsometry(X);
 }
 
-Matrix6d PoseResidualCovariance(const std::vector<Pose6>& poses, const std::vector<double>& weights,
-                        const Pose6& mean) {
-  NBV_DEMAND(poses.size() == weights.size(), "PoseResidualCovariance: poses and weights differ in size");
+Matrix6d PoseResidualCovariance(const std::vector<Pose6>& poses,
+                                const std::vector<double>& weights, const Pose6& mean) {
+  NBV_DEMAND(poses.size() == weights.size(),
+             "PoseResidualCovariance: poses and weights differ in size");
   const Eigen::Isometry3d M = mean.ToIsometry();
   Matrix6d cov = Matrix6d::Zero();
   double sum = 0.0;

@@ -4,9 +4,10 @@
 // error (EvidenceWeightOptions::frame_position_sigma_m) on top of their own stereo noise.
 //
 // What holds today (measured, 48 NEES samples each): the mean NEES is below the upper end
-// of its chi-square band (never overconfident) but also below its lower end: 1.9 for the
+// of its chi-square band (never overconfident) but also below its lower end: 2.0 for the
 // static object (the random-walk floor of Eq. 11 keeps predicting motion it does not
-// have) and 3.8 for the moving one (the filter re-initialises every few frames here, as the
+// have) and 4.2 for the moving one (1.9 and 3.8 when the random walk and the errors were
+// taken in Euler angles) (the filter re-initialises every few frames here, as the
 // lost check does not know the common error, and the motion estimate reads low), so
 // the tests bound it from below by a third of the band's lower end. Without the weighting
 // (the paper's independent points) the static run's NEES is ~100, overconfident.

@@ -17,7 +17,8 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 /// The pose algebra every filter, planner and error report uses: X (+) tau and Y (-) X on
 /// rigid poses X_WO (the plus / minus of manif and of Sola et al. 2018, "A micro Lie theory
-/// for state estimation in robotics", here the left-hand ones), with Euler angles (Pose6) only at the edges (configs, records, plots).
+/// for state estimation in robotics", here the left-hand ones), with Euler angles (Pose6)
+/// only at the edges (configs, records, plots).
 ///
 /// The retraction is that of the product SO(3) x R^3, perturbed on the left, in W:
 ///   X (+) (rho, theta) = (Exp(theta) * R, t + rho),
@@ -57,7 +58,7 @@ Pose6 PoseMean(const std::vector<Pose6>& poses, const std::vector<double>& weigh
                int max_iterations = 10);
 /// The weighted covariance sum_i w_i d_i d_i^T / sum_i w_i of the residuals
 /// d_i = X_i (-) mean in tangent coordinates (Vector6d). NBV_DEMAND on mismatched input.
-Matrix6d PoseResidualCovariance(const std::vector<Pose6>& poses, const std::vector<double>& weights,
-                        const Pose6& mean);
+Matrix6d PoseResidualCovariance(const std::vector<Pose6>& poses,
+                                const std::vector<double>& weights, const Pose6& mean);
 
 }  // namespace nbv

@@ -20,9 +20,10 @@ struct PoseFilterOptions {
   /// Random-walk motion model (Eq. 1 with A = identity, the paper's "simple random walk"):
   /// X_WO (+) tau with tau = (rho, theta) Gaussian in the tangent space (pose_algebra.h), per
   /// axis standard deviation per sqrt(second), (x, y, z m; rotations about W's x, y, z
-  /// rad; the last is the Euler yaw gamma's increment), >= 0. With MultiModelTrackerOptions::adapt_motion_noise (the default) this is
-  /// the floor under the intensity estimated from the tracked motion, so it is small: an
-  /// object at rest gets little more, one an operator turns gets what the turn needs.
+  /// rad; the last is the Euler yaw gamma's increment), >= 0. With
+  /// MultiModelTrackerOptions::adapt_motion_noise (the default) this is the floor under the
+  /// intensity estimated from the tracked motion, so it is small: an object at rest gets
+  /// little more, one an operator turns gets what the turn needs.
   Vector6d motion_sigma_per_sqrt_s = (Vector6d() << 0.005, 0.005, 0.002, 0.005, 0.005, 0.01).finished();
   /// Additional per-step jitter (same tangent axes and units, not scaled by time), >= 0;
   /// also the floor of the regularised resampling kernel (PoseFilter::Regularize).
@@ -92,8 +93,8 @@ class PoseFilter {
 
   /// The weighted Karcher mean of the particles (PoseMean, from the particle of largest
   /// weight) and the covariance of their residuals X_p (-) mean in tangent coordinates
-  /// (rho m, theta rad about W's axes; PoseResidualCovariance), not of Euler angles: an error to
-  /// test against it (NEES) is estimate (-) truth. Abort if uninitialised.
+  /// (rho m, theta rad about W's axes; PoseResidualCovariance), not of Euler angles: an
+  /// error to test against it (NEES) is estimate (-) truth. Abort if uninitialised.
   Pose6 Mean() const;
   Matrix6d Covariance() const;
   double EffectiveSampleSize() const;
