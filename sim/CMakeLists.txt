@@ -18,7 +18,7 @@ nbv_target_warnings(nbv_sim)
 add_library(nbv_asset_tools STATIC tools/box_model_set_writer.cc tools/collage_texture.cc
                                    tools/procedural_texture.cc tools/model_set_tool_main.cc)
 target_include_directories(nbv_asset_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools
-                                           PRIVATE ${NBV_SOURCE_DIR}/core/src)
+                                           PRIVATE ${NBV_SOURCE_DIR}/core/base/include)
 target_link_libraries(nbv_asset_tools PUBLIC opencv_core opencv_imgproc opencv_imgcodecs)
 nbv_target_warnings(nbv_asset_tools)
 foreach(set IN ITEMS box4 varied4 pairs4)

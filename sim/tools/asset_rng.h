@@ -2,7 +2,7 @@
 
 #include <cstdint>
 
-#include "splitmix64.h"  // core/src: the project's one splitmix64
+#include "nbv/core/internal/splitmix64.h"  // core/base: the project's one splitmix64
 
 namespace nbv::sim::tools {
 

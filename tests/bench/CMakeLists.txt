@@ -6,7 +6,8 @@ foreach(source IN LISTS NBV_BENCH_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   string(REGEX REPLACE "_bench$" "" name ${name})
   nbv_add_benchmark(NAME ${name} SOURCES ${source}
-                    LIBS nbv::experiments nbv::sim nbv::hw nbv::hw_testing nbv::core PkgConfig::OSMESA)
+                    LIBS nbv::experiments nbv::sim nbv::hw nbv::hw_testing nbv::core nbv::core_testing
+                          PkgConfig::OSMESA)
   # Internal headers (the GL context) for benchmarks of implementation pieces.
   target_include_directories(nbv_bench_${name} PRIVATE ${NBV_SOURCE_DIR}/sim/src
                                                        ${NBV_SOURCE_DIR}/hw/src

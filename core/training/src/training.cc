@@ -11,8 +11,8 @@
 #include <stdexcept>
 
 #include "nbv/core/check.h"
-#include "binary_io.h"
-#include "fingerprint_archive.h"
+#include "nbv/core/internal/binary_io.h"
+#include "nbv/core/internal/fingerprint_archive.h"
 
 namespace nbv {
 namespace {

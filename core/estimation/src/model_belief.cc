@@ -1,6 +1,6 @@
 #include "nbv/core/model_belief.h"
 
-#include "prior_checks.h"
+#include "nbv/core/internal/prior_checks.h"
 
 #include <algorithm>
 #include <cmath>

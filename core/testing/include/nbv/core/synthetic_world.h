@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "nbv/core/look_at.h"
 #include "nbv/core/measurement.h"
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_set.h"
@@ -115,9 +116,5 @@ class SyntheticWorld {
   std::vector<SyntheticModel> models_;
   SyntheticWorldOptions options_;
 };
-
-/// Camera pose looking from `p_W` at `target_W` with optical z towards the target and
-/// image y pointing as close to world -z as possible (an upright camera).
-Eigen::Isometry3d LookAt(const Eigen::Vector3d& p_W, const Eigen::Vector3d& target_W);
 
 }  // namespace nbv

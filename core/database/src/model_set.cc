@@ -1,8 +1,8 @@
 #include "nbv/core/model_set.h"
 
-#include "prior_checks.h"
+#include "nbv/core/internal/prior_checks.h"
 
-#include "binary_io.h"
+#include "nbv/core/internal/binary_io.h"
 
 #include <cmath>
 #include <cstdint>

@@ -7,7 +7,7 @@
 
 #include "expected_entropy.h"
 #include "nbv/core/check.h"
-#include "splitmix64.h"
+#include "nbv/core/internal/splitmix64.h"
 
 namespace nbv {
 namespace {

@@ -9,13 +9,13 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "nbv/core/look_at.h"
 #include "nbv/core/measurement.h"
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_set.h"
 #include "nbv/core/name_value.h"
 #include "nbv/core/shared_features.h"
 #include "nbv/core/stereo_feature_extractor.h"
-#include "nbv/core/synthetic_world.h"  // LookAt
 #include "nbv/core/training_stage.h"
 #include "nbv/core/view_table.h"
 
@@ -123,8 +123,7 @@ struct TrainingOptions {
 };
 
 /// The camera poses X_OC (left optical frame C in O) of the training views, in the order
-/// they are taken: distance-major, then height, then azimuth. Each is LookAt (declared in
-/// synthetic_world.h: optical z to the target, image y as close to -z_O as possible).
+/// they are taken: distance-major, then height, then azimuth. Each is LookAt (look_at.h: optical z to the target, image y as close to -z_O as possible).
 std::vector<Eigen::Isometry3d> TrainingViewpoints(const TrainingOptions& options);
 
 /// One stereo feature of one training view, brought into the object frame.

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "nbv/core/action_space.h"
+#include "nbv/core/ring_geometry.h"
 #include "nbv/core/pose6.h"
 #include "nbv/core/ring_follower.h"
 

@@ -1,6 +1,6 @@
 #include "nbv/core/model_database.h"
 
-#include "prior_checks.h"
+#include "nbv/core/internal/prior_checks.h"
 
 #include <algorithm>
 #include <map>
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "binary_io.h"
+#include "nbv/core/internal/binary_io.h"
 
 namespace nbv {
 namespace {

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "binary_io.h"
+#include "nbv/core/internal/binary_io.h"
 #include "nbv/core/check.h"
 
 namespace nbv {
