@@ -26,8 +26,6 @@ using Mode = NextBestViewPlannerOptions::Mode;
 
 constexpr double kRingRadius = 1.0;
 
-ViewTableGrid Grid() { return test::TestViewGrid(); }
-
 using World = test::PaperBoxWorld;
 const World& GetWorld() { return test::SharedPaperBoxWorld(); }
 
