@@ -13,18 +13,11 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/flann.hpp>
 
+#include "nbv/core/bounds_check.h"
+
 namespace nbv {
 
-void ModelMatcherOptions::Validate() const {
-  auto fail = [](const char* field, double value, const char* allowed) {
-    std::ostringstream os;
-    os << "ModelMatcherOptions." << field << " = " << value << ": " << allowed;
-    throw std::invalid_argument(os.str());
-  };
-  if (max_checks < 1) fail("max_checks", max_checks, "must be >= 1");
-  if (!(ratio > 0.0 && ratio <= 1.0)) fail("ratio", ratio, "must be in (0, 1]");
-  if (!(max_distance > 0.0)) fail("max_distance", max_distance, "must be > 0");
-}
+void ModelMatcherOptions::Validate() const { ThrowUnlessInBounds(*this, "ModelMatcherOptions."); }
 
 struct ModelMatcher::Impl {
   // One matcher per model; mutable because cv::DescriptorMatcher::knnMatch is non-const.
@@ -35,7 +28,7 @@ struct ModelMatcher::Impl {
   cv::Ptr<cv::DescriptorMatcher> identity_matcher;
   std::vector<std::vector<std::pair<int, int>>> owners;  // identity -> (model, feature)
   int num_identities = 0;
-  std::vector<std::vector<int>> database_identity;  // the database's, at construction
+  std::vector<std::vector<std::pair<int, int>>> database_owners;  // the database's, at construction
 };
 
 namespace {
@@ -73,7 +66,7 @@ ModelMatcher::ModelMatcher(const ModelDatabase& database, const ModelMatcherOpti
     : options_(options), impl_(std::make_unique<Impl>()) {
   options_.Validate();
   impl_->descriptor_size = database.descriptor_size();
-  impl_->database_identity = database.feature_identities().identity;
+  impl_->database_owners = database.feature_identities().owners;
   for (int i = 0; i < database.num_models(); ++i) {
     const ModelEntry& m = database.model(i);
     impl_->num_features.push_back(m.num_features());
@@ -132,28 +125,24 @@ std::vector<std::vector<FeatureMatch>> ModelMatcher::Match(const Measurement& me
 }
 
 void ModelMatcher::UseIdentities() {
-  const std::vector<std::vector<int>>& identity = impl_->database_identity;
-  int n = 0;
-  for (const std::vector<int>& ids : identity) {
-    for (int id : ids) n = std::max(n, id + 1);
-  }
+  const std::vector<std::vector<std::pair<int, int>>>& owners = impl_->database_owners;
+  const int n = static_cast<int>(owners.size());
   if (n == 0) return;
-  // One representative descriptor per identity: the first owner's (owners of one identity
-  // carry the same descriptor up to training noise).
-  cv::Mat representatives(n, impl_->descriptor_size, CV_32F, cv::Scalar(0));
-  std::vector<bool> seen(n, false);
-  impl_->owners.assign(n, {});
+  std::vector<cv::Mat> trained(num_models());
   for (int i = 0; i < num_models(); ++i) {
-    cv::Mat trained;
-    impl_->matchers[i]->getTrainDescriptors().at(0).copyTo(trained);
-    for (int f = 0; f < impl_->num_features[i]; ++f) {
-      const int id = identity[i][f];
-      bool owned = false;
-      for (const auto& o : impl_->owners[id]) owned = owned || o.first == i;
-      if (!owned) impl_->owners[id].push_back({i, f});
-      if (!seen[id]) {
-        trained.row(f).copyTo(representatives.row(id));
-        seen[id] = true;
+    impl_->matchers[i]->getTrainDescriptors().at(0).copyTo(trained[i]);
+  }
+  // One representative descriptor per identity: the first owner's (owners of one identity
+  // carry the same descriptor up to training noise); each model owns it once, through its
+  // first feature of that identity (owners are listed in model, then feature order).
+  cv::Mat representatives(n, impl_->descriptor_size, CV_32F, cv::Scalar(0));
+  impl_->owners.assign(n, {});
+  for (int u = 0; u < n; ++u) {
+    const auto& [first_model, first_feature] = owners[u].front();
+    trained[first_model].row(first_feature).copyTo(representatives.row(u));
+    for (const auto& [i, f] : owners[u]) {
+      if (impl_->owners[u].empty() || impl_->owners[u].back().first != i) {
+        impl_->owners[u].push_back({i, f});
       }
     }
   }

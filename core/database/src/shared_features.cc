@@ -1,20 +1,12 @@
 #include "nbv/core/shared_features.h"
 
-#include <sstream>
-#include <stdexcept>
-
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
 
 namespace nbv {
 
 void SharedFeatureOptions::Validate() const {
-  matcher.Validate();
-  if (!(max_point_distance_m > 0.0)) {
-    std::ostringstream os;
-    os << "SharedFeatureOptions.max_point_distance_m = " << max_point_distance_m
-       << ": must be > 0";
-    throw std::invalid_argument(os.str());
-  }
+  ThrowUnlessInBounds(*this, "SharedFeatureOptions.");
 }
 
 namespace {

@@ -86,10 +86,7 @@ struct PlannerConfig {
     a->Visit(MakeNameValue("outlier_probability", &m.outlier_probability), Bounds{0.0, 0.99});
     a->Visit(MakeNameValue("model_point_sigma_m", &m.model_point_sigma_m), Bounds{0.0, 1.0});
     a->Visit(MakeNameValue("negative_information", &m.negative_information));
-    a->Visit(MakeNameValue("matcher", &tracker.matcher.method),
-             EnumNames<ModelMatcherOptions::Method>{
-                 {{"best_bin_first", ModelMatcherOptions::Method::kBestBinFirst},
-                  {"brute_force", ModelMatcherOptions::Method::kBruteForce}}});
+    a->Visit(MakeNameValue("matcher", &tracker.matcher.method), ModelMatcherOptions::MethodNames());
     a->Visit(MakeNameValue("matcher_checks", &tracker.matcher.max_checks), Bounds{1, 1000000});
     a->Visit(MakeNameValue("probability_floor", &tracker.probability_floor), Bounds{0.0, 0.1});
   }

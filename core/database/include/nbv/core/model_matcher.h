@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -31,18 +32,26 @@ struct ModelMatcherOptions {
   /// A model feature may be matched by at most one measured feature (the closest).
   bool unique_model_features = true;
 
+  /// The config names of `method` (the flat planner keys use them too).
+  static EnumNames<Method> MethodNames() {
+    return {{{"best_bin_first", Method::kBestBinFirst}, {"brute_force", Method::kBruteForce}}};
+  }
+
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit(NBV_NVP(method), EnumNames<Method>{{{"best_bin_first", Method::kBestBinFirst},
-                                                 {"brute_force", Method::kBruteForce}}});
-    a->Visit(NBV_NVP(max_checks), Bounds{1, 1000000});
-    a->Visit(NBV_NVP(ratio), Bounds{1e-6, 1.0});
-    a->Visit(NBV_NVP(max_distance), Bounds{1e-6, 1e30});
+    // Bounds: max_checks >= 1, ratio in (0, 1], max_distance > 0 (the smallest positive
+    // double stands for "> 0").
+    constexpr double kPositive = std::numeric_limits<double>::denorm_min();
+    a->Visit(NBV_NVP(method), MethodNames());
+    a->Visit(NBV_NVP(max_checks), Bounds{1, std::numeric_limits<int>::max()});
+    a->Visit(NBV_NVP(ratio), Bounds{kPositive, 1.0});
+    a->Visit(NBV_NVP(max_distance), Bounds{kPositive, std::numeric_limits<double>::infinity()});
     a->Visit(NBV_NVP(seed));
     a->Visit(NBV_NVP(unique_model_features));
   }
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// Throws std::invalid_argument naming the field and value outside the Bounds Serialize
+  /// lists.
   void Validate() const;
 };
 

@@ -12,7 +12,7 @@ struct SharedFeatureOptions {
   /// Compares every model's descriptors with every other model's (MatchFeatureIdentities).
   ModelMatcherOptions matcher;
   /// Matched features are one feature only when their points in O are at most this far
-  /// apart (m), > 0.
+  /// apart (m), in [1e-6, 1].
   double max_point_distance_m = 0.015;
 
   template <typename Archive>
@@ -21,7 +21,8 @@ struct SharedFeatureOptions {
     a->Visit(NBV_NVP(max_point_distance_m), Bounds{1e-6, 1.0});
   }
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// Throws std::invalid_argument naming the field and value outside the Bounds Serialize
+  /// lists (the matcher's included).
   void Validate() const;
 };
 
