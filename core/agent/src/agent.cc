@@ -77,10 +77,9 @@ FrameRecord Agent::MakeFrameRecord(const Measurement& measurement,
           Pose6::FromIsometry(odometry_X_WC * true_X_WC.inverse() * *X_WO).ToVector();
     }
   }
-  const MultiModelTracker& tracker = tracker_;
-  r.entropy_bits = tracker.entropy_bits();
-  for (int i = 0; i < tracker.num_models(); ++i) {
-    const ModelEstimate e = tracker.Estimate(i);
+  r.entropy_bits = tracker_.entropy_bits();
+  for (int i = 0; i < tracker_.num_models(); ++i) {
+    const ModelEstimate e = tracker_.Estimate(i);
     ModelEstimateRecord m;
     m.probability = e.probability;
     m.matches = e.num_matches;
@@ -88,7 +87,7 @@ FrameRecord Agent::MakeFrameRecord(const Measurement& measurement,
       m.mean_X_WO = e.mean_X_WO.ToVector();
       m.stddev_X_WO = e.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
       m.covariance_X_WO = e.covariance;
-      const PoseFilter& filter = tracker.filter(i);
+      const PoseFilter& filter = tracker_.filter(i);
       m.effective_sample_size = e.effective_sample_size;  // before resampling
       m.particles = static_cast<int>(filter.particles().size());
       m.distinct_particles = DistinctPoses(filter.particles());

@@ -381,10 +381,9 @@ int ModelDatabase::DropInconsistentlySharedFeatures() {
   int removed = 0;
   for (int i = 0; i < num_models(); ++i) {
     ModelEntry& m = models_[i];
-    auto label_of = [&](int f) { return m.labels.empty() ? -1 : m.labels[f]; };
     // The most common owner set of each face (ties: the smaller set, for determinism).
     std::map<int, std::map<std::set<int>, int>> counts;
-    for (int f = 0; f < m.num_features(); ++f) ++counts[label_of(f)][owners[identity[i][f]]];
+    for (int f = 0; f < m.num_features(); ++f) ++counts[m.labels[f]][owners[identity[i][f]]];
     std::map<int, std::set<int>> mode;
     for (const auto& [label, c] : counts) {
       int best = -1;
@@ -406,7 +405,7 @@ int ModelDatabase::DropInconsistentlySharedFeatures() {
       // A feature every model has explains a view the same under every model: always kept.
       // (On a face with few features the mode is noise: the top face of box1 had two
       // box1-only features and one shared one, which alone was dropped -- from box1 only.)
-      if (static_cast<int>(owned_by.size()) != num_models() && owned_by != mode[label_of(f)]) {
+      if (static_cast<int>(owned_by.size()) != num_models() && owned_by != mode[m.labels[f]]) {
         ++removed;
         continue;
       }
