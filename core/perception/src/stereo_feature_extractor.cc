@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "nbv/core/check.h"
+#include "nbv/core/internal/descriptor_distance.h"
 
 namespace nbv {
 namespace {
@@ -53,15 +54,6 @@ double Ncc(const cv::Mat& a, const cv::Mat& b) {
   }
   if (saa <= 1e-9 || sbb <= 1e-9) return -1.0;
   return sab / std::sqrt(saa * sbb);
-}
-
-float L2(const float* a, const float* b, int n) {
-  float sum = 0.0f;
-  for (int k = 0; k < n; ++k) {
-    const float d = a[k] - b[k];
-    sum += d * d;
-  }
-  return std::sqrt(sum);
 }
 
 // Candidate right keypoint j for a left keypoint, with its descriptor distance.
@@ -178,7 +170,8 @@ EpipolarCandidates FindCandidates(const SiftPair& s, const StereoFeatureOptions&
       if (d < o.min_disparity_px - 1.0 || d > o.max_disparity_px + 1.0) continue;
       const double scale = std::max(a.size, b.size) / std::max(1e-6f, std::min(a.size, b.size));
       if (scale > o.max_scale_ratio) continue;
-      const float dist = L2(da, s.desc_right.ptr<float>(j), s.desc_left.cols);
+      const float dist =
+          internal::DescriptorDistance(da, s.desc_right.ptr<float>(j), s.desc_left.cols);
       out.of_left[i].push_back({j, dist});
       if (dist < best_left_distance[j]) {
         best_left_distance[j] = dist;

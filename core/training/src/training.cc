@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "nbv/core/check.h"
+#include "nbv/core/internal/descriptor_distance.h"
 #include "nbv/core/internal/binary_io.h"
 #include "nbv/core/internal/fingerprint_archive.h"
 
@@ -68,15 +69,6 @@ struct SharedFeature {
   }
 };
 
-float Distance(const std::vector<float>& a, const float* b) {
-  float sum = 0.0f;
-  for (size_t k = 0; k < a.size(); ++k) {
-    const float d = a[k] - b[k];
-    sum += d * d;
-  }
-  return std::sqrt(sum);
-}
-
 // Groups the models' merged features: in model order, a feature joins the group (without a
 // member of its own model yet) whose canonical point is within merge_distance_m and whose
 // descriptor is closest within merge_descriptor_distance; otherwise it starts a group.
@@ -99,7 +91,9 @@ std::vector<SharedFeature> GroupAcrossModels(const std::vector<ModelViews>& mode
         for (size_t g = 0; g < searchable; ++g) {
           if (groups[g].last_model == static_cast<int>(m)) continue;
           if ((groups[g].p_O - merged[f].p_O).squaredNorm() >= r2) continue;
-          const float dd = Distance(groups[g].descriptor, merged[f].descriptor.ptr<float>(0));
+          const float dd = internal::DescriptorDistance(
+              groups[g].descriptor.data(), merged[f].descriptor.ptr<float>(0),
+              static_cast<int>(groups[g].descriptor.size()));
           if (dd < options.merge_descriptor_distance && dd < best_distance) {
             best_distance = dd;
             best = static_cast<int>(g);

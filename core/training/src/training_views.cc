@@ -7,6 +7,7 @@
 
 #include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
+#include "nbv/core/internal/descriptor_distance.h"
 #include "nbv/core/training.h"
 
 // The parts of the training phase that need no backend: options, viewpoints, merging of
@@ -14,15 +15,6 @@
 
 namespace nbv {
 namespace {
-
-float DescriptorDistance(const float* a, const float* b, int n) {
-  float sum = 0.0f;
-  for (int k = 0; k < n; ++k) {
-    const float d = a[k] - b[k];
-    sum += d * d;
-  }
-  return std::sqrt(sum);
-}
 
 // A feature being merged: running sums of its observations.
 struct Track {
@@ -99,8 +91,8 @@ std::vector<MergedFeature> MergeObservations(const std::vector<TrainingObservati
       const Track& track = tracks[t];
       if (track.last_view == o.view) continue;  // one observation per view and feature
       if ((track.mean_p - o.p_O).squaredNorm() >= r2) continue;
-      const float dd = DescriptorDistance(track.mean_descriptor.data(), o.descriptor.ptr<float>(0),
-                                          o.descriptor.cols);
+      const float dd = internal::DescriptorDistance(track.mean_descriptor.data(),
+                                                    o.descriptor.ptr<float>(0), o.descriptor.cols);
       if (dd < max_desc && dd < best_distance) {
         best_distance = dd;
         best = static_cast<int>(t);
