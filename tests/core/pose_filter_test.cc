@@ -75,6 +75,10 @@ TEST(PoseFilter, MeanAndCovarianceWrapAngles) {
   EXPECT_NEAR(cov(0, 0), 1.0, 1e-12);
   EXPECT_NEAR(cov(5, 5), 0.01, 1e-9);
   EXPECT_NEAR(cov(0, 5), 0.1, 1e-9);  // (-1)(-0.1) and (+1)(+0.1), halved
+  // Both at once are exactly the two apart (the mean computed once).
+  const PoseFilter::Moments moments = f.MeanAndCovariance();
+  EXPECT_EQ(moments.mean.ToVector(), mean.ToVector());
+  EXPECT_EQ(moments.covariance, cov);
 }
 
 TEST(PoseFilter, PredictIsARandomWalkWithTheConfiguredSpread) {  // Eq. (11)

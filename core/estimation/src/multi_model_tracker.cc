@@ -170,8 +170,9 @@ ModelEstimate MultiModelTracker::Estimate(int model) const {
   ModelEstimate e;
   e.initialized = f.initialized();
   if (e.initialized) {
-    e.mean_X_WO = f.Mean();
-    e.covariance = f.Covariance();
+    const PoseFilter::Moments moments = f.MeanAndCovariance();
+    e.mean_X_WO = moments.mean;
+    e.covariance = moments.covariance;
   }
   e.probability = belief_.probability(model);
   e.log_likelihood = last_log_likelihoods_[model];

@@ -270,8 +270,13 @@ Pose6 PoseFilter::Mean() const {
   return PoseMean(particles_, weights_);
 }
 
-Matrix6d PoseFilter::Covariance() const {
-  return PoseResidualCovariance(particles_, weights_, Mean());
+Matrix6d PoseFilter::Covariance() const { return MeanAndCovariance().covariance; }
+
+PoseFilter::Moments PoseFilter::MeanAndCovariance() const {
+  Moments m;
+  m.mean = Mean();
+  m.covariance = PoseResidualCovariance(particles_, weights_, m.mean);
+  return m;
 }
 
 void PoseFilter::SetParticles(std::vector<Pose6> particles, std::vector<double> weights) {

@@ -208,8 +208,9 @@ FastExpectedEntropy::FastExpectedEntropy(const MultiModelTracker& state,
     if (!f.initialized()) continue;
     std::mt19937_64 pose_rng(pose_seed);
     std::normal_distribution<double> normal(0.0, 1.0);
-    mean_[j] = f.Mean();
-    const Matrix6d cov = f.Covariance();
+    const PoseFilter::Moments moments = f.MeanAndCovariance();
+    mean_[j] = moments.mean;
+    const Matrix6d& cov = moments.covariance;
     var_position_[j] = cov.topLeftCorner<3, 3>().trace() / 3.0;
     var_rotation_[j] = cov.bottomRightCorner<3, 3>().trace() / 3.0;
     // A4: systematic draws of S particles, with unit noise for the random walk.

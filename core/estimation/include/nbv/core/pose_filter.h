@@ -97,6 +97,12 @@ class PoseFilter {
   /// error to test against it (NEES) is estimate (-) truth. Abort if uninitialised.
   Pose6 Mean() const;
   Matrix6d Covariance() const;
+  /// Mean() and Covariance() together, the Karcher mean computed once.
+  struct Moments {
+    Pose6 mean;
+    Matrix6d covariance;
+  };
+  Moments MeanAndCovariance() const;
   double EffectiveSampleSize() const;
   /// The effective sample size of the last Update's posterior, before it resampled.
   double last_update_ess() const { return last_update_ess_; }
