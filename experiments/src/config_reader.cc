@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/name_value.h"
 #include "yaml_errors.h"
 
 namespace nbv::experiments::internal {
@@ -71,7 +72,7 @@ double ConfigReader::Number(const std::string& key, double min, double max) {
     Fail(key, "must be a number, got " + Describe(n));
   }
   if (!std::isfinite(v) || v < min || v > max) {
-    Fail(key, "value " + Text(v) + " is out of range [" + Text(min) + ", " + Text(max) + "]");
+    Fail(key, "value " + Text(v) + " is out of range " + RangeText(min, max));
   }
   return Record(key, v);
 }
@@ -95,7 +96,7 @@ int ConfigReader::Integer(const std::string& key, int min, int max) {
     Fail(key, "must be an integer, got " + Describe(n));
   }
   if (v < min || v > max) {
-    Fail(key, "value " + Text(v) + " is out of range [" + Text(min) + ", " + Text(max) + "]");
+    Fail(key, "value " + Text(v) + " is out of range " + "[" + Text(min) + ", " + Text(max) + "]");
   }
   return Record(key, static_cast<int>(v));
 }
@@ -218,7 +219,7 @@ std::vector<double> ConfigReader::Numbers(const std::string& key, double min, do
       Fail(key, "every entry must be a number, got " + Describe(item));
     }
     if (!std::isfinite(v) || v < min || v > max) {
-      Fail(key, "entry " + Text(v) + " is out of range [" + Text(min) + ", " + Text(max) + "]");
+      Fail(key, "entry " + Text(v) + " is out of range " + RangeText(min, max));
     }
     out.push_back(v);
   }

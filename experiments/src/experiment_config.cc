@@ -119,6 +119,9 @@ void ShareExperimentValues(ExperimentConfig& c) {
   c.planner.ring.ring_radius_m = c.ring_radius_m;
   c.planner.ring.X_BC = c.sim.X_BC();  // the backend's own mount replaces it at run time
   c.hw.base.follower.ring_radius_m = c.ring_radius_m;
+  c.hw_training.stage.ring_radius_m = c.ring_radius_m;
+  c.hw_training.stage.model_names.clear();
+  for (const ModelSpec& m : c.model_set.models) c.hw_training.stage.model_names.push_back(m.name);
 }
 
 // The checks across fields (each struct's Validate) and what each backend needs.

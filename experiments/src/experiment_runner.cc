@@ -147,11 +147,7 @@ TrainingOptions RingTrainingOptions(const ExperimentConfig& config) {
 ModelDatabase TrainDatabaseOnRing(const ExperimentConfig& config, const std::string& out_path,
                                   bool verbose, Backend& backend, const OperatorPrompt& prompt) {
   const TrainingOptions training = RingTrainingOptions(config);
-  RingTrainingStageOptions ring;
-  ring.ring_radius_m = config.ring_radius_m;
-  ring.speed_mps = config.hw_training.speed_mps;
-  ring.settle_frames = config.hw_training.settle_frames;
-  for (const ModelSpec& m : config.model_set.models) ring.model_names.push_back(m.name);
+  const RingTrainingStageOptions& ring = config.hw_training.stage;
   // Every view must be one the ring reaches: find out before the operator places a model.
   for (const Eigen::Isometry3d& view : TrainingViewpoints(training)) {
     CheckRingTrainingView(training.X_WO * view, backend.X_BC(), ring);

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "nbv/core/bounds_check.h"
+
 namespace nbv::hw {
 namespace {
 
@@ -202,6 +204,7 @@ void Bumblebee2Options::Validate() const {
     throw std::invalid_argument("hw.camera." + field + " = " + value + " is invalid: " + allowed);
   };
   if (calibration_path.empty()) bad("calibration_path", "\"\"", "a stereo calibration YAML is required");
+  ThrowUnlessInBounds(*this, "hw.camera.");
   if (bayer_tile != "auto") {
     try {
       ParseBayerTile(bayer_tile);
@@ -213,8 +216,6 @@ void Bumblebee2Options::Validate() const {
       iso_speed_mbps != 800) {
     bad("iso_speed_mbps", std::to_string(iso_speed_mbps), "must be 100, 200, 400 or 800");
   }
-  if (dma_buffers < 1 || dma_buffers > 64) bad("dma_buffers", std::to_string(dma_buffers), "must be in [1, 64]");
-  if (!(grab_timeout_s > 0)) bad("grab_timeout_s", std::to_string(grab_timeout_s), "must be > 0");
 }
 
 std::unique_ptr<StereoCamera> MakeBumblebee2Camera(const Bumblebee2Options& options,

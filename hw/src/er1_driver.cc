@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "nbv/core/bounds_check.h"
+
 namespace nbv::hw {
 namespace {
 
@@ -16,21 +18,9 @@ namespace {
 
 void Er1Options::Validate() const {
   serial.Validate();
-  if (!(metres_per_tick > 0) || !(metres_per_tick < 1e-3)) {
-    Bad("metres_per_tick", metres_per_tick, "must be in (0, 1e-3) m (Player: 5.8351e-6)");
-  }
-  if (!(axle_length_m > 0) || !std::isfinite(axle_length_m)) Bad("axle_length_m", axle_length_m, "must be > 0");
-  if (!(wheel_radius_m > 0) || !std::isfinite(wheel_radius_m)) Bad("wheel_radius_m", wheel_radius_m, "must be > 0");
-  if (!(max_wheel_speed_mps > 0) || !std::isfinite(max_wheel_speed_mps)) {
-    Bad("max_wheel_speed_mps", max_wheel_speed_mps, "must be > 0");
-  }
+  ThrowUnlessInBounds(*this, "hw.er1.");
   if (left_sign != 1 && left_sign != -1) Bad("left_sign", left_sign, "must be +1 or -1");
   if (right_sign != 1 && right_sign != -1) Bad("right_sign", right_sign, "must be +1 or -1");
-  if (!(reply_timeout_s > 0) || !(reply_timeout_s <= 5)) {
-    Bad("reply_timeout_s", reply_timeout_s, "must be in (0, 5] s");
-  }
-  if (motor_command < 0 || motor_command > 0xFFFF) Bad("motor_command", motor_command, "must be in [0, 0xFFFF]");
-  if (acceleration < 0) Bad("acceleration", acceleration, "must be >= 0");
   if (max_wheel_speed_mps / metres_per_tick > 2.0e9) {
     Bad("max_wheel_speed_mps", max_wheel_speed_mps, "overflows SETVEL's 32-bit argument");
   }

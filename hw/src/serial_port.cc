@@ -11,6 +11,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "nbv/core/bounds_check.h"
 #include "nbv/hw/er1_protocol.h"
 
 namespace nbv::hw {
@@ -34,13 +35,10 @@ std::string Errno() { return std::strerror(errno); }
 
 void SerialPortOptions::Validate() const {
   if (path.empty()) throw std::invalid_argument("serial port: path is empty");
+  ThrowUnlessInBounds(*this, "serial port '" + path + "': ");
   if (BaudConstant(baud) == 0) {
     throw std::invalid_argument("serial port '" + path + "': baud = " + std::to_string(baud) +
                                 " is not one of 9600, 19200, 38400, 57600, 115200, 230400");
-  }
-  if (vtime_deciseconds < 0 || vtime_deciseconds > 255) {
-    throw std::invalid_argument("serial port '" + path + "': vtime_deciseconds = " +
-                                std::to_string(vtime_deciseconds) + " must be in [0, 255]");
   }
 }
 

@@ -1,12 +1,16 @@
 #include "nbv/core/name_value.h"
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
+#include "nbv/core/multi_model_tracker.h"
 #include "nbv/core/training.h"
 
 namespace nbv {
@@ -84,6 +88,61 @@ TEST(NbvThrowUnless, ThrowsInvalidArgumentWithTheStreamedMessage) {
     EXPECT_STREQ(e.what(), "x must be > 0, got -2.5");
   }
   EXPECT_NO_THROW(NBV_THROW_UNLESS(x < 0, "unused"));
+}
+
+// BoundsOf finds the range a struct's Serialize lists a field with, also in a nested struct,
+// and refuses a field listed without one.
+TEST(BoundsOf, FindsTheRangeTheStructListsAFieldWith) {
+  MultiModelTrackerOptions o;
+  const Bounds particles = BoundsOf(o, o.filter.num_particles);
+  EXPECT_EQ(particles.min, 1);
+  EXPECT_EQ(particles.max, 1e7);
+  const Bounds floor = BoundsOf(o, o.probability_floor);
+  EXPECT_EQ(floor.min, 0.0);
+  EXPECT_EQ(floor.max, 0.1);
+  const Bounds checks = BoundsOf(o.matcher, o.matcher.max_checks);
+  EXPECT_EQ(checks.max, BoundsOf(o, o.matcher.max_checks).max);
+  EXPECT_THROW(BoundsOf(o, o.adapt_motion_noise), std::logic_error);  // listed, no Bounds
+  double elsewhere = 0.0;
+  EXPECT_THROW(BoundsOf(o, elsewhere), std::logic_error);  // not a field of o
+}
+
+// A Validate built on ThrowUnlessInBounds rejects what its Serialize's Bounds exclude,
+// names the struct, the path of the field and the range; integers print as integers, and
+// "> 0" (the smallest positive double) reads "(0".
+TEST(ThrowUnlessInBounds, NamesTheFieldItsValueAndTheRange) {
+  auto message = [](const MultiModelTrackerOptions& o) -> std::string {
+    try {
+      o.Validate();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no throw";
+  };
+  MultiModelTrackerOptions o;
+  EXPECT_EQ(message(o), "no throw");
+  o.filter.num_particles = 0;
+  EXPECT_EQ(message(o),
+            "MultiModelTrackerOptions.filter.num_particles = 0 is out of range [1, 10000000]");
+  o = MultiModelTrackerOptions();
+  o.filter.resample_ess_fraction = 0.0;
+  EXPECT_EQ(message(o),
+            "MultiModelTrackerOptions.filter.resample_ess_fraction = 0 is out of range (0, 1]");
+  o = MultiModelTrackerOptions();
+  o.measurement.clutter_density_per_m3 = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(message(o), "MultiModelTrackerOptions.measurement.clutter_density_per_m3 = inf is "
+                        "out of range (0, inf)");
+  o = MultiModelTrackerOptions();
+  o.filter.motion_sigma_per_sqrt_s[3] = std::nan("");
+  EXPECT_NE(message(o).find("filter.motion_sigma_per_sqrt_s[3] = nan is out of range [0, 10]"),
+            std::string::npos)
+      << message(o);
+  // A check across fields stays in the struct's Validate.
+  o = MultiModelTrackerOptions();
+  o.measurement.outlier_probability = 0.0;
+  EXPECT_NE(message(o).find("must be > 0 with symmetric_outliers"), std::string::npos)
+      << message(o);
+  EXPECT_EQ(RangeText(-1.5, 2.0), "[-1.5, 2]");
 }
 
 }  // namespace

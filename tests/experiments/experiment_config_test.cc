@@ -120,8 +120,10 @@ TEST_F(ExperimentConfigTest, HardwareTrainingKeysAndTheirDefaults) {
       Write("backend: hw\nring: {radius_m: 1.2}\nhw: {training: {speed_mps: 0.2, settle_frames: 5}}\n"));
   ASSERT_EQ(hw.training.distances_m.size(), 1u);
   EXPECT_DOUBLE_EQ(hw.training.distances_m[0], 1.2);
-  EXPECT_DOUBLE_EQ(hw.hw_training.speed_mps, 0.2);
-  EXPECT_EQ(hw.hw_training.settle_frames, 5);
+  EXPECT_DOUBLE_EQ(hw.hw_training.stage.speed_mps, 0.2);
+  EXPECT_EQ(hw.hw_training.stage.settle_frames, 5);
+  EXPECT_DOUBLE_EQ(hw.hw_training.stage.ring_radius_m, hw.ring_radius_m);
+  EXPECT_EQ(hw.hw_training.stage.model_names.size(), hw.model_set.models.size());
   EXPECT_DOUBLE_EQ(hw.hw_training.object_height_m, 0.10);
   const ExperimentConfig sim = LoadExperimentConfig(Write("true_model: a\n"));
   EXPECT_EQ(sim.training.distances_m.size(), 3u);
@@ -203,10 +205,57 @@ TEST_F(ExperimentConfigTest, EveryTrainingOptionIsAKeyAndInTheFingerprint) {
   EXPECT_NE(TrainingFingerprint(c.training), TrainingFingerprint(base.training));
   std::string e = Error("true_model: a\ntraining: {features: {sift_sgima: 1}}\n");
   EXPECT_NE(e.find("training.features.sift_sgima"), std::string::npos) << e;
-  // A range its struct's Validate owns is reported at the section, naming the field.
+  // A range the struct's Serialize gives is reported at the key, with its line.
   e = Error("true_model: a\ntraining: {features: {ratio: 2}}\n");
+  EXPECT_NE(e.find("training.features.ratio"), std::string::npos) << e;
+  EXPECT_NE(e.find("(0, 1]"), std::string::npos) << e;
+  // A check across fields its struct's Validate owns is reported at the section.
+  e = Error("true_model: a\ntraining: {features: {min_disparity_px: 90}}\n");
   EXPECT_NE(e.find("key 'training'"), std::string::npos) << e;
-  EXPECT_NE(e.find("ratio"), std::string::npos) << e;
+  EXPECT_NE(e.find("max_disparity_px"), std::string::npos) << e;
+}
+
+// The flat planner keys set fields of core option structs; the range each key is read
+// with is the one its struct's Serialize lists, so the loader and the struct's own
+// Validate accept and refuse the same values.
+TEST_F(ExperimentConfigTest, PlannerKeysTakeTheirRangeFromTheCoreStruct) {
+  struct Case {
+    const char* key;
+    const char* too_big;
+    const char* range;
+    void (*set)(PlannerConfig&);
+    void (*validate)(const PlannerConfig&);
+  };
+  const Case cases[] = {
+      {"particles", "20000000", "[1, 10000000]",
+       [](PlannerConfig& p) { p.tracker.filter.num_particles = 20000000; },
+       [](const PlannerConfig& p) { p.tracker.Validate(); }},
+      {"matcher_checks", "2000000", "[1, 1000000]",
+       [](PlannerConfig& p) { p.tracker.matcher.max_checks = 2000000; },
+       [](const PlannerConfig& p) { p.tracker.Validate(); }},
+      {"outlier_probability", "0.995", "[0, 0.99]",
+       [](PlannerConfig& p) { p.tracker.measurement.outlier_probability = 0.995; },
+       [](const PlannerConfig& p) { p.tracker.Validate(); }},
+      {"monte_carlo_samples", "2000000", "[1, 1000000]",
+       [](PlannerConfig& p) { p.nbv.num_samples = 2000000; },
+       [](const PlannerConfig& p) { p.nbv.Validate(); }},
+      {"speed_mps", "0.6", "[0.01, 0.5]", [](PlannerConfig& p) { p.ring.speed_mps = 0.6; },
+       [](const PlannerConfig& p) { p.ring.Validate(); }},
+  };
+  for (const Case& c : cases) {
+    const std::string e = Error("true_model: a\n", {std::string("planner.") + c.key + "=" + c.too_big});
+    EXPECT_NE(e.find(std::string("planner.") + c.key), std::string::npos) << e;
+    EXPECT_NE(e.find(c.range), std::string::npos) << c.key << ": " << e;
+    PlannerConfig p = LoadExperimentConfig(Write("true_model: a\n")).planner;
+    EXPECT_NO_THROW(c.validate(p)) << c.key;
+    c.set(p);
+    try {
+      c.validate(p);
+      ADD_FAILURE() << c.key << ": Validate accepted what the loader refuses";
+    } catch (const std::invalid_argument& v) {
+      EXPECT_NE(std::string(v.what()).find(c.range), std::string::npos) << v.what();
+    }
+  }
 }
 
 // One range per field: the bounds a struct's Serialize gives are what the loader reports

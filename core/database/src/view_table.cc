@@ -6,8 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "nbv/core/internal/binary_io.h"
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
+#include "nbv/core/internal/binary_io.h"
 
 namespace nbv {
 namespace {
@@ -31,20 +32,14 @@ const std::vector<ViewEntry>& EmptyEntries() {
 }  // namespace
 
 void ViewTableGrid::Validate() const {
-  if (num_azimuth < 1) throw std::invalid_argument(Field("num_azimuth", num_azimuth, "must be >= 1"));
-  if (num_elevation < 1)
-    throw std::invalid_argument(Field("num_elevation", num_elevation, "must be >= 1"));
-  if (num_distance < 1)
-    throw std::invalid_argument(Field("num_distance", num_distance, "must be >= 1"));
-  if (!(min_elevation_rad >= -M_PI / 2 && min_elevation_rad < max_elevation_rad &&
-        max_elevation_rad <= M_PI / 2)) {
-    throw std::invalid_argument(
-        Field("min_elevation_rad", min_elevation_rad,
-              "must satisfy -pi/2 <= min_elevation_rad < max_elevation_rad <= pi/2"));
+  ThrowUnlessInBounds(*this, "ViewTableGrid.");
+  if (!(min_elevation_rad < max_elevation_rad)) {
+    throw std::invalid_argument(Field("min_elevation_rad", min_elevation_rad,
+                                      "must be < max_elevation_rad"));
   }
-  if (!(min_distance_m > 0 && min_distance_m < max_distance_m && std::isfinite(max_distance_m))) {
+  if (!(min_distance_m < max_distance_m)) {
     throw std::invalid_argument(Field("min_distance_m", min_distance_m,
-                                      "must satisfy 0 < min_distance_m < max_distance_m"));
+                                      "must be < max_distance_m"));
   }
   if (static_cast<long long>(num_azimuth) * num_elevation * num_distance > 10'000'000) {
     throw std::invalid_argument(Field("num_azimuth", num_azimuth, "too many bins (> 1e7)"));

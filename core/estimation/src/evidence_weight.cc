@@ -8,19 +8,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "nbv/core/bounds_check.h"
+
 namespace nbv {
 
 void EvidenceWeightOptions::Validate() const {
-  auto check = [](const char* field, double value) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      std::ostringstream os;
-      os << "EvidenceWeightOptions." << field << " = " << value << ": must be finite and > 0";
-      throw std::invalid_argument(os.str());
-    }
-  };
-  check("frame_position_sigma_m", frame_position_sigma_m);
-  check("view_correlation_angle_rad", view_correlation_angle_rad);
-  check("view_correlation_time_s", view_correlation_time_s);
+  ThrowUnlessInBounds(*this, "EvidenceWeightOptions.");
 }
 
 double CommonModeExponentFromInformation(const Eigen::Matrix3d& information,

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
 
 namespace nbv {
@@ -20,21 +21,10 @@ double LogAddExp(double a, double b) {
 }  // namespace
 
 void MeasurementModelOptions::Validate() const {
-  auto fail = [](const char* field, double value, const char* allowed) {
-    std::ostringstream os;
-    os << "MeasurementModelOptions." << field << " = " << value << ": " << allowed;
-    throw std::invalid_argument(os.str());
-  };
-  if (!(model_point_sigma_m >= 0.0) || !std::isfinite(model_point_sigma_m))
-    fail("model_point_sigma_m", model_point_sigma_m, "must be finite and >= 0");
-  if (!(outlier_probability >= 0.0 && outlier_probability < 1.0))
-    fail("outlier_probability", outlier_probability, "must be in [0, 1)");
-  if (!(clutter_density_per_m3 > 0.0) || !std::isfinite(clutter_density_per_m3))
-    fail("clutter_density_per_m3", clutter_density_per_m3, "must be finite and > 0");
-  if (!(min_detect_probability > 0.0 && min_detect_probability < 0.5))
-    fail("min_detect_probability", min_detect_probability, "must be in (0, 0.5)");
-  if (symmetric_outliers && !(outlier_probability > 0.0))
-    fail("outlier_probability", outlier_probability, "must be > 0 with symmetric_outliers");
+  ThrowUnlessInBounds(*this, "MeasurementModelOptions.");
+  NBV_THROW_UNLESS(!symmetric_outliers || outlier_probability > 0.0,
+                   "MeasurementModelOptions.outlier_probability = "
+                       << outlier_probability << ": must be > 0 with symmetric_outliers");
 }
 
 MeasurementModel::MeasurementModel(const ModelEntry& model, const MeasurementModelOptions& options)

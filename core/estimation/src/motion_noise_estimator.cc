@@ -4,21 +4,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/pose_algebra.h"
 
 namespace nbv {
 
 void MotionNoiseEstimatorOptions::Validate() const {
-  auto check = [](const char* field, double value) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      std::ostringstream os;
-      os << "MotionNoiseEstimatorOptions." << field << " = " << value
-         << ": must be finite and > 0";
-      throw std::invalid_argument(os.str());
-    }
-  };
-  check("lag_s", lag_s);
-  check("averaging_time_s", averaging_time_s);
+  ThrowUnlessInBounds(*this, "MotionNoiseEstimatorOptions.");
 }
 
 MotionNoiseEstimator::MotionNoiseEstimator(const MotionNoiseEstimatorOptions& options)

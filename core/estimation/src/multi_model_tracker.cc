@@ -1,5 +1,6 @@
 #include "nbv/core/multi_model_tracker.h"
 
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
 
 #include <limits>
@@ -13,17 +14,8 @@
 namespace nbv {
 
 void MultiModelTrackerOptions::Validate() const {
-  filter.Validate();
-  measurement.Validate();
-  matcher.Validate();
-  evidence.Validate();
-  motion_noise.Validate();
-  if (!(probability_floor >= 0.0 && probability_floor < 1.0)) {
-    std::ostringstream os;
-    os << "MultiModelTrackerOptions.probability_floor = " << probability_floor
-       << ": must be in [0, 1 / num_models)";
-    throw std::invalid_argument(os.str());
-  }
+  ThrowUnlessInBounds(*this, "MultiModelTrackerOptions.");
+  measurement.Validate();  // its check across fields
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
 #include "rigid_alignment.h"
 
@@ -33,24 +34,7 @@ Pose6 AddNoise(const Pose6& p, const Vector6d& sigma, std::mt19937_64& rng) {
 
 }  // namespace
 
-void PoseFilterOptions::Validate() const {
-  auto fail = [](const char* field, double value, const char* allowed) {
-    std::ostringstream os;
-    os << "PoseFilterOptions." << field << " = " << value << ": " << allowed;
-    throw std::invalid_argument(os.str());
-  };
-  if (num_particles < 1) fail("num_particles", num_particles, "must be >= 1");
-  CheckVector("motion_sigma_per_sqrt_s", motion_sigma_per_sqrt_s);
-  CheckVector("min_step_sigma", min_step_sigma);
-  CheckVector("init_spread", init_spread);
-  if (!(resample_ess_fraction > 0.0 && resample_ess_fraction <= 1.0))
-    fail("resample_ess_fraction", resample_ess_fraction, "must be in (0, 1]");
-  if (!(lost_inlier_fraction >= 0.0 && lost_inlier_fraction <= 1.0))
-    fail("lost_inlier_fraction", lost_inlier_fraction, "must be in [0, 1]");
-  if (min_hypothesis_inliers < 3) fail("min_hypothesis_inliers", min_hypothesis_inliers, "must be >= 3");
-  if (ransac_iterations < 1) fail("ransac_iterations", ransac_iterations, "must be >= 1");
-  if (!(inlier_chi2 > 0.0)) fail("inlier_chi2", inlier_chi2, "must be > 0");
-}
+void PoseFilterOptions::Validate() const { ThrowUnlessInBounds(*this, "PoseFilterOptions."); }
 
 PoseFilter::PoseFilter(const ModelEntry& model, const PoseFilterOptions& options,
                        const MeasurementModelOptions& measurement_options, std::uint64_t seed)

@@ -12,6 +12,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
 #include "nbv/core/internal/descriptor_distance.h"
 
@@ -65,29 +66,9 @@ struct Candidate {
 }  // namespace
 
 void StereoFeatureOptions::Validate() const {
-  if (sift_max_features < 0) BadOption("sift_max_features", sift_max_features, "must be >= 0 (0 = all)");
-  if (sift_octave_layers < 1) BadOption("sift_octave_layers", sift_octave_layers, "must be >= 1");
-  if (!(sift_contrast_threshold > 0)) BadOption("sift_contrast_threshold", sift_contrast_threshold, "must be > 0");
-  if (!(sift_edge_threshold > 0)) BadOption("sift_edge_threshold", sift_edge_threshold, "must be > 0");
-  if (!(sift_sigma > 0)) BadOption("sift_sigma", sift_sigma, "must be > 0");
-  if (!(row_tolerance_px >= 0) || !std::isfinite(row_tolerance_px))
-    BadOption("row_tolerance_px", row_tolerance_px, "must be finite and >= 0");
-  if (!(min_disparity_px > 0) || !std::isfinite(min_disparity_px))
-    BadOption("min_disparity_px", min_disparity_px, "must be finite and > 0 (finite depth)");
-  if (!(max_disparity_px > min_disparity_px) || !std::isfinite(max_disparity_px))
-    BadOption("max_disparity_px", max_disparity_px, "must be finite and > min_disparity_px");
-  if (!(ratio > 0 && ratio <= 1)) BadOption("ratio", ratio, "must be in (0, 1]");
-  if (!(max_descriptor_distance > 0)) BadOption("max_descriptor_distance", max_descriptor_distance, "must be > 0");
-  if (!(max_scale_ratio >= 1)) BadOption("max_scale_ratio", max_scale_ratio, "must be >= 1");
-  if (correlation_half_window_px < 1)
-    BadOption("correlation_half_window_px", correlation_half_window_px, "must be >= 1");
-  if (correlation_search_px < 1) BadOption("correlation_search_px", correlation_search_px, "must be >= 1");
-  if (!(min_correlation >= -1 && min_correlation <= 1))
-    BadOption("min_correlation", min_correlation, "must be in [-1, 1]");
-  if (!(pixel_sigma_px > 0) || !std::isfinite(pixel_sigma_px))
-    BadOption("pixel_sigma_px", pixel_sigma_px, "must be finite and > 0");
-  if (!(disparity_sigma_px > 0) || !std::isfinite(disparity_sigma_px))
-    BadOption("disparity_sigma_px", disparity_sigma_px, "must be finite and > 0");
+  ThrowUnlessInBounds(*this, "StereoFeatureOptions.");
+  if (!(max_disparity_px > min_disparity_px))
+    BadOption("max_disparity_px", max_disparity_px, "must be > min_disparity_px");
 }
 
 StereoFeatureExtractor::StereoFeatureExtractor(const StereoFeatureOptions& options)

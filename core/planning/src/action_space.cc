@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/bounds_check.h"
+#include "nbv/core/check.h"
 #include "nbv/core/pose6.h"
 
 namespace nbv {
@@ -18,25 +20,15 @@ std::vector<CandidateAction> ActionSpace::Candidates(const Odometry& odometry) c
 }
 
 void RingActionSpaceOptions::Validate() const {
-  auto fail = [](const char* field, double value, const char* allowed) {
-    std::ostringstream os;
-    os << "RingActionSpaceOptions." << field << " = " << value << ": " << allowed;
-    throw std::invalid_argument(os.str());
-  };
-  if (!(ring_radius_m > 0.0) || !std::isfinite(ring_radius_m))
-    fail("ring_radius_m", ring_radius_m, "must be finite and > 0");
-  if (num_positions < 1) fail("num_positions", num_positions, "must be >= 1");
-  if (!include_current && num_positions < 2)
-    fail("num_positions", num_positions, "must be >= 2 when include_current is false");
-  if (!(speed_mps > 0.0) || !std::isfinite(speed_mps))
-    fail("speed_mps", speed_mps, "must be finite and > 0");
-  if (!(cost_per_m >= 0.0) || !std::isfinite(cost_per_m))
-    fail("cost_per_m", cost_per_m, "must be finite and >= 0");
+  ThrowUnlessInBounds(*this, "RingActionSpaceOptions.");
+  NBV_THROW_UNLESS(include_current || num_positions >= 2,
+                   "RingActionSpaceOptions.num_positions = "
+                       << num_positions << ": must be >= 2 when include_current is false");
   const Eigen::Matrix3d R = X_BC.linear();
-  if (!X_BC.matrix().allFinite() ||
-      (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
-    throw std::invalid_argument("RingActionSpaceOptions.X_BC: not a rigid transform");
-  }
+  NBV_THROW_UNLESS(X_BC.matrix().allFinite() &&
+                       (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() <= 1e-6 &&
+                       R.determinant() > 0,
+                   "RingActionSpaceOptions.X_BC: not a rigid transform");
 }
 
 RingActionSpace::RingActionSpace(const RingActionSpaceOptions& options) : options_(options) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "expected_entropy.h"
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
 #include "nbv/core/internal/splitmix64.h"
 
@@ -34,19 +35,7 @@ int SelectBestScore(const std::vector<double>& scores) {
 }
 
 void NextBestViewPlannerOptions::Validate() const {
-  auto fail = [](const char* field, double value, const char* allowed) {
-    std::ostringstream os;
-    os << "NextBestViewPlannerOptions." << field << " = " << value << ": " << allowed;
-    throw std::invalid_argument(os.str());
-  };
-  if (num_samples < 1) fail("num_samples", num_samples, "must be >= 1 (N Monte Carlo samples)");
-  if (!(min_prediction_horizon_s >= 0.0) || !std::isfinite(min_prediction_horizon_s))
-    fail("min_prediction_horizon_s", min_prediction_horizon_s, "must be finite and >= 0");
-  if (fast_pose_samples < 1) fail("fast_pose_samples", fast_pose_samples, "must be >= 1");
-  if (!(fast_uninformative_tolerance_nats >= 0.0))
-    fail("fast_uninformative_tolerance_nats", fast_uninformative_tolerance_nats, "must be >= 0");
-  if (!(fast_prune_probability >= 0.0 && fast_prune_probability < 1.0))
-    fail("fast_prune_probability", fast_prune_probability, "must be in [0, 1)");
+  ThrowUnlessInBounds(*this, "NextBestViewPlannerOptions.");
 }
 
 NextBestViewPlanner::NextBestViewPlanner(std::unique_ptr<ActionSpace> actions,

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/ring_geometry.h"
 #include "nbv/core/pose6.h"
 #include "nbv/core/ring_follower.h"
@@ -12,19 +13,7 @@
 namespace nbv {
 
 void RingTrainingStageOptions::Validate() const {
-  auto fail = [](const char* field, double value, const char* allowed) {
-    std::ostringstream os;
-    os << "RingTrainingStageOptions." << field << " = " << value << ": " << allowed;
-    throw std::invalid_argument(os.str());
-  };
-  if (!(ring_radius_m > 0.0) || !std::isfinite(ring_radius_m))
-    fail("ring_radius_m", ring_radius_m, "must be finite and > 0");
-  if (!(speed_mps > 0.0) || !std::isfinite(speed_mps))
-    fail("speed_mps", speed_mps, "must be finite and > 0");
-  if (settle_frames < 0) fail("settle_frames", settle_frames, "must be >= 0");
-  if (!(max_view_offset_m > 0.0)) fail("max_view_offset_m", max_view_offset_m, "must be > 0");
-  if (!(timeout_factor >= 1.0) || !std::isfinite(timeout_factor))
-    fail("timeout_factor", timeout_factor, "must be finite and >= 1");
+  ThrowUnlessInBounds(*this, "RingTrainingStageOptions.");
 }
 
 void CheckRingTrainingView(const Eigen::Isometry3d& X_WC, const Eigen::Isometry3d& X_BC,

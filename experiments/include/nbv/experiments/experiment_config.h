@@ -7,10 +7,12 @@
 
 #include "nbv/core/action_space.h"
 #include "nbv/core/backend.h"
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/model_set.h"
 #include "nbv/core/multi_model_tracker.h"
 #include "nbv/core/name_value.h"
 #include "nbv/core/next_best_view_planner.h"
+#include "nbv/core/ring_training_stage.h"
 #include "nbv/core/stereo_calibration.h"
 #include "nbv/core/training.h"
 #include "nbv/hw/hw_backend.h"
@@ -52,23 +54,22 @@ struct PlannerConfig {
     a->Visit(NBV_NVP(fixed_sweep_step_rad), Bounds{1e-3, 2 * 3.14159265358979323846});
     a->Visit(NBV_NVP(identify_threshold), Bounds{0.5, 1.0});
     a->Visit(NBV_NVP(settle_frames), Bounds{0, 1000});
+    // Each flat key sets a field of a core option struct and takes that field's range
+    // from the struct's own Serialize (BoundsOf), the one place it is written.
     // Action space (Sec. IV-A: a discrete set of positions along the ring).
-    a->Visit(MakeNameValue("candidates", &ring.num_positions), Bounds{1, 3600});
-    a->Visit(MakeNameValue("speed_mps", &ring.speed_mps), Bounds{0.01, 0.5});
-    a->Visit(MakeNameValue("action_cost_lambda", &ring.cost_per_m), Bounds{0.0, 1e6});
+    a->Visit(MakeNameValue("candidates", &ring.num_positions), BoundsOf(ring, ring.num_positions));
+    a->Visit(MakeNameValue("speed_mps", &ring.speed_mps), BoundsOf(ring, ring.speed_mps));
+    a->Visit(MakeNameValue("action_cost_lambda", &ring.cost_per_m), BoundsOf(ring, ring.cost_per_m));
     a->Visit(MakeNameValue("include_current", &ring.include_current));
     // F2 (Eq. 16-19).
-    a->Visit(MakeNameValue("monte_carlo_samples", &nbv.num_samples), Bounds{1, 1000000});
-    a->Visit(MakeNameValue("mode", &nbv.mode),
-             EnumNames<NextBestViewPlannerOptions::Mode>{
-                 {{"fast", NextBestViewPlannerOptions::Mode::kFast},
-                  {"reference", NextBestViewPlannerOptions::Mode::kReference}}});
+    a->Visit(MakeNameValue("monte_carlo_samples", &nbv.num_samples), BoundsOf(nbv, nbv.num_samples));
+    a->Visit(MakeNameValue("mode", &nbv.mode), NextBestViewPlannerOptions::ModeNames());
     // Pose filters (Eq. 11-13) and measurement model.
     PoseFilterOptions& f = tracker.filter;
-    a->Visit(MakeNameValue("particles", &f.num_particles), Bounds{1, 10000000});
+    a->Visit(MakeNameValue("particles", &f.num_particles), BoundsOf(f, f.num_particles));
     a->Visit(MakeNameValue("motion_sigma_per_sqrt_s", &f.motion_sigma_per_sqrt_s),
-             Bounds{0.0, 10.0});
-    a->Visit(MakeNameValue("init_spread", &f.init_spread), Bounds{0.0, 10.0});
+             BoundsOf(f, f.motion_sigma_per_sqrt_s));
+    a->Visit(MakeNameValue("init_spread", &f.init_spread), BoundsOf(f, f.init_spread));
     a->Visit(MakeNameValue("reinitialize_when_lost", &f.reinitialize_when_lost));
     a->Visit(MakeNameValue("regularize_resampling", &f.regularize));
     // How much independent evidence a frame carries (EvidenceWeightOptions) and the
@@ -76,19 +77,23 @@ struct PlannerConfig {
     EvidenceWeightOptions& ev = tracker.evidence;
     a->Visit(MakeNameValue("evidence_weighting", &ev.enabled));
     a->Visit(MakeNameValue("frame_position_sigma_m", &ev.frame_position_sigma_m),
-             Bounds{1e-6, 1.0});
+             BoundsOf(ev, ev.frame_position_sigma_m));
     a->Visit(MakeNameValue("view_correlation_angle_rad", &ev.view_correlation_angle_rad),
-             Bounds{1e-4, 3.14159265358979323846});
+             BoundsOf(ev, ev.view_correlation_angle_rad));
     a->Visit(MakeNameValue("view_correlation_time_s", &ev.view_correlation_time_s),
-             Bounds{1e-3, 1e6});
+             BoundsOf(ev, ev.view_correlation_time_s));
     a->Visit(MakeNameValue("adapt_motion_noise", &tracker.adapt_motion_noise));
     MeasurementModelOptions& m = tracker.measurement;
-    a->Visit(MakeNameValue("outlier_probability", &m.outlier_probability), Bounds{0.0, 0.99});
-    a->Visit(MakeNameValue("model_point_sigma_m", &m.model_point_sigma_m), Bounds{0.0, 1.0});
+    a->Visit(MakeNameValue("outlier_probability", &m.outlier_probability),
+             BoundsOf(m, m.outlier_probability));
+    a->Visit(MakeNameValue("model_point_sigma_m", &m.model_point_sigma_m),
+             BoundsOf(m, m.model_point_sigma_m));
     a->Visit(MakeNameValue("negative_information", &m.negative_information));
-    a->Visit(MakeNameValue("matcher", &tracker.matcher.method), ModelMatcherOptions::MethodNames());
-    a->Visit(MakeNameValue("matcher_checks", &tracker.matcher.max_checks), Bounds{1, 1000000});
-    a->Visit(MakeNameValue("probability_floor", &tracker.probability_floor), Bounds{0.0, 0.1});
+    ModelMatcherOptions& mm = tracker.matcher;
+    a->Visit(MakeNameValue("matcher", &mm.method), ModelMatcherOptions::MethodNames());
+    a->Visit(MakeNameValue("matcher_checks", &mm.max_checks), BoundsOf(mm, mm.max_checks));
+    a->Visit(MakeNameValue("probability_floor", &tracker.probability_floor),
+             BoundsOf(tracker, tracker.probability_floor));
   }
 };
 
@@ -116,15 +121,17 @@ struct ExperimentConfig {
   /// centre, the robot drives round to the training views.
   struct HwTraining {
     double object_height_m = 0.10;  ///< O above the floor on the real rig (turntable top, m)
-    double speed_mps = 0.15;        ///< along the ring between training views (m/s)
-    int settle_frames = 3;          ///< frames grabbed after each drive before the view
+    /// The drive between training views: speed and settle frames are keys, the ring
+    /// radius and the model names the experiment's (ShareExperimentValues).
+    RingTrainingStageOptions stage;
 
-    /// The `hw.training:` keys.
+    /// The `hw.training:` keys; the stage's take their range from its Serialize.
     template <typename Archive>
     void Serialize(Archive* a) {
       a->Visit(NBV_NVP(object_height_m), Bounds{0.0, 3.0});
-      a->Visit(NBV_NVP(speed_mps), Bounds{0.01, 0.5});
-      a->Visit(NBV_NVP(settle_frames), Bounds{0, 1000});
+      a->Visit(MakeNameValue("speed_mps", &stage.speed_mps), BoundsOf(stage, stage.speed_mps));
+      a->Visit(MakeNameValue("settle_frames", &stage.settle_frames),
+               BoundsOf(stage, stage.settle_frames));
     }
   } hw_training;
 };

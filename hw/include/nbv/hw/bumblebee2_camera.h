@@ -5,6 +5,7 @@
 #include <string>
 
 #include "nbv/core/clock.h"
+#include "nbv/core/name_value.h"
 #include "nbv/core/stereo_camera.h"
 #include "nbv/hw/bumblebee2_frame.h"
 
@@ -22,6 +23,21 @@ struct Bumblebee2Options {
   int iso_speed_mbps = 400;         ///< 100, 200, 400 or 800
   int dma_buffers = 4;              ///< capture ring size, >= 1
   double grab_timeout_s = 1.0;      ///< Grab() gives up after this (s)
+
+  /// What bayer_tile may be.
+  static Choices BayerTileNames() { return {{"auto", "RGGB", "GBRG", "GRBG", "BGGR", "mono"}}; }
+  /// The fields and their ranges (name_value.h); the ISO speed is one of the list above.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(guid));
+    a->Visit(NBV_NVP(calibration_path), IsPath{});
+    a->Visit(NBV_NVP(first_half_is_left));
+    a->Visit(NBV_NVP(bayer_tile), BayerTileNames());
+    a->Visit(NBV_NVP(downsample));
+    a->Visit(NBV_NVP(iso_speed_mbps), Bounds{100, 800});
+    a->Visit(NBV_NVP(dma_buffers), Bounds{1, 64});
+    a->Visit(NBV_NVP(grab_timeout_s), Bounds{1e-3, 60.0});
+  }
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;

@@ -4,8 +4,10 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <limits>
 #include <string>
 
+#include "nbv/core/name_value.h"
 #include "nbv/hw/er1_protocol.h"
 #include "nbv/hw/serial_port.h"
 
@@ -27,7 +29,25 @@ struct Er1Options {
   std::int32_t motor_command = 0x6590; ///< SETMOTORCMD when starting to drive (Player)
   std::int32_t acceleration = 0x7E;    ///< SETACCEL when driving (Player)
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// The fields and their ranges (name_value.h): the one place each range is written.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(serial));
+    a->Visit(NBV_NVP(metres_per_tick), Bounds{1e-9, 1e-3});
+    a->Visit(NBV_NVP(axle_length_m), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(wheel_radius_m), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(max_wheel_speed_mps), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(left_sign), Bounds{-1, 1});
+    a->Visit(NBV_NVP(right_sign), Bounds{-1, 1});
+    a->Visit(NBV_NVP(reply_timeout_s), Bounds{1e-3, 5.0});
+    a->Visit(NBV_NVP(read_position_twice));
+    a->Visit(NBV_NVP(use_actual_position));
+    a->Visit(NBV_NVP(motor_command), Bounds{0, 0xFFFF});
+    a->Visit(NBV_NVP(acceleration), Bounds{0, std::numeric_limits<std::int32_t>::max()});
+  }
+
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists, a sign other than +1 or -1, or a speed SETVEL cannot carry.
   void Validate() const;
 };
 

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "nbv/core/backend.h"
+#include "nbv/core/bounds_check.h"
 #include "nbv/core/name_value.h"
 #include "nbv/hw/bumblebee2_camera.h"
 #include "nbv/hw/er1_base.h"
@@ -23,22 +24,25 @@ struct HwBackendOptions {
   double camera_pitch_down_rad = 0.0;
 
   /// The config's `hw:` section (name_value.h), one flat map over the robot and the camera.
-  /// The mount's bounds are the ranges Validate checks.
+  /// A key that sets a field of Er1Options takes its range from Er1Options' Serialize
+  /// (BoundsOf); the mount's bounds are the ranges Validate checks.
   template <typename Archive>
   void Serialize(Archive* a) {
     Er1Options& er1 = base.er1;
-    a->Visit(MakeNameValue("er1_port", &er1.serial.path));
-    a->Visit(MakeNameValue("er1_baud", &er1.serial.baud), Bounds{1200, 4000000});
-    a->Visit(MakeNameValue("er1_toggle_dtr", &er1.serial.toggle_dtr));
-    a->Visit(MakeNameValue("metres_per_tick", &er1.metres_per_tick), Bounds{1e-9, 1e-3});
-    a->Visit(MakeNameValue("left_sign", &er1.left_sign), Bounds{-1, 1});
-    a->Visit(MakeNameValue("right_sign", &er1.right_sign), Bounds{-1, 1});
-    a->Visit(MakeNameValue("reply_timeout_s", &er1.reply_timeout_s), Bounds{1e-3, 10.0});
+    SerialPortOptions& port = er1.serial;
+    a->Visit(MakeNameValue("er1_port", &port.path));
+    a->Visit(MakeNameValue("er1_baud", &port.baud), BoundsOf(port, port.baud));
+    a->Visit(MakeNameValue("er1_toggle_dtr", &port.toggle_dtr));
+    a->Visit(MakeNameValue("metres_per_tick", &er1.metres_per_tick),
+             BoundsOf(er1, er1.metres_per_tick));
+    a->Visit(MakeNameValue("left_sign", &er1.left_sign), BoundsOf(er1, er1.left_sign));
+    a->Visit(MakeNameValue("right_sign", &er1.right_sign), BoundsOf(er1, er1.right_sign));
+    a->Visit(MakeNameValue("reply_timeout_s", &er1.reply_timeout_s),
+             BoundsOf(er1, er1.reply_timeout_s));
     a->Visit(MakeNameValue("start_angle_rad", &base.initial_ring_angle_rad), Bounds{-1e6, 1e6});
     a->Visit(MakeNameValue("camera_calibration", &camera.calibration_path), IsPath{});
     a->Visit(MakeNameValue("first_half_is_left", &camera.first_half_is_left));
-    a->Visit(MakeNameValue("bayer_tile", &camera.bayer_tile),
-             Choices{{"auto", "RGGB", "GBRG", "GRBG", "BGGR", "mono"}});
+    a->Visit(MakeNameValue("bayer_tile", &camera.bayer_tile), Bumblebee2Options::BayerTileNames());
     a->Visit(NBV_NVP(camera_height_m), Bounds{0.05, 3.0});
     a->Visit(NBV_NVP(camera_pitch_down_rad), Bounds{-1.2, 1.2});
   }

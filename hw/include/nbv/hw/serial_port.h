@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "nbv/core/name_value.h"
+
 namespace nbv::hw {
 
 /// Settings of a raw serial line (Player's ER-1 settings by default).
@@ -13,6 +15,15 @@ struct SerialPortOptions {
   int baud = 230400;                  ///< one of 9600, 19200, 38400, 57600, 115200, 230400
   int vtime_deciseconds = 20;         ///< VTIME: the tty's own inter-byte read timeout
   bool toggle_dtr = true;  ///< after each write, toggle DTR with TIOCMSET (result ignored)
+
+  /// The fields and their ranges (name_value.h); the baud rate is one of the list above.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(path));
+    a->Visit(NBV_NVP(baud), Bounds{9600, 230400});
+    a->Visit(NBV_NVP(vtime_deciseconds), Bounds{0, 255});
+    a->Visit(NBV_NVP(toggle_dtr));
+  }
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;

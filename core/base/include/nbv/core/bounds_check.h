@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -27,9 +29,13 @@ class BoundsCheckArchive {
   void Visit(const NameValue<T>& nv, const Bounds& b) {
     const T& v = nv.get_value();
     if constexpr (std::is_arithmetic_v<T>) {
-      Check(nv.name(), static_cast<double>(v), b);
+      Check(nv.name(), static_cast<double>(v), b, std::is_integral_v<T>);
     } else {
-      for (const auto& item : v) Check(nv.name(), static_cast<double>(item), b);
+      int k = 0;
+      for (const auto& item : v) {
+        const std::string entry = std::string(nv.name()) + "[" + std::to_string(k++) + "]";
+        Check(entry.c_str(), static_cast<double>(item), b, false);
+      }
     }
   }
   template <typename T, typename Constraint>
@@ -41,12 +47,40 @@ class BoundsCheckArchive {
   }
 
  private:
-  void Check(const char* name, double v, const Bounds& b) const {
-    NBV_THROW_UNLESS(v >= b.min && v <= b.max,
-                     prefix_ << name << " = " << v << " is out of range [" << b.min << ", "
-                             << b.max << "]");
+  void Check(const char* name, double v, const Bounds& b, bool integral) const {
+    if (v >= b.min && v <= b.max) return;
+    NBV_THROW_UNLESS(!integral, prefix_ << name << " = " << static_cast<long long>(v)
+                                        << " is out of range [" << static_cast<long long>(b.min)
+                                        << ", " << static_cast<long long>(b.max) << "]");
+    NBV_THROW_UNLESS(false, prefix_ << name << " = " << v << " is out of range " << RangeText(b));
   }
   std::string prefix_;
+};
+
+// Visits a Serialize and keeps the Bounds listed with the field at address `target`.
+class BoundsLookupArchive {
+ public:
+  explicit BoundsLookupArchive(const void* target) : target_(target) {}
+
+  template <typename T>
+  void Visit(const NameValue<T>& nv) {
+    if constexpr (requires { nv.value()->Serialize(this); }) nv.value()->Serialize(this);
+  }
+  template <typename T>
+  void Visit(const NameValue<T>& nv, const Bounds& b) {
+    if (static_cast<const void*>(nv.value()) == target_) found_ = b;
+  }
+  template <typename T, typename Constraint>
+  void Visit(const NameValue<T>&, const Constraint&) {}
+  template <typename F>
+  void Section(const char*, F&& visit) {
+    visit(this);
+  }
+  const std::optional<Bounds>& found() const { return found_; }
+
+ private:
+  const void* target_;
+  std::optional<Bounds> found_;
 };
 
 }  // namespace internal
@@ -59,6 +93,20 @@ template <typename T>
 void ThrowUnlessInBounds(T options, const std::string& prefix = "") {
   internal::BoundsCheckArchive a(prefix);
   options.Serialize(&a);
+}
+
+/// The Bounds that `options`' Serialize lists `field` with; `field` is a member of
+/// `options` (or of a struct nested in it). A flat config key that sets a field of a core
+/// option struct takes its range from here, so the struct's Serialize stays the one place
+/// that range is written. Throws std::logic_error if Serialize lists `field` with no Bounds.
+template <typename T, typename F>
+Bounds BoundsOf(T& options, const F& field) {
+  internal::BoundsLookupArchive a(&field);
+  options.Serialize(&a);
+  if (!a.found()) {
+    throw std::logic_error("BoundsOf: the field is not listed with Bounds in its Serialize");
+  }
+  return *a.found();
 }
 
 }  // namespace nbv

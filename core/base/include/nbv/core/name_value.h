@@ -13,6 +13,8 @@
 /// fingerprint of core -- reads or writes the fields from that one list. Core knows no
 /// file format: archives live where their format does.
 
+#include <limits>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,6 +49,30 @@ struct Bounds {
   double min;  ///< closed range [min, max]; applies to each entry of a list
   double max;
 };
+/// Ends of Bounds for open ranges: the smallest positive double stands for "> 0", the
+/// largest finite double for "finite" (RangeText shows them as "(0" and "inf)").
+inline constexpr double kAboveZero = std::numeric_limits<double>::denorm_min();
+inline constexpr double kFiniteMax = std::numeric_limits<double>::max();
+
+/// "[min, max]" as a reader should see it: a min that is the smallest positive double
+/// (how "> 0" is written) reads "(0", a max that is the largest finite double or infinity
+/// reads "inf)".
+inline std::string RangeText(double min, double max) {
+  std::ostringstream os;
+  if (min == kAboveZero) {
+    os << "(0";
+  } else {
+    os << '[' << min;
+  }
+  os << ", ";
+  if (max >= kFiniteMax) {
+    os << "inf)";
+  } else {
+    os << max << ']';
+  }
+  return os.str();
+}
+inline std::string RangeText(const Bounds& b) { return RangeText(b.min, b.max); }
 /// A string (or each string of a list) must be one of these.
 struct Choices {
   std::vector<std::string> allowed;

@@ -25,7 +25,7 @@ struct ModelMatcherOptions {
     kBruteForce,    ///< cv::BFMatcher, exact L2
   };
   Method method = Method::kBestBinFirst;
-  int max_checks = 64;        ///< BBF leaves examined per query, > 0
+  int max_checks = 64;        ///< BBF leaves examined per query, in [1, 1e6]
   double ratio = 0.8;         ///< Lowe ratio test: best < ratio * second best, in (0, 1]
   double max_distance = 1e30;  ///< matches farther than this are rejected, > 0
   unsigned int seed = 42;     ///< seeds FLANN's tree construction (reproducible trees)
@@ -39,13 +39,12 @@ struct ModelMatcherOptions {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    // Bounds: max_checks >= 1, ratio in (0, 1], max_distance > 0 (the smallest positive
+    // Bounds: max_checks in [1, 1e6], ratio in (0, 1], max_distance > 0 (the smallest positive
     // double stands for "> 0").
-    constexpr double kPositive = std::numeric_limits<double>::denorm_min();
     a->Visit(NBV_NVP(method), MethodNames());
-    a->Visit(NBV_NVP(max_checks), Bounds{1, std::numeric_limits<int>::max()});
-    a->Visit(NBV_NVP(ratio), Bounds{kPositive, 1.0});
-    a->Visit(NBV_NVP(max_distance), Bounds{kPositive, std::numeric_limits<double>::infinity()});
+    a->Visit(NBV_NVP(max_checks), Bounds{1, 1e6});
+    a->Visit(NBV_NVP(ratio), Bounds{kAboveZero, 1.0});
+    a->Visit(NBV_NVP(max_distance), Bounds{kAboveZero, std::numeric_limits<double>::infinity()});
     a->Visit(NBV_NVP(seed));
     a->Visit(NBV_NVP(unique_model_features));
   }

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -30,16 +31,18 @@ struct ViewTableGrid {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit(NBV_NVP(num_azimuth));
-    a->Visit(NBV_NVP(num_elevation));
-    a->Visit(NBV_NVP(min_elevation_rad));
-    a->Visit(NBV_NVP(max_elevation_rad));
-    a->Visit(NBV_NVP(num_distance));
-    a->Visit(NBV_NVP(min_distance_m));
-    a->Visit(NBV_NVP(max_distance_m));
+    constexpr double kHalfPi = 1.57079632679489661923;
+    a->Visit(NBV_NVP(num_azimuth), Bounds{1, 1e7});
+    a->Visit(NBV_NVP(num_elevation), Bounds{1, 1e7});
+    a->Visit(NBV_NVP(min_elevation_rad), Bounds{-kHalfPi, kHalfPi});
+    a->Visit(NBV_NVP(max_elevation_rad), Bounds{-kHalfPi, kHalfPi});
+    a->Visit(NBV_NVP(num_distance), Bounds{1, 1e7});
+    a->Visit(NBV_NVP(min_distance_m), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(max_distance_m), Bounds{kAboveZero, kFiniteMax});
   }
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists, min >= max of elevation or distance, or more than 1e7 bins.
   void Validate() const;
   int num_bins() const { return num_azimuth * num_elevation * num_distance; }
   /// Bin of the camera position p_OC (camera centre in O), nearest (clamped) when outside.

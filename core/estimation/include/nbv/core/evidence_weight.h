@@ -1,10 +1,13 @@
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include "nbv/core/name_value.h"
 
 namespace nbv {
 
@@ -45,7 +48,17 @@ struct EvidenceWeightOptions {
   /// bias; a rendered static scene repeats its frame exactly), not fresh sensor noise.
   double view_correlation_time_s = 120.0;
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// The fields and their ranges (name_value.h): the one place each range is written.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(enabled));
+    a->Visit(NBV_NVP(frame_position_sigma_m), Bounds{1e-6, 1.0});
+    a->Visit(NBV_NVP(view_correlation_angle_rad), Bounds{1e-4, 3.14159265358979323846});
+    a->Visit(NBV_NVP(view_correlation_time_s), Bounds{1e-3, 1e6});
+  }
+
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists.
   void Validate() const;
 };
 

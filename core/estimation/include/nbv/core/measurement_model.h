@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -8,6 +9,7 @@
 #include "nbv/core/measurement.h"
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_matcher.h"
+#include "nbv/core/name_value.h"
 
 namespace nbv {
 
@@ -41,7 +43,19 @@ struct MeasurementModelOptions {
   /// every face seen. Needs eps > 0.
   bool symmetric_outliers = true;
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// The fields and their ranges (name_value.h): the one place each range is written.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(model_point_sigma_m), Bounds{0.0, 1.0});
+    a->Visit(NBV_NVP(outlier_probability), Bounds{0.0, 0.99});
+    a->Visit(NBV_NVP(clutter_density_per_m3), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(min_detect_probability), Bounds{kAboveZero, 0.499});
+    a->Visit(NBV_NVP(negative_information));
+    a->Visit(NBV_NVP(symmetric_outliers));
+  }
+
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists, or outlier_probability = 0 with symmetric_outliers.
   void Validate() const;
 };
 

@@ -1,10 +1,12 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 #include <utility>
 
 #include <Eigen/Core>
 
+#include "nbv/core/name_value.h"
 #include "nbv/core/pose6.h"
 
 namespace nbv {
@@ -16,7 +18,15 @@ struct MotionNoiseEstimatorOptions {
   /// Time constant of the running average of the squared displacement rate (s), > 0.
   double averaging_time_s = 4.0;
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// The fields and their ranges (name_value.h): the one place each range is written.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(lag_s), Bounds{1e-3, 1e6});
+    a->Visit(NBV_NVP(averaging_time_s), Bounds{1e-3, 1e6});
+  }
+
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists.
   void Validate() const;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <random>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_matcher.h"
 #include "nbv/core/motion_noise_estimator.h"
+#include "nbv/core/name_value.h"
 #include "nbv/core/pose_filter.h"
 
 namespace nbv {
@@ -55,7 +57,24 @@ struct MultiModelTrackerOptions {
   /// depends on each model's other features).
   bool identity_matching = true;
 
-  /// Throws std::invalid_argument naming the field and value (also validates the parts).
+  /// The fields, the parts' own, and their ranges (name_value.h).
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(filter));
+    a->Visit(NBV_NVP(measurement));
+    a->Visit(NBV_NVP(matcher));
+    a->Visit(NBV_NVP(evidence));
+    a->Visit(NBV_NVP(adapt_motion_noise));
+    a->Visit(NBV_NVP(motion_noise));
+    a->Visit(NBV_NVP(probability_floor), Bounds{0.0, 0.1});
+    a->Visit(NBV_NVP(seed));
+    a->Visit(NBV_NVP(common_random_numbers));
+    a->Visit(NBV_NVP(shared_support));
+    a->Visit(NBV_NVP(identity_matching));
+  }
+
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists (the parts' included) or a part's Validate failure.
   void Validate() const;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "nbv/core/measurement.h"
 #include "nbv/core/measurement_model.h"
 #include "nbv/core/model_matcher.h"
+#include "nbv/core/name_value.h"
 #include "nbv/core/pose6.h"
 #include "nbv/core/pose_algebra.h"
 
@@ -45,7 +47,25 @@ struct PoseFilterOptions {
   int ransac_iterations = 100;        ///< > 0
   double inlier_chi2 = 11.34;         ///< Mahalanobis^2 threshold of an inlier (3 dof, 99%)
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// The fields and their ranges (name_value.h): the one place each range is written.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    constexpr int kMaxInt = std::numeric_limits<int>::max();
+    a->Visit(NBV_NVP(num_particles), Bounds{1, 1e7});
+    a->Visit(NBV_NVP(motion_sigma_per_sqrt_s), Bounds{0.0, 10.0});
+    a->Visit(NBV_NVP(min_step_sigma), Bounds{0.0, 10.0});
+    a->Visit(NBV_NVP(init_spread), Bounds{0.0, 10.0});
+    a->Visit(NBV_NVP(resample_ess_fraction), Bounds{kAboveZero, 1.0});
+    a->Visit(NBV_NVP(regularize));
+    a->Visit(NBV_NVP(reinitialize_when_lost));
+    a->Visit(NBV_NVP(lost_inlier_fraction), Bounds{0.0, 1.0});
+    a->Visit(NBV_NVP(min_hypothesis_inliers), Bounds{3, kMaxInt});
+    a->Visit(NBV_NVP(ransac_iterations), Bounds{1, kMaxInt});
+    a->Visit(NBV_NVP(inlier_chi2), Bounds{kAboveZero, kFiniteMax});
+  }
+
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists.
   void Validate() const;
 };
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -56,29 +57,31 @@ struct StereoFeatureOptions {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit(NBV_NVP(sift_max_features));
-    a->Visit(NBV_NVP(sift_octave_layers));
-    a->Visit(NBV_NVP(sift_contrast_threshold));
-    a->Visit(NBV_NVP(sift_edge_threshold));
-    a->Visit(NBV_NVP(sift_sigma));
-    a->Visit(NBV_NVP(row_tolerance_px));
-    a->Visit(NBV_NVP(min_disparity_px));
-    a->Visit(NBV_NVP(max_disparity_px));
-    a->Visit(NBV_NVP(ratio));
-    a->Visit(NBV_NVP(max_descriptor_distance));
-    a->Visit(NBV_NVP(max_scale_ratio));
+    constexpr int kMaxInt = std::numeric_limits<int>::max();
+    a->Visit(NBV_NVP(sift_max_features), Bounds{0, kMaxInt});
+    a->Visit(NBV_NVP(sift_octave_layers), Bounds{1, 100});
+    a->Visit(NBV_NVP(sift_contrast_threshold), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(sift_edge_threshold), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(sift_sigma), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(row_tolerance_px), Bounds{0.0, kFiniteMax});
+    a->Visit(NBV_NVP(min_disparity_px), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(max_disparity_px), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(ratio), Bounds{kAboveZero, 1.0});
+    a->Visit(NBV_NVP(max_descriptor_distance), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(max_scale_ratio), Bounds{1.0, kFiniteMax});
     a->Visit(NBV_NVP(left_right_check));
     a->Visit(NBV_NVP(subpixel),
              EnumNames<SubpixelMethod>{{{"keypoint", SubpixelMethod::kKeypoint},
                                         {"correlation", SubpixelMethod::kCorrelation}}});
-    a->Visit(NBV_NVP(correlation_half_window_px));
-    a->Visit(NBV_NVP(correlation_search_px));
-    a->Visit(NBV_NVP(min_correlation));
-    a->Visit(NBV_NVP(pixel_sigma_px));
-    a->Visit(NBV_NVP(disparity_sigma_px));
+    a->Visit(NBV_NVP(correlation_half_window_px), Bounds{1, 1000});
+    a->Visit(NBV_NVP(correlation_search_px), Bounds{1, 1000});
+    a->Visit(NBV_NVP(min_correlation), Bounds{-1.0, 1.0});
+    a->Visit(NBV_NVP(pixel_sigma_px), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(disparity_sigma_px), Bounds{kAboveZero, kFiniteMax});
   }
 
-  /// Throws std::invalid_argument naming the field, its value and what is allowed.
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists, or max_disparity_px <= min_disparity_px.
   void Validate() const;
 };
 

@@ -1,11 +1,13 @@
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "nbv/core/name_value.h"
 #include "nbv/core/odometry.h"
 #include "nbv/core/ring_action.h"
 #include "nbv/core/ring_geometry.h"
@@ -47,7 +49,19 @@ struct RingActionSpaceOptions {
   double cost_per_m = 0.0;          ///< lambda: cost (bits) per metre travelled, >= 0
   Eigen::Isometry3d X_BC = DefaultRingCameraMount();  ///< camera mount, must be rigid
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// The fields and their ranges (name_value.h): the one place each range is written.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(ring_radius_m), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(num_positions), Bounds{1, 3600});
+    a->Visit(NBV_NVP(include_current));
+    a->Visit(NBV_NVP(speed_mps), Bounds{0.01, 0.5});
+    a->Visit(NBV_NVP(cost_per_m), Bounds{0.0, 1e6});
+    a->Visit(NBV_NVP(X_BC));
+  }
+
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists, num_positions < 2 without include_current, or a non-rigid X_BC.
   void Validate() const;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -9,6 +10,7 @@
 #include "nbv/core/action_planner.h"
 #include "nbv/core/action_space.h"
 #include "nbv/core/multi_model_tracker.h"
+#include "nbv/core/name_value.h"
 #include "nbv/core/odometry.h"
 
 namespace nbv {
@@ -41,7 +43,25 @@ struct NextBestViewPlannerOptions {
   /// Eq. 19 is dropped and the rest renormalised), in [0, 1).
   double fast_prune_probability = 1e-6;
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// The config names of `mode`.
+  static EnumNames<Mode> ModeNames() {
+    return {{{"fast", Mode::kFast}, {"reference", Mode::kReference}}};
+  }
+  /// The fields and their ranges (name_value.h): the one place each range is written.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    constexpr int kMaxInt = std::numeric_limits<int>::max();
+    a->Visit(NBV_NVP(mode), ModeNames());
+    a->Visit(NBV_NVP(num_samples), Bounds{1, 1e6});
+    a->Visit(NBV_NVP(seed));
+    a->Visit(NBV_NVP(min_prediction_horizon_s), Bounds{0.0, kFiniteMax});
+    a->Visit(NBV_NVP(fast_pose_samples), Bounds{1, kMaxInt});
+    a->Visit(NBV_NVP(fast_uninformative_tolerance_nats), Bounds{0.0, kFiniteMax});
+    a->Visit(NBV_NVP(fast_prune_probability), Bounds{0.0, 0.999});
+  }
+
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists.
   void Validate() const;
 };
 

@@ -1,11 +1,13 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "nbv/core/backend.h"
+#include "nbv/core/name_value.h"
 #include "nbv/core/training_stage.h"
 
 namespace nbv {
@@ -29,7 +31,19 @@ struct RingTrainingStageOptions {
   /// Names of the models by index, for the operator's instructions (may be empty).
   std::vector<std::string> model_names;
 
-  /// Throws std::invalid_argument naming the field and value.
+  /// The fields and their ranges (name_value.h): the one place each range is written.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NBV_NVP(ring_radius_m), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(speed_mps), Bounds{0.01, 0.5});
+    a->Visit(NBV_NVP(settle_frames), Bounds{0, 1000});
+    a->Visit(NBV_NVP(max_view_offset_m), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(timeout_factor), Bounds{1.0, 1e6});
+    a->Visit(NBV_NVP(model_names));
+  }
+
+  /// Throws std::invalid_argument naming the field and value outside the Bounds
+  /// Serialize lists.
   void Validate() const;
 };
 
