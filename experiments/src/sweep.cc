@@ -250,7 +250,7 @@ SweepResult RunSweep(const SweepOptions& o, const std::vector<TrialSpec>& trials
               << "\n";
     running.erase(it);
   }
-  WriteSweepSummary(o.out_dir);
+  if (o.write_summary) WriteSweepSummary(o.out_dir);
   return r;
 }
 

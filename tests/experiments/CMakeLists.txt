@@ -35,3 +35,25 @@ nbv_add_test(NAME run_viewer_browser_test SOURCES run_viewer_browser_test.cc
              LIBS nbv::experiments nbv_test_common opencv_imgcodecs LABELS browser TIMEOUT 600)
 add_dependencies(run_viewer_browser_test nbv)
 set_tests_properties(run_viewer_browser_test PROPERTIES FIXTURES_REQUIRED box4_database)
+# Sweeps on Slurm (slurm_sweep.h): the scripts, quoting and submission against stand-in
+# sbatch and squeue (unit), and a small sweep through `nbv sweep --slurm` on a real one-node
+# Slurm cluster on localhost (integration), which the slurm_cluster fixture starts and stops:
+# its own munged, slurmctld and slurmd (Debian's slurm-wlm and munge, installed by make
+# deps), config and ports under /tmp. Needs root (slurmd); skips otherwise. PROCESSORS 2:
+# the cluster's node has this machine's CPUs and the sweep uses them.
+nbv_add_test(NAME slurm_sweep_test SOURCES slurm_sweep_test.cc LIBS nbv::experiments LABELS unit)
+add_dependencies(slurm_sweep_test nbv)
+add_test(NAME slurm_cluster_start
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/start_slurm.sh ${CMAKE_BINARY_DIR}/test_runs/slurm_cluster)
+set_tests_properties(slurm_cluster_start PROPERTIES LABELS integration TIMEOUT 180
+                     SKIP_RETURN_CODE 77 FIXTURES_SETUP slurm_cluster)
+add_test(NAME slurm_cluster_stop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/stop_slurm.sh ${CMAKE_BINARY_DIR}/test_runs/slurm_cluster)
+set_tests_properties(slurm_cluster_stop PROPERTIES LABELS integration TIMEOUT 60
+                     FIXTURES_CLEANUP slurm_cluster)
+nbv_add_test(NAME slurm_sweep_cluster_test SOURCES slurm_sweep_cluster_test.cc LIBS nbv_test_common
+             LABELS integration TIMEOUT 900)
+add_dependencies(slurm_sweep_cluster_test nbv)
+set_tests_properties(slurm_sweep_cluster_test PROPERTIES
+                     FIXTURES_REQUIRED "slurm_cluster;box4_database" PROCESSORS 2
+                     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

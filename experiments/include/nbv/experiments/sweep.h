@@ -41,6 +41,9 @@ struct SweepOptions {
   /// Trials keep their frames for `nbv view` (nbv run --keep-frames); off by default: a
   /// sweep's images would be a few MB per trial.
   bool keep_frames = false;
+  /// Write summary.csv and summary.md when the shard is done. Off for the tasks of a
+  /// cluster array (nbv sweep --no-summary), which share one folder: `--collect` merges.
+  bool write_summary = true;
 };
 
 struct SweepResult {
@@ -51,7 +54,8 @@ struct SweepResult {
 };
 
 /// Runs the shard's unfinished trials as `nbv run` processes, `jobs` at a time, then
-/// writes summary.csv and summary.md over every finished trial found in out_dir.
+/// (unless write_summary is off) writes summary.csv and summary.md over every finished
+/// trial found in out_dir.
 SweepResult RunSweep(const SweepOptions& options, const std::vector<TrialSpec>& trials);
 
 /// Aggregates out_dir/trials/*/summary.json into out_dir/summary.csv (one row per trial)
