@@ -104,7 +104,11 @@ struct SimBackend::Impl {
   }
 
   StereoFrame Grab() {
-    Advance(steps_per_frame);
+    {
+      const ScopedStageTimer timer(stage_times, "camera/physics");
+      Advance(steps_per_frame);
+    }
+    const ScopedStageTimer timer(stage_times, "camera/render");
     last = RenderNow(RenderRequest{options.render_ground_truth, options.render_ground_truth});
     StereoFrame frame;
     frame.stamp_s = world->time_s();
@@ -121,6 +125,7 @@ struct SimBackend::Impl {
   Scene scene;
   long long steps_per_frame = 1;
   RenderedStereo last;
+  StageTimes* stage_times = nullptr;
   Camera camera;
   Base base;
   SimClock clock;
@@ -143,6 +148,7 @@ Eigen::Isometry3d SimBackend::TrueX_WT() const { return impl_->world->X_WT(); }
 Eigen::Isometry3d SimBackend::TrueX_WC() const {
   return impl_->world->X_WB() * impl_->options.X_BC();
 }
+void SimBackend::set_stage_times(StageTimes* times) { impl_->stage_times = times; }
 long long SimBackend::steps() const { return impl_->world->steps(); }
 const SimOptions& SimBackend::options() const { return impl_->options; }
 StereoCamera& SimBackend::DoCamera() { return impl_->camera; }

@@ -106,14 +106,31 @@ bool Agent::Step(AgentObserver* observer) {
   MobileBase& base = backend_.base();
   // Stop before grabbing a frame past the end (a recording has none to give).
   if (frames_ > 0 && backend_.clock().Now() >= options_.duration_s - 1e-9) return false;
-  const StereoFrame frame = backend_.camera().Grab();
+  StageTimes* times = options_.stage_times;
+  const StereoFrame frame = [&] {
+    const ScopedStageTimer timer(times, "camera");
+    return backend_.camera().Grab();
+  }();
   if (frame.stamp_s > options_.duration_s) return false;
-  const Measurement measurement = extractor_.Extract(frame, backend_.camera().calibration());
+  Measurement measurement;
+  std::vector<std::vector<FeatureMatch>> matches;
+  {
+    const ScopedStageTimer timer(times, "perception");
+    measurement = extractor_.Extract(frame, backend_.camera().calibration(), times);
+    const ScopedStageTimer matching(times, "perception/database_matching");
+    matches = tracker_.matcher().Match(measurement);
+  }
   const Odometry odometry = base.GetOdometry();
   const Eigen::Isometry3d X_WC = odometry.X_WB * backend_.X_BC();
-  tracker_.Update(measurement, X_WC);  // F1 (calcCurrentEntropy)
+  {
+    const ScopedStageTimer timer(times, "f1");
+    tracker_.Update(measurement, matches, X_WC);  // F1 (calcCurrentEntropy)
+  }
 
-  FrameRecord record = MakeFrameRecord(measurement, odometry);
+  FrameRecord record = [&] {
+    const ScopedStageTimer timer(times, "frame_record");
+    return MakeFrameRecord(measurement, odometry);
+  }();
   const bool idle = base.IsIdle();
   record.robot_idle = idle;
   if (observer != nullptr) observer->OnFrame(record);
@@ -130,7 +147,10 @@ bool Agent::Step(AgentObserver* observer) {
   }
   if (idle_frames_++ < options_.settle_frames && decisions_ > 0) return true;
 
-  const Decision decision = planner_.Decide(tracker_, odometry);
+  const Decision decision = [&] {
+    const ScopedStageTimer timer(times, "decisions");
+    return planner_.Decide(tracker_, odometry);
+  }();
   DecisionRecord d;
   d.decision = decisions_;
   d.frame = record.frame;

@@ -243,10 +243,18 @@ double RefineDisparity(const cv::Mat& grey_left_f, const cv::Mat& grey_right_f,
 
 }  // namespace
 
-StereoMatches StereoFeatureExtractor::Match(const cv::Mat& left, const cv::Mat& right) const {
+StereoMatches StereoFeatureExtractor::Match(const cv::Mat& left, const cv::Mat& right,
+                                            StageTimes* times) const {
   CheckStereoPair(left, right);
-  const cv::Mat grey_left = ToGrey(left), grey_right = ToGrey(right);
-  const SiftPair sift = DetectSift(grey_left, grey_right, options_);
+  cv::Mat grey_left, grey_right;
+  SiftPair sift;
+  {
+    const ScopedStageTimer detection(times, "perception/detection");
+    grey_left = ToGrey(left);
+    grey_right = ToGrey(right);
+    sift = DetectSift(grey_left, grey_right, options_);
+  }
+  const ScopedStageTimer matching(times, "perception/stereo_matching");
   StereoMatches out;
   out.left_keypoints = static_cast<int>(sift.kp_left.size());
   out.right_keypoints = static_cast<int>(sift.kp_right.size());
@@ -310,7 +318,8 @@ StereoFeature StereoFeatureExtractor::Triangulate(const Eigen::Vector2d& uv, dou
 }
 
 Measurement StereoFeatureExtractor::Extract(const StereoFrame& frame,
-                                            const StereoCalibration& calibration) const {
+                                            const StereoCalibration& calibration,
+                                            StageTimes* times) const {
   if (frame.left.size() != calibration.size || frame.right.size() != calibration.size) {
     std::ostringstream os;
     os << "stereo frame: left image " << frame.left.cols << "x" << frame.left.rows
@@ -319,7 +328,7 @@ Measurement StereoFeatureExtractor::Extract(const StereoFrame& frame,
        << calibration.size.height;
     throw std::invalid_argument(os.str());
   }
-  const StereoMatches matches = Match(frame.left, frame.right);
+  const StereoMatches matches = Match(frame.left, frame.right, times);
   Measurement m;
   m.stamp_s = frame.stamp_s;
   m.features.reserve(matches.matches.size());

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "nbv/core/backend.h"
+#include "nbv/core/stage_times.h"
 #include "nbv/core/training_stage.h"
 #include "nbv/sim/sim_options.h"
 #include "nbv/sim/stereo_renderer.h"
@@ -38,6 +39,10 @@ class SimBackend final : public Backend {
   Eigen::Isometry3d TrueX_WT() const;
   /// The true left-camera pose: TrueX_WB() * X_BC().
   Eigen::Isometry3d TrueX_WC() const;
+  /// Not owned (null: none); when set, each Grab() adds the time of its physics
+  /// ("camera/physics") and of rendering the pair with its pixel noise ("camera/render").
+  /// Timing changes no image, pose or draw.
+  void set_stage_times(StageTimes* times);
   /// Number of fixed physics steps taken so far.
   long long steps() const;
   const SimOptions& options() const;

@@ -7,6 +7,7 @@
 #include "nbv/core/backend.h"
 #include "nbv/core/model_database.h"
 #include "nbv/core/multi_model_tracker.h"
+#include "nbv/core/stage_times.h"
 #include "nbv/core/stereo_feature_extractor.h"
 
 namespace nbv {
@@ -19,6 +20,12 @@ struct AgentOptions {
   int settle_frames = 2;
   /// Save the left image with each decision (Fig. 3 shows it).
   bool keep_decision_images = true;
+  /// Not owned; when set, Step() adds the wall time of each stage to it: "camera" (Grab),
+  /// "perception" (D_k: "perception/detection", "perception/stereo_matching", then
+  /// "perception/database_matching"), "f1" (the filters and probabilities), "frame_record"
+  /// (the record's estimates) and "decisions" (the planner). Results are the same with or
+  /// without it; the observer's own time is the observer's to measure.
+  StageTimes* stage_times = nullptr;
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;

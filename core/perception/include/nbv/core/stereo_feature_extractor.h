@@ -7,6 +7,7 @@
 
 #include "nbv/core/measurement.h"
 #include "nbv/core/name_value.h"
+#include "nbv/core/stage_times.h"
 #include "nbv/core/stereo_calibration.h"
 #include "nbv/core/stereo_frame.h"
 
@@ -116,12 +117,17 @@ class StereoFeatureExtractor {
 
   /// Matches without a calibration: works on any rectified pair of equal size, 8-bit grey
   /// or BGR. Throws std::invalid_argument naming the sizes/types when the images differ in
-  /// size, are empty, or are not 8-bit with 1 or 3 channels.
-  StereoMatches Match(const cv::Mat& left, const cv::Mat& right) const;
+  /// size, are empty, or are not 8-bit with 1 or 3 channels. When `times` is given, adds
+  /// the time of SIFT ("perception/detection") and of the epipolar matching with sub-pixel
+  /// refinement ("perception/stereo_matching") to it; the result is the same.
+  StereoMatches Match(const cv::Mat& left, const cv::Mat& right,
+                      StageTimes* times = nullptr) const;
 
   /// The full pipeline on a frame whose images obey `calibration` (size checked; throws
   /// std::invalid_argument naming both sizes otherwise). Measurement::stamp_s = frame.stamp_s.
-  Measurement Extract(const StereoFrame& frame, const StereoCalibration& calibration) const;
+  /// `times`: as for Match.
+  Measurement Extract(const StereoFrame& frame, const StereoCalibration& calibration,
+                      StageTimes* times = nullptr) const;
 
   /// Triangulates one match: Z = fx b / d, X = (u - cx) Z / fx, Y = (v - cy) Z / fy, and
   /// cov = J diag(s_u^2, s_v^2, s_d^2) J^T with J = d(X,Y,Z)/d(u,v,d).
