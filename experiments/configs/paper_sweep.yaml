@@ -6,6 +6,9 @@ database: ../../build/databases/box4.nbvdb
 true_model: box1          # replaced per trial by the sweep
 seed: 100                 # first seed; trial s uses seed + s
 duration_s: 120
+stop:                     # a trial ends once it knows: some model (right or wrong) has held
+  rule: identified        # P >= planner.identify_threshold for hold_s (else at duration_s);
+  hold_s: 5               # --set stop.rule=duration runs every trial to the end
 
 camera:
   calibration: ../../assets/calibration/bumblebee2_320x240.yaml

@@ -37,11 +37,12 @@ void ReadModels(ConfigReader& r, ExperimentConfig& c) {
   c.database_path = r.Path("database", fs::path(models_path).replace_extension(".nbvdb").string());
 }
 
-// seed:, duration_s:, backend:, camera: (and its calibration file) and ring:.
+// seed:, duration_s:, stop:, backend:, camera: (and its calibration file) and ring:.
 void ReadRun(ConfigReader& r, ExperimentConfig& c) {
   YamlReadArchive a(&r);
   a.Visit(MakeNameValue("seed", &c.seed));
   a.Visit(MakeNameValue("duration_s", &c.duration_s), Bounds{0.1, 1e6});
+  a.Visit(MakeNameValue("stop", &c.stop));
   a.Visit(MakeNameValue("backend", &c.backend),
           EnumNames<BackendKind>{{{"sim", BackendKind::kSim},
                                   {"hw", BackendKind::kHw},

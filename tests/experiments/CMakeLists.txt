@@ -14,6 +14,7 @@ nbv_add_test(NAME model_set_configs_test SOURCES model_set_configs_test.cc
 nbv_add_test(NAME sweep_test SOURCES sweep_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME chi_square_test SOURCES chi_square_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME nees_test SOURCES nees_test.cc LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME stop_rule_test SOURCES stop_rule_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME paper_box4_run_test SOURCES paper_box4_run_test.cc LIBS nbv_test_common
              LABELS integration TIMEOUT 900)
 add_dependencies(paper_box4_run_test nbv)

@@ -13,6 +13,7 @@
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/stereo_calibration.h"
 #include "nbv/core/training.h"
+#include "nbv/experiments/stop_rule.h"
 #include "nbv/hw/hw_backend.h"
 #include "nbv/sim/sim_options.h"
 
@@ -102,6 +103,9 @@ struct ExperimentConfig {
   int true_model = -1;        ///< index into model_set (simulation; -1 on hardware)
   std::uint64_t seed = 1;
   double duration_s = 300.0;
+  /// stop: — end the run before duration_s once a model has held P >= identify_threshold
+  /// (rule: identified, for sweeps) or not (rule: duration, the default).
+  StopRuleOptions stop;
   BackendKind backend = BackendKind::kSim;
   std::string replay_dir;     ///< replay: the recording to rerun
   std::string calibration_path;
