@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "nbv/experiments/experiment_config.h"
 #include "nbv/experiments/experiment_runner.h"
+#include "nbv/experiments/run_profile.h"
 #include "stop_signal.h"
 
 namespace nbv::cli {
@@ -31,6 +32,7 @@ void AddRunCommand(CLI::App& app, int& status) {
   auto quiet = std::make_shared<bool>(false);
   auto record = std::make_shared<std::string>();
   auto keep_frames = std::make_shared<bool>(true);
+  auto profile = std::make_shared<bool>(false);
   sub->add_option("config", *config, "experiment config (YAML)")->required()->check(CLI::ExistingFile);
   sub->add_option("--backend", *backend, "override the config's backend")
       ->check(CLI::IsMember({"sim", "hw", "replay"}));
@@ -40,6 +42,9 @@ void AddRunCommand(CLI::App& app, int& status) {
   sub->add_flag("--quiet", *quiet, "no progress line");
   sub->add_flag("--keep-frames,!--no-keep-frames", *keep_frames,
                 "keep left images and features for `nbv view` (default on)");
+  sub->add_flag("--profile", *profile,
+                "print where the wall time went (summary.json's profile: per stage total, "
+                "calls, mean, share)");
   sub->add_option("--record", *record,
                   "record frames, odometry and commands here, for --backend replay");
   sub->callback([=, &status] {
@@ -57,7 +62,11 @@ void AddRunCommand(CLI::App& app, int& status) {
     const auto& s = o.summary;
     std::cout << "nbv run: " << (s.interrupted ? "interrupted" : "finished") << " after "
               << s.simulated_duration_s << " s simulated (" << s.wall_time_s << " s wall), "
-              << s.decisions << " decisions\n"
+              << s.decisions << " decisions"
+              << (s.ended_by == "identified_hold" ? ", stopped: " + s.held_model +
+                                                        " held P >= the threshold"
+                                                  : "")
+              << "\n"
               << "  true model " << (s.true_model.empty() ? "(unknown)" : s.true_model)
               << ", identified "
               << (s.identified_model.empty() ? "none (a tie)" : s.identified_model);
@@ -68,6 +77,7 @@ void AddRunCommand(CLI::App& app, int& status) {
       std::cout << "  viewer:  nbv view " << o.out_dir << "  (writes " << o.out_dir
                 << "/view.html)\n";
     }
+    if (*profile && s.profile) std::cout << "\n" << experiments::ProfileTable(*s.profile);
     status = s.interrupted ? 130 : 0;
   });
 }

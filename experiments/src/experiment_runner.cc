@@ -16,6 +16,7 @@
 #include "nbv/core/training.h"
 #include "nbv/experiments/frame_keeper.h"
 #include "nbv/experiments/run_directory.h"
+#include "nbv/experiments/stop_rule.h"
 #include "nbv/hw/hw_backend.h"
 #include "nbv/core/recording.h"
 #include "nbv/sim/sim_backend.h"
@@ -25,16 +26,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Writes every record to the run directory and keeps them for the summary.
+// Writes every record to the run directory and keeps them for the summary; feeds each
+// frame to the stopping rule. Its own time is the stage "records".
 class RunRecorder final : public AgentObserver {
  public:
-  RunRecorder(RunDirectory& dir, const ExperimentConfig& config, bool progress)
-      : dir_(dir), config_(config), progress_(progress),
-        start_(std::chrono::steady_clock::now()) {}
+  RunRecorder(RunDirectory& dir, const ExperimentConfig& config, bool progress,
+              StopRule& stop_rule, StageTimes* times)
+      : dir_(dir), config_(config), progress_(progress), stop_rule_(stop_rule),
+        times_(times), start_(std::chrono::steady_clock::now()) {}
 
   void OnFrame(const FrameRecord& record) override {
+    const ScopedStageTimer timer(times_, "records");
     dir_.WriteFrame(record);
     frames_.push_back(record);
+    stop_rule_.Observe(record);
     const double wall = WallSeconds();
     if (progress_ && wall - last_print_ >= 1.0) {
       last_print_ = wall;
@@ -43,11 +48,13 @@ class RunRecorder final : public AgentObserver {
   }
   void OnMeasurement(const FrameRecord& record, const StereoFrame& frame,
                      const Measurement& measurement, const Eigen::Isometry3d& X_WC) override {
+    const ScopedStageTimer timer(times_, "records");
     if (keeper_) keeper_->Keep(record, frame.left, measurement, X_WC);
   }
   /// Keeps the frames for the run viewer from now on.
   void KeepFrames(std::unique_ptr<FrameKeeper> keeper) { keeper_ = std::move(keeper); }
   void OnDecision(const DecisionRecord& record, const cv::Mat& left) override {
+    const ScopedStageTimer timer(times_, "records");
     dir_.WriteDecision(record);
     dir_.WriteDecisionImage(record.decision, left);
     decisions_.push_back(record);
@@ -72,12 +79,39 @@ class RunRecorder final : public AgentObserver {
   RunDirectory& dir_;
   const ExperimentConfig& config_;
   bool progress_;
+  StopRule& stop_rule_;
+  StageTimes* times_;
   std::chrono::steady_clock::time_point start_;
   double last_print_ = -1e9;
   std::vector<FrameRecord> frames_;
   std::vector<DecisionRecord> decisions_;
   std::unique_ptr<FrameKeeper> keeper_;
 };
+
+// Stops the motors on every way out of RunAgent.
+class StopMotorsOnExit {
+ public:
+  explicit StopMotorsOnExit(MobileBase& base) : base_(base) {}
+  ~StopMotorsOnExit() { base_.Stop(); }
+  StopMotorsOnExit(const StopMotorsOnExit&) = delete;
+  StopMotorsOnExit& operator=(const StopMotorsOnExit&) = delete;
+
+ private:
+  MobileBase& base_;
+};
+
+// Agent::Run with the stopping rule: frames until the duration passes, `stop` turns true
+// (checked before every frame) or the rule is met (after the frame that met it, its
+// decision included).
+RunEnd RunAgent(Agent& agent, AgentObserver& observer, const StopRule& rule,
+                const std::atomic<bool>* stop, MobileBase& base) {
+  const StopMotorsOnExit guard(base);
+  while (true) {
+    if (stop != nullptr && stop->load()) return RunEnd::kInterrupted;
+    if (!agent.Step(&observer)) return RunEnd::kDuration;
+    if (rule.met()) return RunEnd::kIdentifiedHold;
+  }
+}
 
 }  // namespace
 
@@ -241,6 +275,10 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
 RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
                          std::unique_ptr<Backend> backend, const std::atomic<bool>* stop) {
   const auto wall_start = std::chrono::steady_clock::now();
+  RunProfile profile;
+  StageTimes* times = options.profile ? &profile.stages : nullptr;
+  // "setup": database, run directory, backend, planner and agent (listed first).
+  const int setup_stage = times != nullptr ? times->Register("setup") : -1;
   const ModelDatabase database = PrepareDatabase(config, options.progress);
 
   std::vector<std::string> names;
@@ -249,6 +287,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   dir.WriteConfig(config.resolved_yaml);
 
   if (!backend) backend = MakeBackend(config);
+  if (auto* sim = dynamic_cast<sim::SimBackend*>(backend.get())) sim->set_stage_times(times);
   if (!options.record_dir.empty()) {
     backend = MakeRecordingBackend(std::move(backend), options.record_dir);
   }
@@ -261,25 +300,49 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     agent_options.duration_s = std::min(config.duration_s, RecordingDuration(config.replay_dir));
   }
   agent_options.settle_frames = config.planner.settle_frames;
+  agent_options.stage_times = times;
   Agent agent(*backend, extractor, database, config.planner.tracker, *planner, agent_options);
-  RunRecorder recorder(dir, config, options.progress);
+  StopRule stop_rule(config.stop, config.planner.identify_threshold);
+  RunRecorder recorder(dir, config, options.progress, stop_rule, times);
   if (options.keep_frames) {
     recorder.KeepFrames(std::make_unique<FrameKeeper>(dir.dir(), names, agent.tracker()));
   }
-  agent.Run(&recorder, stop);
+  if (times != nullptr) times->Add(setup_stage, StageTimes::Clock::now() - wall_start);
+  const RunEnd end = RunAgent(agent, recorder, stop_rule, stop, backend->base());
   if (options.progress) std::cerr << "\n";
 
   RunOutcome outcome;
   outcome.out_dir = dir.dir();
-  outcome.summary = Summarize(config.model_set, config.true_model, recorder.frames(),
-                              recorder.decisions(), config.planner.identify_threshold);
+  {
+    const ScopedStageTimer timer(times, "summary");
+    outcome.summary = Summarize(config.model_set, config.true_model, recorder.frames(),
+                                recorder.decisions(), config.planner.identify_threshold);
+  }
   outcome.summary.planner = planner->name();
   outcome.summary.seed = config.seed;
-  outcome.summary.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  outcome.summary.interrupted = stop != nullptr && stop->load();
+  outcome.summary.interrupted = end == RunEnd::kInterrupted;
+  outcome.summary.ended_by = ToString(end);
+  if (stop_rule.met()) outcome.summary.held_model = names.at(stop_rule.held_model());
+  const auto wall_s = [&wall_start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  outcome.summary.wall_time_s = wall_s();
+  if (options.profile) {
+    profile.wall_s = outcome.summary.wall_time_s;
+    outcome.summary.profile = profile;
+  }
   dir.WriteSummary(outcome.summary);
-  if (options.figures) outcome.figures = DrawFigures("run", dir.dir());
+  if (options.figures) {
+    {
+      const ScopedStageTimer timer(times, "figures");
+      outcome.figures = DrawFigures("run", dir.dir());
+    }
+    if (options.profile) {  // the profile again, with the figures' time
+      profile.wall_s = wall_s();
+      outcome.summary.profile = profile;
+      dir.WriteSummary(outcome.summary);
+    }
+  }
   return outcome;
 }
 

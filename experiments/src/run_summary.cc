@@ -265,8 +265,16 @@ std::string ToJson(const RunSummary& s) {
      << (s.wall_time_s > 0 ? Number(s.simulated_duration_s / s.wall_time_s) : "null") << ",\n"
      << "  \"frames\": " << s.frames << ",\n"
      << "  \"decisions\": " << s.decisions << ",\n"
-     << "  \"interrupted\": " << (s.interrupted ? "true" : "false") << "\n"
-     << "}\n";
+     << "  \"interrupted\": " << (s.interrupted ? "true" : "false") << ",\n"
+     << "  \"ended_by\": " << Quote(s.ended_by) << ",\n"
+     << "  \"held_model\": " << Name(s.held_model) << ",\n"
+     << "  \"profile\": ";
+  if (s.profile) {
+    os << "{\n" << ProfileJson(*s.profile, 4) << "  }\n";
+  } else {
+    os << "null\n";
+  }
+  os << "}\n";
   return os.str();
 }
 

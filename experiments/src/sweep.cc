@@ -100,14 +100,19 @@ pid_t Launch(const SweepOptions& o, const TrialSpec& t, const fs::path& trial_di
   return pid;
 }
 
-// A minimal reader for the flat summary.json that ToJson writes.
+// A minimal reader for the summary.json that ToJson writes: one top-level key a line.
+// Lines inside a nested object (the profile's stages) are skipped.
 std::map<std::string, std::string> ReadFlatJson(const fs::path& path) {
   std::ifstream in(path);
   std::map<std::string, std::string> out;
   static const std::regex kLine(R"RE(^\s*"([^"]+)"\s*:\s*(.*?),?\s*$)RE");
+  int depth = 0;  // of the line's start: 1 inside the summary's braces
   for (std::string line; std::getline(in, line);) {
+    const int line_depth = depth;
+    depth += static_cast<int>(std::count(line.begin(), line.end(), '{')) -
+             static_cast<int>(std::count(line.begin(), line.end(), '}'));
     std::smatch m;
-    if (!std::regex_match(line, m, kLine)) continue;
+    if (line_depth != 1 || !std::regex_match(line, m, kLine)) continue;
     std::string v = m[2];
     if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
     out[m[1]] = v;
@@ -276,7 +281,7 @@ std::string WriteSweepSummary(const std::string& out_dir) {
       "first_identified_model", "first_identified_s", "first_identification_correct",
       "max_wrong_probability", "wrong_confident_s", "pose_nees_mean", "pose_nees_frames",
       "pose_nees_band_low", "pose_nees_band_high", "min_true_ess", "min_true_ess_fraction",
-      "min_true_distinct_particles"};
+      "min_true_distinct_particles", "ended_by", "held_model"};
   {
     std::ofstream csv(fs::path(out_dir) / "summary.csv");
     for (size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i];
@@ -329,6 +334,12 @@ std::string WriteSweepSummary(const std::string& out_dir) {
         "Mean NEES: the true model's pose NEES pooled over the tracked frames of all trials "
         "(each trial's pose_nees_mean weighted by its pose_nees_frames); a consistent filter "
         "lies in the 95% band of the chi-square mean for that many frames (6 dof).\n";
+  int held = 0;
+  for (auto& row : rows) held += row["ended_by"] == "identified_hold" ? 1 : 0;
+  md << "\nEnded by the stopping rule (stop.rule: identified, a model held P >= the threshold "
+        "for stop.hold_s): "
+     << held << " of " << rows.size() << " trials; the others ran to duration_s (ended_by "
+        "in summary.csv).\n";
   std::ofstream(fs::path(out_dir) / "summary.md") << md.str();
   return md.str();
 }

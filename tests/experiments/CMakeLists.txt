@@ -15,6 +15,8 @@ nbv_add_test(NAME sweep_test SOURCES sweep_test.cc LIBS nbv::experiments LABELS 
 nbv_add_test(NAME chi_square_test SOURCES chi_square_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME nees_test SOURCES nees_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME stop_rule_test SOURCES stop_rule_test.cc LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME run_profile_test SOURCES run_profile_test.cc
+             LIBS nbv::experiments nlohmann_json::nlohmann_json LABELS unit)
 nbv_add_test(NAME paper_box4_run_test SOURCES paper_box4_run_test.cc LIBS nbv_test_common
              LABELS integration TIMEOUT 900)
 add_dependencies(paper_box4_run_test nbv)
@@ -29,6 +31,11 @@ set_tests_properties(paper_box4_run_test PROPERTIES FIXTURES_REQUIRED box4_datab
 nbv_add_test(NAME box4_database_test SOURCES box4_database_test.cc LIBS nbv::experiments
              LABELS integration)
 set_tests_properties(box4_database_test PROPERTIES FIXTURES_REQUIRED box4_database)
+# Short paper_box4 runs in-process: timing changes no record, the stopping rule ends a run
+# as a prefix of the unstopped one.
+nbv_add_test(NAME stop_rule_run_test SOURCES stop_rule_run_test.cc LIBS nbv::experiments
+             LABELS integration TIMEOUT 900)
+set_tests_properties(stop_rule_run_test PROPERTIES FIXTURES_REQUIRED box4_database)
 # The run viewer: its page writer (unit) and the page of a short real run opened in headless
 # Chromium (label browser; Debian's chromium, installed by make deps).
 nbv_add_test(NAME run_viewer_test SOURCES run_viewer_test.cc LIBS nbv::experiments LABELS unit)

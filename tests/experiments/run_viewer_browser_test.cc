@@ -260,9 +260,9 @@ TEST_F(RunViewerBrowser, FrameKShowsFramesCsvRowK) {
   const auto first = plot.find("data:image/jpeg;base64,");
   EXPECT_EQ(plot.find("data:image/jpeg;base64,", first + 1), std::string::npos)
       << "more than one image in the camera plot";
-  // Every key of summary.json is on the page.
+  // Every top-level key of summary.json (one a line, indented by two) is on the page.
   const std::string summary = ReadFile(run_ / "summary.json");
-  const std::regex key("\"([a-z_0-9]+)\":");
+  const std::regex key("\n  \"([a-z_0-9]+)\":");
   for (auto it = std::sregex_iterator(summary.begin(), summary.end(), key);
        it != std::sregex_iterator(); ++it) {
     EXPECT_NE(b.dom.find("data-key=\"" + (*it)[1].str() + "\""), std::string::npos) << (*it)[1];

@@ -182,6 +182,40 @@ TEST_F(RunSweepTest, SummaryTableReportsCalibrationPerPlanner) {
       << header;
 }
 
+// summary.csv says how each trial ended; the stages of a summary's profile object are
+// not read as keys of the summary ("decisions" is both a count and a stage).
+TEST_F(RunSweepTest, SummaryCsvCarriesHowTrialsEndedAndSkipsTheProfile) {
+  const fs::path trials_dir = fs::path(Options().out_dir) / "trials";
+  const auto write = [&](const std::string& name, const std::string& ended_by) {
+    fs::create_directories(trials_dir / name);
+    std::ofstream(trials_dir / name / "summary.json")
+        << "{\n  \"true_model\": \"a\",\n  \"identified_model\": \"a\",\n"
+        << "  \"planner\": \"information_gain\",\n  \"decisions_to_identify\": 3,\n"
+        << "  \"time_to_identify_s\": 30,\n  \"decisions\": 9,\n"
+        << "  \"ended_by\": \"" << ended_by << "\",\n  \"profile\": {\n"
+        << "    \"wall_s\": 80,\n"
+        << "    \"decisions\": {\"total_s\": 9, \"calls\": 99, \"mean_ms\": 97, \"share\": 0.1}\n"
+        << "  }\n}\n";
+  };
+  write("a__information_gain__s1", "identified_hold");
+  write("a__information_gain__s2", "duration");
+  const std::string md = WriteSweepSummary(Options().out_dir);
+  EXPECT_NE(md.find("stopping rule"), std::string::npos) << md;
+  EXPECT_NE(md.find(": 1 of 2 trials"), std::string::npos) << md;
+  // The decisions of the summaries, not the profile stage of the same name.
+  EXPECT_NE(md.find("| information_gain | 2 | 2/2 (100%) | 3.00 |"), std::string::npos) << md;
+  std::ifstream csv(fs::path(Options().out_dir) / "summary.csv");
+  std::string header, first, second;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  std::getline(csv, second);
+  EXPECT_NE(header.find(",ended_by,"), std::string::npos) << header;
+  EXPECT_NE(first.find(",identified_hold,"), std::string::npos) << first;
+  EXPECT_NE(second.find(",duration,"), std::string::npos) << second;
+  EXPECT_NE(first.find(",9,"), std::string::npos) << "decisions: " << first;
+  EXPECT_EQ(first.find("{"), std::string::npos) << first;
+}
+
 TEST_F(RunSweepTest, SummariesWithoutCalibrationFieldsShowNotAvailable) {
   const auto trials = PlanTrials({"a"}, {"random"}, 1, 1);
   RunSweep(Options(), trials);  // the stand-in writes none of the calibration fields

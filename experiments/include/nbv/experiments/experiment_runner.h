@@ -25,6 +25,10 @@ struct RunOptions {
   /// Keep every frame's left image and measured features for the run viewer (FrameKeeper:
   /// frames/, features.csv, frame_details.csv), whatever the backend.
   bool keep_frames = true;
+  /// Time the run's stages (RunProfile: render, physics, detection, stereo and database
+  /// matching, F1, decisions, records, figures) into summary.json's `profile`. Timing
+  /// changes no result; off: `profile` is null.
+  bool profile = true;
 };
 
 /// What a finished (or interrupted) run produced.
@@ -74,9 +78,12 @@ std::unique_ptr<ActionPlanner> MakePlanner(const ExperimentConfig& config,
                                            const ModelDatabase& database,
                                            const Eigen::Isometry3d& X_BC);
 
-/// Runs the experiment: database, backend, the Agent loop until duration_s or until `stop`
-/// turns true (Ctrl-C), writing the run directory as it goes, then summary.json and the
-/// figures. The robot is stopped on every way out.
+/// Runs the experiment: database, backend, the Agent loop until duration_s, until the
+/// config's stopping rule is met (config.stop: a model has held P >= identify_threshold
+/// for stop.hold_s) or until `stop` turns true (Ctrl-C), writing the run directory as it
+/// goes, then summary.json (with `ended_by` and, when options.profile, the `profile`) and
+/// the figures (summary.json is written again after them, with their time in the profile).
+/// The robot is stopped on every way out.
 RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
                          const std::atomic<bool>* stop = nullptr);
 /// The same on a backend the caller made (an emulated rig, a custom robot).

@@ -6,6 +6,7 @@
 
 #include "nbv/core/agent_records.h"
 #include "nbv/core/model_set.h"
+#include "nbv/experiments/run_profile.h"
 
 namespace nbv::experiments {
 
@@ -77,6 +78,15 @@ struct RunSummary {
   int decisions = 0;
   double identify_threshold = 0.95;
   bool interrupted = false;  ///< stopped by a signal before the configured duration
+  /// How the run ended (ToString(RunEnd), stop_rule.h): "duration" (duration_s, or the
+  /// end of a recording), "identified_hold" (the stopping rule: a model held
+  /// P >= identify_threshold for stop.hold_s; simulated_duration_s is then the time it
+  /// ran) or "interrupted".
+  std::string ended_by = "duration";
+  /// The stopping rule's model when ended_by is "identified_hold"; empty (null) otherwise.
+  std::string held_model;
+  /// Where the wall time went (absent: the run was not timed, RunOptions::profile).
+  std::optional<RunProfile> profile;
 };
 
 /// Computes a RunSummary from a run's records. `true_model` < 0 means unknown.
@@ -103,7 +113,9 @@ bool FaceFacesCamera(const ModelSpec& model, const Eigen::Vector3d& normal_O,
 /// Rotation angle between two (alpha, beta, gamma) orientations (rad, in [0, pi]).
 double OrientationError(const PoseVector& a, const PoseVector& b);
 
-/// The JSON text of a summary (keys as in the struct; null for absent values).
+/// The JSON text of a summary (keys as in the struct; null for absent values). Every key
+/// is on its own line, indented by two spaces; the profile object's stages are on lines of
+/// their own, indented by four (ProfileJson).
 std::string ToJson(const RunSummary& summary);
 
 }  // namespace nbv::experiments
