@@ -339,7 +339,9 @@ std::string WriteSweepSummary(const std::string& out_dir) {
   md << "\nEnded by the stopping rule (stop.rule: identified, a model held P >= the threshold "
         "for stop.hold_s): "
      << held << " of " << rows.size() << " trials; the others ran to duration_s (ended_by "
-        "in summary.csv).\n";
+        "in summary.csv). A stopped trial is the start of the full one: identification, "
+        "decisions and times are the same, but its NEES and final pose errors are over the "
+        "trial up to the stop.\n";
   std::ofstream(fs::path(out_dir) / "summary.md") << md.str();
   return md.str();
 }
