@@ -58,43 +58,36 @@ struct PlannerConfig {
     // Each flat key sets a field of a core option struct and takes that field's range
     // from the struct's own Serialize (BoundsOf), the one place it is written.
     // Action space (Sec. IV-A: a discrete set of positions along the ring).
-    a->Visit(MakeNameValue("candidates", &ring.num_positions), BoundsOf(ring, ring.num_positions));
-    a->Visit(MakeNameValue("speed_mps", &ring.speed_mps), BoundsOf(ring, ring.speed_mps));
-    a->Visit(MakeNameValue("action_cost_lambda", &ring.cost_per_m), BoundsOf(ring, ring.cost_per_m));
+    VisitWithRangeOf(a, "candidates", ring, ring.num_positions);
+    VisitWithRangeOf(a, "speed_mps", ring, ring.speed_mps);
+    VisitWithRangeOf(a, "action_cost_lambda", ring, ring.cost_per_m);
     a->Visit(MakeNameValue("include_current", &ring.include_current));
     // F2 (Eq. 16-19).
-    a->Visit(MakeNameValue("monte_carlo_samples", &nbv.num_samples), BoundsOf(nbv, nbv.num_samples));
+    VisitWithRangeOf(a, "monte_carlo_samples", nbv, nbv.num_samples);
     a->Visit(MakeNameValue("mode", &nbv.mode), NextBestViewPlannerOptions::ModeNames());
     // Pose filters (Eq. 11-13) and measurement model.
     PoseFilterOptions& f = tracker.filter;
-    a->Visit(MakeNameValue("particles", &f.num_particles), BoundsOf(f, f.num_particles));
-    a->Visit(MakeNameValue("motion_sigma_per_sqrt_s", &f.motion_sigma_per_sqrt_s),
-             BoundsOf(f, f.motion_sigma_per_sqrt_s));
-    a->Visit(MakeNameValue("init_spread", &f.init_spread), BoundsOf(f, f.init_spread));
+    VisitWithRangeOf(a, "particles", f, f.num_particles);
+    VisitWithRangeOf(a, "motion_sigma_per_sqrt_s", f, f.motion_sigma_per_sqrt_s);
+    VisitWithRangeOf(a, "init_spread", f, f.init_spread);
     a->Visit(MakeNameValue("reinitialize_when_lost", &f.reinitialize_when_lost));
     a->Visit(MakeNameValue("regularize_resampling", &f.regularize));
     // How much independent evidence a frame carries (EvidenceWeightOptions) and the
     // random-walk intensity estimated from the tracked motion (MotionNoiseEstimator).
     EvidenceWeightOptions& ev = tracker.evidence;
     a->Visit(MakeNameValue("evidence_weighting", &ev.enabled));
-    a->Visit(MakeNameValue("frame_position_sigma_m", &ev.frame_position_sigma_m),
-             BoundsOf(ev, ev.frame_position_sigma_m));
-    a->Visit(MakeNameValue("view_correlation_angle_rad", &ev.view_correlation_angle_rad),
-             BoundsOf(ev, ev.view_correlation_angle_rad));
-    a->Visit(MakeNameValue("view_correlation_time_s", &ev.view_correlation_time_s),
-             BoundsOf(ev, ev.view_correlation_time_s));
+    VisitWithRangeOf(a, "frame_position_sigma_m", ev, ev.frame_position_sigma_m);
+    VisitWithRangeOf(a, "view_correlation_angle_rad", ev, ev.view_correlation_angle_rad);
+    VisitWithRangeOf(a, "view_correlation_time_s", ev, ev.view_correlation_time_s);
     a->Visit(MakeNameValue("adapt_motion_noise", &tracker.adapt_motion_noise));
     MeasurementModelOptions& m = tracker.measurement;
-    a->Visit(MakeNameValue("outlier_probability", &m.outlier_probability),
-             BoundsOf(m, m.outlier_probability));
-    a->Visit(MakeNameValue("model_point_sigma_m", &m.model_point_sigma_m),
-             BoundsOf(m, m.model_point_sigma_m));
+    VisitWithRangeOf(a, "outlier_probability", m, m.outlier_probability);
+    VisitWithRangeOf(a, "model_point_sigma_m", m, m.model_point_sigma_m);
     a->Visit(MakeNameValue("negative_information", &m.negative_information));
     ModelMatcherOptions& mm = tracker.matcher;
     a->Visit(MakeNameValue("matcher", &mm.method), ModelMatcherOptions::MethodNames());
-    a->Visit(MakeNameValue("matcher_checks", &mm.max_checks), BoundsOf(mm, mm.max_checks));
-    a->Visit(MakeNameValue("probability_floor", &tracker.probability_floor),
-             BoundsOf(tracker, tracker.probability_floor));
+    VisitWithRangeOf(a, "matcher_checks", mm, mm.max_checks);
+    VisitWithRangeOf(a, "probability_floor", tracker, tracker.probability_floor);
   }
 };
 
@@ -133,9 +126,8 @@ struct ExperimentConfig {
     template <typename Archive>
     void Serialize(Archive* a) {
       a->Visit(NBV_NVP(object_height_m), Bounds{0.0, 3.0});
-      a->Visit(MakeNameValue("speed_mps", &stage.speed_mps), BoundsOf(stage, stage.speed_mps));
-      a->Visit(MakeNameValue("settle_frames", &stage.settle_frames),
-               BoundsOf(stage, stage.settle_frames));
+      VisitWithRangeOf(a, "speed_mps", stage, stage.speed_mps);
+      VisitWithRangeOf(a, "settle_frames", stage, stage.settle_frames);
     }
   } hw_training;
 };

@@ -31,14 +31,12 @@ struct HwBackendOptions {
     Er1Options& er1 = base.er1;
     SerialPortOptions& port = er1.serial;
     a->Visit(MakeNameValue("er1_port", &port.path));
-    a->Visit(MakeNameValue("er1_baud", &port.baud), BoundsOf(port, port.baud));
+    VisitWithRangeOf(a, "er1_baud", port, port.baud);
     a->Visit(MakeNameValue("er1_toggle_dtr", &port.toggle_dtr));
-    a->Visit(MakeNameValue("metres_per_tick", &er1.metres_per_tick),
-             BoundsOf(er1, er1.metres_per_tick));
-    a->Visit(MakeNameValue("left_sign", &er1.left_sign), BoundsOf(er1, er1.left_sign));
-    a->Visit(MakeNameValue("right_sign", &er1.right_sign), BoundsOf(er1, er1.right_sign));
-    a->Visit(MakeNameValue("reply_timeout_s", &er1.reply_timeout_s),
-             BoundsOf(er1, er1.reply_timeout_s));
+    VisitWithRangeOf(a, "metres_per_tick", er1, er1.metres_per_tick);
+    VisitWithRangeOf(a, "left_sign", er1, er1.left_sign);
+    VisitWithRangeOf(a, "right_sign", er1, er1.right_sign);
+    VisitWithRangeOf(a, "reply_timeout_s", er1, er1.reply_timeout_s);
     a->Visit(MakeNameValue("start_angle_rad", &base.initial_ring_angle_rad), Bounds{-1e6, 1e6});
     a->Visit(MakeNameValue("camera_calibration", &camera.calibration_path), IsPath{});
     a->Visit(MakeNameValue("first_half_is_left", &camera.first_half_is_left));

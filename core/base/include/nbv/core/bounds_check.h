@@ -109,4 +109,12 @@ Bounds BoundsOf(T& options, const F& field) {
   return *a.found();
 }
 
+/// Visits `field`, a member of `owner` (or of a struct nested in it), under the flat key
+/// `key` with the Bounds owner's Serialize lists it with: how a config section that is one
+/// flat map over several option structs names their fields.
+template <typename Archive, typename S, typename T>
+void VisitWithRangeOf(Archive* a, const char* key, S& owner, T& field) {
+  a->Visit(MakeNameValue(key, &field), BoundsOf(owner, field));
+}
+
 }  // namespace nbv
