@@ -1,7 +1,10 @@
 #include "nbv/core/model_database.h"
 
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <limits>
+#include <sstream>
 #include <iterator>
 #include <stdexcept>
 #include <string>
@@ -9,6 +12,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "nbv/core/internal/binary_io.h"
 #include "nbv/core/synthetic_world.h"
 
 namespace nbv {
@@ -149,6 +153,97 @@ TEST_F(CorruptDatabase, FlippedPayloadByteFailsTheChecksum) {
   WriteAll(bad_, b);
   EXPECT_THAT([&] { ModelDatabase::Load(bad_); },
               ThrowsMessage<std::runtime_error>(AllOf(HasSubstr(bad_), HasSubstr("checksum"))));
+}
+
+TEST_F(CorruptDatabase, PayloadLargerThanTheFileIsRejectedBeforeAllocating) {
+  // Header: 8-byte magic, 4-byte version, 8-byte payload size. 32 GiB must not be allocated.
+  std::string b = bytes_;
+  const std::uint64_t huge = 32ull << 30;
+  std::memcpy(&b[12], &huge, sizeof(huge));
+  WriteAll(bad_, b);
+  EXPECT_THAT([&] { ModelDatabase::Load(bad_); },
+              ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr(bad_), HasSubstr("payload of 34359738368 bytes"),
+                        HasSubstr("the file has " + std::to_string(b.size()) + " bytes"))));
+}
+
+// A database whose checksum is right but whose content no training writes: two models of
+// three features (4-D descriptors, x coordinate = feature index), one feature made bad.
+class BadContentDatabase : public ::testing::Test {
+ protected:
+  struct Bad {
+    Eigen::Vector3d p_O = Eigen::Vector3d(1, 0, 0);
+    float descriptor = 1.0f;
+    Eigen::Vector3f sigma = Eigen::Vector3f::Constant(0.005f);
+  };
+  // Model "m1" feature 2 gets `bad`; returns the saved file's path.
+  std::string Save(const Bad& bad) {
+    ModelDatabase db;
+    for (int m = 0; m < 2; ++m) {
+      const int i = db.AddModel("m" + std::to_string(m), 0.5);
+      std::vector<std::vector<ViewEntry>> bins(Grid().num_bins());
+      for (int f = 0; f < 3; ++f) {
+        const bool is_bad = m == 1 && f == 2;
+        cv::Mat d = cv::Mat::ones(1, 4, CV_32F);
+        if (is_bad) d.at<float>(0, 3) = bad.descriptor;
+        db.AddFeature(i, is_bad ? bad.p_O : Eigen::Vector3d(f, 0, 0), d);
+        bins[0].push_back(ViewEntry{f, 0.5f, is_bad ? bad.sigma : Eigen::Vector3f::Constant(0.005f)});
+      }
+      db.SetViewTable(i, ViewTable::FromBins(Grid(), 3, std::move(bins)));
+    }
+    db.Save(path_);
+    return path_;
+  }
+  std::string path_ = TempPath("bad_content.nbvdb");
+};
+
+TEST_F(BadContentDatabase, GoodFileLoads) { EXPECT_NO_THROW(ModelDatabase::Load(Save(Bad{}))); }
+
+TEST_F(BadContentDatabase, ModelPointsOutsideTheObjectOrNotFiniteNameModelFeatureAndValue) {
+  Bad bad;
+  bad.p_O = Eigen::Vector3d(1e300, 0, 0);
+  EXPECT_THAT([&] { ModelDatabase::Load(Save(bad)); },
+              ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr(path_), HasSubstr("model 'm1' feature 2"), HasSubstr("1e+300"),
+                        HasSubstr("+-10 m"))));
+  // NaN cannot be added (AddFeature refuses it): write it into the file and reseal the
+  // checksum, as a corrupt writer would.
+  std::string b = ReadAll(Save(bad));
+  const double big = 1e300, nan = std::numeric_limits<double>::quiet_NaN();
+  const size_t at = b.find(std::string(reinterpret_cast<const char*>(&big), sizeof(big)));
+  ASSERT_NE(at, std::string::npos);
+  std::memcpy(&b[at], &nan, sizeof(nan));
+  const std::uint64_t sum = internal::Fnv1a64(b.data() + 20, b.size() - 28);
+  std::memcpy(&b[b.size() - 8], &sum, sizeof(sum));
+  WriteAll(path_, b);
+  EXPECT_THAT([&] { ModelDatabase::Load(path_); },
+              ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr("model 'm1' feature 2"), HasSubstr("(nan, 0, 0)"),
+                        HasSubstr("not finite"))));
+}
+
+TEST_F(BadContentDatabase, NonFiniteDescriptorNamesModelFeatureEntryAndValue) {
+  Bad bad;
+  bad.descriptor = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THAT([&] { ModelDatabase::Load(Save(bad)); },
+              ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr(path_), HasSubstr("model 'm1' feature 2"),
+                        HasSubstr("descriptor entry 3 = nan"))));
+}
+
+TEST_F(BadContentDatabase, ZeroOrInfiniteViewTableNoiseNamesModelFeatureAndValue) {
+  for (const float s : {0.0f, std::numeric_limits<float>::infinity(), 1e30f}) {
+    Bad bad;
+    bad.sigma = Eigen::Vector3f(0.005f, s, 0.005f);
+    std::ostringstream value;
+    value << s;
+    EXPECT_THAT([&] { ModelDatabase::Load(Save(bad)); },
+                ThrowsMessage<std::runtime_error>(
+                    AllOf(HasSubstr(path_), HasSubstr("model 'm1'"), HasSubstr("feature 2"),
+                          HasSubstr("0.005, " + value.str() + ", 0.005"),
+                          HasSubstr("allowed (0, 10]"))))
+        << "sigma " << s;
+  }
 }
 
 TEST(ModelDatabase, CheckBuiltFromDetectsAnotherModelSet) {

@@ -19,6 +19,31 @@ namespace {
 
 constexpr char kMagic[8] = {'N', 'B', 'V', 'M', 'D', 'B', '0', '1'};
 
+// The values a trained feature can have; anything else is a corrupt (or hand-made) file,
+// named with its model, feature index and value.
+void CheckFeatureContent(const std::string& what, const ModelEntry& m, int f) {
+  auto fail = [&](const std::string& problem) {
+    throw std::runtime_error(what + ": model '" + m.name + "' feature " + std::to_string(f) +
+                             ": " + problem + " (the file is corrupt; retrain the database)");
+  };
+  const Eigen::Vector3d& p = m.points_O[f];
+  if (!p.allFinite() || p.cwiseAbs().maxCoeff() > ModelDatabase::kMaxPointCoordinateM) {
+    std::ostringstream os;
+    os << "point p_O = (" << p.x() << ", " << p.y() << ", " << p.z()
+       << ") m is not finite or outside +-" << ModelDatabase::kMaxPointCoordinateM
+       << " m of the object origin";
+    fail(os.str());
+  }
+  const float* d = m.descriptors.ptr<float>(f);
+  for (int k = 0; k < m.descriptors.cols; ++k) {
+    if (!std::isfinite(d[k])) {
+      std::ostringstream os;
+      os << "descriptor entry " << k << " = " << d[k] << " is not finite";
+      fail(os.str());
+    }
+  }
+}
+
 }  // namespace
 
 int ModelDatabase::AddModel(const std::string& name, double prior) {
@@ -289,7 +314,18 @@ ModelDatabase ModelDatabase::Load(const std::string& path) {
                              std::to_string(kFormatVersion) + "); retrain the database");
   }
   const auto size = ReadPod<std::uint64_t>(in, what);
-  if (size > (1ull << 36)) throw std::runtime_error(what + ": corrupt (payload size)");
+  // The header's payload size must fit the file (payload + 8-byte checksum) before any
+  // of it is allocated: a corrupt header must not ask for gigabytes.
+  const std::streamoff here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff file_size = in.tellg();
+  in.seekg(here);
+  if (here < 0 || file_size < here + 8 ||
+      size > static_cast<std::uint64_t>(file_size - here - 8)) {
+    throw std::runtime_error(what + ": truncated (header announces a payload of " +
+                             std::to_string(size) + " bytes, the file has " +
+                             std::to_string(file_size) + " bytes in all)");
+  }
   std::string bytes(size, '\0');
   in.read(bytes.data(), static_cast<std::streamsize>(size));
   if (!in || in.gcount() != static_cast<std::streamsize>(size)) {
@@ -308,12 +344,21 @@ ModelDatabase ModelDatabase::Load(const std::string& path) {
                              std::to_string(db.descriptor_size_) + ")");
   }
   const auto num_models = ReadPod<std::uint64_t>(payload, what);
+  if (db.descriptor_size_ == 0 && num_models > 0) {
+    throw std::runtime_error(what + ": corrupt (descriptor size 0)");
+  }
   if (num_models > 1000000) throw std::runtime_error(what + ": corrupt (model count)");
   std::vector<std::vector<int>> identity(num_models);
   for (std::uint64_t i = 0; i < num_models; ++i) {
     ModelEntry m;
     m.name = ReadString(payload, what);
     m.prior = ReadPod<double>(payload, what);
+    if (!(m.prior >= 0.0 && m.prior <= 1.0)) {
+      std::ostringstream os;
+      os << what << ": model '" << m.name << "' prior = " << m.prior
+         << " is not in [0, 1] (the file is corrupt; retrain the database)";
+      throw std::runtime_error(os.str());
+    }
     const auto n = ReadPod<std::uint64_t>(payload, what);
     if (n > 10000000) throw std::runtime_error(what + ": corrupt (feature count)");
     m.points_O.resize(n);
@@ -326,10 +371,11 @@ ModelDatabase ModelDatabase::Load(const std::string& path) {
       payload.read(reinterpret_cast<char*>(m.descriptors.ptr<float>(static_cast<int>(f))),
                    static_cast<std::streamsize>(sizeof(float) * db.descriptor_size_));
       if (!payload) throw std::runtime_error(what + ": truncated (descriptors)");
+      CheckFeatureContent(what, m, static_cast<int>(f));
     }
     if (n == 0) m.descriptors = cv::Mat();
     const auto has_table = ReadPod<std::uint8_t>(payload, what);
-    if (has_table) m.view_table = ViewTable::Read(payload, what);
+    if (has_table) m.view_table = ViewTable::Read(payload, what + ": model '" + m.name + "'");
     if (!m.view_table.empty() && m.view_table.num_features() != m.num_features()) {
       throw std::runtime_error(what + ": model '" + m.name + "' view table has " +
                                std::to_string(m.view_table.num_features()) + " features, model " +

@@ -233,8 +233,14 @@ ViewTable ViewTable::Read(std::istream& in, const std::string& what) {
       e.detect_probability = ReadPod<float>(in, what);
       for (int k = 0; k < 3; ++k) e.sigma_C[k] = ReadPod<float>(in, what);
       if (e.feature < 0 || e.feature >= t.num_features_ || !(e.detect_probability > 0.0f) ||
-          !(e.detect_probability <= 1.0f)) {
-        throw std::runtime_error(what + ": corrupt view table entry in bin " + std::to_string(b));
+          !(e.detect_probability <= 1.0f) || !(e.sigma_C.minCoeff() > 0.0f) ||
+          !(e.sigma_C.maxCoeff() <= kMaxSigmaM)) {
+        std::ostringstream os;
+        os << what << ": corrupt view table entry in bin " << b << ": feature " << e.feature
+           << " (of " << t.num_features_ << "), P = " << e.detect_probability
+           << " (allowed (0, 1]), sigma_C = (" << e.sigma_C.x() << ", " << e.sigma_C.y()
+           << ", " << e.sigma_C.z() << ") m (allowed (0, " << kMaxSigmaM << "] per axis)";
+        throw std::runtime_error(os.str());
       }
       t.dense_probability_[b * t.num_features_ + e.feature] = e.detect_probability;
     }

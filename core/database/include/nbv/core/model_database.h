@@ -119,8 +119,14 @@ class ModelDatabase {
   /// Throws std::runtime_error naming the file on I/O failure.
   void Save(const std::string& path) const;
   /// Throws std::runtime_error naming the file and the problem: missing, wrong magic,
-  /// unsupported version, truncated, checksum mismatch, inconsistent contents.
+  /// unsupported version, truncated, checksum mismatch, inconsistent contents, or content
+  /// no training writes (named with the model, the feature index and the value): a prior
+  /// outside [0, 1], a model point not finite or beyond kMaxPointCoordinateM of O, a
+  /// descriptor entry not finite, a view-table noise outside ViewTable's range.
   static ModelDatabase Load(const std::string& path);
+
+  /// The largest |coordinate| of a model point in O that Load accepts (m).
+  static constexpr double kMaxPointCoordinateM = 10.0;
 
   /// 2: feature identities are stored (version 1 files get an error that says to retrain).
   static constexpr int kFormatVersion = 2;

@@ -102,9 +102,12 @@ class ViewTable {
                             std::vector<std::vector<ViewEntry>> bins);
 
   /// Binary (de)serialisation used by ModelDatabase; throws std::runtime_error on a short
-  /// or inconsistent stream (`what` names the source).
+  /// or inconsistent stream (`what` names the source), naming the bin, feature and value
+  /// of an entry whose P is outside (0, 1] or whose noise is outside (0, kMaxSigmaM].
   void Write(std::ostream& out) const;
   static ViewTable Read(std::istream& in, const std::string& what);
+  /// The largest per-axis noise sigma_C (m) Read accepts; it must also be > 0.
+  static constexpr float kMaxSigmaM = 10.0f;
 
   bool operator==(const ViewTable& other) const;
 
