@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -95,6 +96,67 @@ TEST(StereoCalibration, MissingKeyIsNamed) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("image_height"), std::string::npos) << e.what();
   }
+}
+
+// A calibration file as text, so that keys can have any YAML type.
+std::string WriteCalibration(const std::string& name, const std::string& width,
+                             const std::string& height, const std::string& fx,
+                             const std::string& baseline) {
+  const std::string path = TempPath(name);
+  std::ofstream(path) << "%YAML:1.0\n---\nimage_width: " << width << "\nimage_height: " << height
+                      << "\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                      << "   data: [ " << fx << ", 0., 160., 0., 256., 120., 0., 0., 1. ]\n"
+                      << "baseline: " << baseline << "\n";
+  return path;
+}
+
+// Every fragment must be in the message of the runtime_error that loading `path` throws.
+void ExpectLoadError(const std::string& path, std::initializer_list<std::string> fragments) {
+  try {
+    LoadStereoCalibration(path);
+    ADD_FAILURE() << path << ": expected an exception";
+  } catch (const std::runtime_error& e) {
+    for (const std::string& f : fragments) {
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos)
+          << "'" << f << "' missing from: " << e.what();
+    }
+  }
+}
+
+TEST(StereoCalibration, PlausibleFileLoads) {
+  EXPECT_NO_THROW(LoadStereoCalibration(WriteCalibration("ok.yaml", "320", "240", "256.", "0.12")));
+}
+
+TEST(StereoCalibration, PhysicallyAbsurdValuesNameFileKeyValueAndRange) {
+  const std::string baseline = WriteCalibration("baseline.yaml", "320", "240", "256.", "1e12");
+  ExpectLoadError(baseline, {baseline, "key 'baseline'", "1e+12", "[0.005, 5] m"});
+  const std::string fx = WriteCalibration("fx.yaml", "320", "240", "1e-300", "0.12");
+  ExpectLoadError(fx, {fx, "key 'camera_matrix'", "fx = 1e-300", "field of view of 1 to 170 deg"});
+  const std::string tiny = WriteCalibration("tiny.yaml", "1", "1", "256.", "0.12");
+  ExpectLoadError(tiny, {tiny, "key 'image_width'", "size.width = 1", "[32, 16384] px"});
+}
+
+TEST(StereoCalibration, KeysOfTheWrongTypeAreNamedWithWhatTheyHold) {
+  const std::string baseline = WriteCalibration("baseline_text.yaml", "320", "240", "256.", "wide");
+  ExpectLoadError(baseline, {baseline, "key 'baseline' must be a number", "'wide'"});
+  // A width given as text was read as 2147483647 and failed later as "size -2x240".
+  const std::string width = WriteCalibration("width_text.yaml", "wide", "240", "256.", "0.12");
+  ExpectLoadError(width, {width, "key 'image_width' must be an integer", "'wide'"});
+  const std::string real = WriteCalibration("width_real.yaml", "320.5", "240", "256.", "0.12");
+  ExpectLoadError(real, {real, "key 'image_width' must be an integer", "320.5"});
+}
+
+TEST(StereoCalibration, ValidateChecksTheSameRanges) {
+  StereoCalibration c = Bumblebee320();
+  EXPECT_NO_THROW(c.Validate());
+  c.baseline_m = 1e12;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = Bumblebee320();
+  c.K(0, 0) = 1e-300;
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = Bumblebee320();
+  c.size = cv::Size(1, 1);
+  EXPECT_THROW(c.Validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -3,19 +3,46 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 namespace nbv {
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
   throw std::runtime_error("stereo calibration '" + path + "': " + what);
 }
 
+// What a FileNode holds, for messages.
+std::string Describe(const cv::FileNode& n) {
+  if (n.isString()) return "the text '" + n.string() + "'";
+  if (n.isInt()) return "the integer " + std::to_string(static_cast<int>(n));
+  if (n.isReal()) {
+    std::ostringstream os;
+    os << "the number " << static_cast<double>(n);
+    return os.str();
+  }
+  if (n.isSeq()) return "a list";
+  if (n.isMap()) return "a map";
+  return "nothing";
+}
+
 cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const char* key,
                    int rows, int cols) {
+  const cv::FileNode node = fs[key];
+  if (node.empty()) return cv::Mat();
   cv::Mat m;
-  fs[key] >> m;
-  if (m.empty()) return m;
+  try {
+    node >> m;
+  } catch (const cv::Exception& e) {
+    Fail(path, std::string("key '") + key + "' is not a readable !!opencv-matrix (" + e.err + ")");
+  }
+  if (m.empty()) {
+    Fail(path, std::string("key '") + key + "' must be a " + std::to_string(rows) + "x" +
+                   std::to_string(cols) + " !!opencv-matrix, got " + Describe(node));
+  }
   if (m.rows != rows || m.cols != cols) {
     std::ostringstream os;
     os << "key '" << key << "' is " << m.rows << "x" << m.cols << ", expected " << rows
@@ -26,21 +53,71 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const cha
   return m;
 }
 
-}  // namespace
+int ReadImageSide(const cv::FileStorage& fs, const std::string& path, const char* key) {
+  const cv::FileNode node = fs[key];
+  if (node.empty()) Fail(path, std::string("missing key '") + key + "'");
+  if (!node.isInt()) {
+    Fail(path, std::string("key '") + key + "' must be an integer number of pixels, got " +
+                   Describe(node));
+  }
+  return static_cast<int>(node);
+}
 
-void StereoCalibration::Validate() const {
+// The first field of `c` outside its plausible range: {field, "<field> = <value> is
+// invalid: <allowed>"}; field is "" when every field is plausible.
+std::pair<std::string, std::string> FindProblem(const StereoCalibration& c) {
   auto bad = [](const std::string& field, double value, const std::string& allowed) {
     std::ostringstream os;
     os << "StereoCalibration." << field << " = " << value << " is invalid: " << allowed;
-    throw std::invalid_argument(os.str());
+    return std::make_pair(field, os.str());
   };
-  if (!(fx() > 0) || !std::isfinite(fx())) bad("fx", fx(), "must be > 0");
-  if (!(fy() > 0) || !std::isfinite(fy())) bad("fy", fy(), "must be > 0");
-  if (!(baseline_m > 0) || !std::isfinite(baseline_m)) bad("baseline_m", baseline_m, "must be > 0");
-  if (size.width <= 0) bad("size.width", size.width, "must be > 0");
-  if (size.height <= 0) bad("size.height", size.height, "must be > 0");
-  if (!(cx() >= 0 && cx() <= size.width)) bad("cx", cx(), "must lie inside the image width");
-  if (!(cy() >= 0 && cy() <= size.height)) bad("cy", cy(), "must lie inside the image height");
+  using C = StereoCalibration;
+  for (const auto& [field, side] : {std::pair<const char*, int>{"size.width", c.size.width},
+                                    {"size.height", c.size.height}}) {
+    if (side < C::kMinImageSidePx || side > C::kMaxImageSidePx) {
+      return bad(field, side, "must be in [" + std::to_string(C::kMinImageSidePx) + ", " +
+                                  std::to_string(C::kMaxImageSidePx) + "] px");
+    }
+  }
+  if (!c.K.allFinite()) return bad("K", c.K.cwiseAbs().maxCoeff(), "every entry must be finite");
+  if (c.K(1, 0) != 0.0 || c.K(2, 0) != 0.0 || c.K(2, 1) != 0.0 || c.K(2, 2) != 1.0) {
+    return bad("K(2, 2)", c.K(2, 2),
+               "K must be a pinhole matrix [fx s cx; 0 fy cy; 0 0 1] (K(1,0), K(2,0), K(2,1) "
+               "= 0, K(2,2) = 1)");
+  }
+  // Focal lengths: a field of view of kMinFieldOfViewDeg to kMaxFieldOfViewDeg per axis.
+  for (const auto& [field, f, side] :
+       {std::tuple<const char*, double, int>{"fx", c.fx(), c.size.width},
+        {"fy", c.fy(), c.size.height}}) {
+    const double lo = side / (2.0 * std::tan(C::kMaxFieldOfViewDeg * kPi / 360.0));
+    const double hi = side / (2.0 * std::tan(C::kMinFieldOfViewDeg * kPi / 360.0));
+    if (!(f >= lo && f <= hi)) {
+      std::ostringstream os;
+      os << "must be in [" << lo << ", " << hi << "] px for an image side of " << side
+         << " px (a field of view of " << C::kMinFieldOfViewDeg << " to "
+         << C::kMaxFieldOfViewDeg << " deg)";
+      return bad(field, f, os.str());
+    }
+  }
+  if (!(c.cx() >= 0 && c.cx() <= c.size.width)) {
+    return bad("cx", c.cx(), "must lie inside the image width");
+  }
+  if (!(c.cy() >= 0 && c.cy() <= c.size.height)) {
+    return bad("cy", c.cy(), "must lie inside the image height");
+  }
+  if (!(c.baseline_m >= C::kMinBaselineM && c.baseline_m <= C::kMaxBaselineM)) {
+    std::ostringstream os;
+    os << "must be in [" << C::kMinBaselineM << ", " << C::kMaxBaselineM << "] m";
+    return bad("baseline_m", c.baseline_m, os.str());
+  }
+  return {"", ""};
+}
+
+}  // namespace
+
+void StereoCalibration::Validate() const {
+  const auto [field, message] = FindProblem(*this);
+  if (!field.empty()) throw std::invalid_argument(message);
 }
 
 StereoCalibration LoadStereoCalibration(const std::string& path) {
@@ -48,22 +125,24 @@ StereoCalibration LoadStereoCalibration(const std::string& path) {
   try {
     if (!fs.open(path, cv::FileStorage::READ)) Fail(path, "cannot open file");
   } catch (const cv::Exception& e) {
-    Fail(path, std::string("not a readable OpenCV YAML file: ") + e.what());
+    Fail(path, std::string("not a readable OpenCV YAML file: ") + e.err);
   }
   StereoCalibration c;
-  int width = 0, height = 0;
-  if (fs["image_width"].empty() || fs["image_height"].empty()) {
-    Fail(path, "missing key 'image_width' or 'image_height'");
-  }
-  fs["image_width"] >> width;
-  fs["image_height"] >> height;
+  const int width = ReadImageSide(fs, path, "image_width");
+  const int height = ReadImageSide(fs, path, "image_height");
   c.size = cv::Size(width, height);
+  const char* intrinsics_key = "camera_matrix";
+  const char* baseline_key = "baseline";
   cv::Mat K = ReadMatrix(fs, path, "camera_matrix", 3, 3);
   if (!K.empty()) {
     for (int r = 0; r < 3; ++r)
       for (int col = 0; col < 3; ++col) c.K(r, col) = K.at<double>(r, col);
-    if (fs["baseline"].empty()) Fail(path, "key 'camera_matrix' given without 'baseline' (m)");
-    fs["baseline"] >> c.baseline_m;
+    const cv::FileNode baseline = fs["baseline"];
+    if (baseline.empty()) Fail(path, "key 'camera_matrix' given without 'baseline' (m)");
+    if (!baseline.isReal() && !baseline.isInt()) {
+      Fail(path, "key 'baseline' must be a number (m), got " + Describe(baseline));
+    }
+    c.baseline_m = static_cast<double>(baseline);
   } else {
     cv::Mat P1 = ReadMatrix(fs, path, "P1", 3, 4);
     cv::Mat P2 = ReadMatrix(fs, path, "P2", 3, 4);
@@ -74,11 +153,16 @@ StereoCalibration LoadStereoCalibration(const std::string& path) {
       for (int col = 0; col < 3; ++col) c.K(r, col) = P1.at<double>(r, col);
     // OpenCV's stereoRectify: P2(0,3) = -fx * baseline for a horizontal rig.
     c.baseline_m = -P2.at<double>(0, 3) / P2.at<double>(0, 0);
+    intrinsics_key = "P1";
+    baseline_key = "P2";
   }
-  try {
-    c.Validate();
-  } catch (const std::invalid_argument& e) {
-    Fail(path, e.what());
+  const auto [field, message] = FindProblem(c);
+  if (!field.empty()) {
+    const std::string key = field == "size.width"    ? "image_width"
+                            : field == "size.height" ? "image_height"
+                            : field == "baseline_m"  ? baseline_key
+                                                     : intrinsics_key;
+    Fail(path, "key '" + key + "': " + message);
   }
   return c;
 }
