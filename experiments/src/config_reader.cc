@@ -36,6 +36,7 @@ ConfigReader::ConfigReader(std::string path, YAML::Node node, std::string prefix
         path_, node_, "'" + (prefix_.empty() ? std::string("the file") : prefix_) +
                           "' must be a map of keys, got " + Describe(node_));
   }
+  RejectDuplicateKeys(path_, node_, prefix_);
 }
 
 ConfigReader::~ConfigReader() = default;
@@ -48,13 +49,30 @@ bool ConfigReader::Has(const std::string& key) const {
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
 }
 
+bool ConfigReader::Given(const std::string& key) const {
+  if (node_.IsMap() && node_[key].IsDefined() && node_[key].IsNull()) {
+    Fail(key, "has no value (empty or ~); give a value, or remove the key for the default");
+  }
+  return Has(key);
+}
+
 void ConfigReader::Fail(const std::string& key, const std::string& message) const {
-  const YAML::Node at = Has(key) ? node_[key] : node_;
+  YAML::Node at = node_.IsMap() && node_[key].IsDefined() ? node_[key] : node_;
+  // An alias (*name) has the mark of its anchor, which can be far above, and an empty
+  // value the mark of what follows it: then cite the line of the key.
+  if (node_.IsMap() && node_[key].IsDefined()) {
+    for (const auto& entry : node_) {
+      if (entry.first.IsScalar() && entry.first.Scalar() == key &&
+          (at.IsNull() || at.Mark().line < entry.first.Mark().line)) {
+        at.reset(entry.first);  // reset, not =: assignment would write into the tree
+      }
+    }
+  }
   ::nbv::experiments::internal::Fail(path_, at, "key '" + Qualified(key) + "': " + message);
 }
 
 YAML::Node ConfigReader::Required(const std::string& key) const {
-  if (!Has(key)) {
+  if (!Given(key)) {
     ::nbv::experiments::internal::Fail(path_, node_, "missing required key '" + Qualified(key) + "'");
   }
   return node_[key];
@@ -77,7 +95,7 @@ double ConfigReader::Number(const std::string& key, double min, double max) {
 }
 
 double ConfigReader::Number(const std::string& key, double fallback, double min, double max) {
-  if (!Has(key)) {
+  if (!Given(key)) {
     read_.insert(key);
     return Record(key, fallback);
   }
@@ -101,7 +119,7 @@ int ConfigReader::Integer(const std::string& key, int min, int max) {
 }
 
 int ConfigReader::Integer(const std::string& key, int fallback, int min, int max) {
-  if (!Has(key)) {
+  if (!Given(key)) {
     read_.insert(key);
     return Record(key, fallback);
   }
@@ -110,7 +128,7 @@ int ConfigReader::Integer(const std::string& key, int fallback, int min, int max
 
 std::uint64_t ConfigReader::Seed(const std::string& key, std::uint64_t fallback) {
   read_.insert(key);
-  if (!Has(key)) return Record(key, fallback);
+  if (!Given(key)) return Record(key, fallback);
   const YAML::Node n = node_[key];
   try {
     if (!n.IsScalar() || n.Scalar().empty() || n.Scalar()[0] == '-') throw YAML::BadConversion(n.Mark());
@@ -122,7 +140,7 @@ std::uint64_t ConfigReader::Seed(const std::string& key, std::uint64_t fallback)
 
 bool ConfigReader::Bool(const std::string& key, bool fallback) {
   read_.insert(key);
-  if (!Has(key)) return Record(key, fallback);
+  if (!Given(key)) return Record(key, fallback);
   const YAML::Node n = node_[key];
   try {
     if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
@@ -140,7 +158,7 @@ std::string ConfigReader::String(const std::string& key) {
 }
 
 std::string ConfigReader::String(const std::string& key, const std::string& fallback) {
-  if (!Has(key)) {
+  if (!Given(key)) {
     read_.insert(key);
     return Record(key, fallback);
   }
@@ -162,9 +180,13 @@ std::vector<std::string> ConfigReader::Choices(const std::string& key,
                                                std::vector<std::string> fallback,
                                                std::initializer_list<const char*> allowed) {
   read_.insert(key);
-  if (!Has(key)) return Record(key, fallback);
+  if (!Given(key)) return Record(key, fallback);
   const YAML::Node n = node_[key];
   if (!n.IsSequence() || n.size() == 0) Fail(key, "must be a non-empty list of strings");
+  if (n.size() > kMaxListLength) {
+    Fail(key, "has " + std::to_string(n.size()) + " entries, more than " +
+                  std::to_string(kMaxListLength));
+  }
   std::vector<std::string> out;
   for (const auto& item : n) {
     if (!item.IsScalar()) Fail(key, "every entry must be a string, got " + Describe(item));
@@ -206,9 +228,13 @@ std::string ConfigReader::Path(const std::string& key, const std::string& fallba
 std::vector<double> ConfigReader::Numbers(const std::string& key, double min, double max) {
   read_.insert(key);
   std::vector<double> out;
-  if (!Has(key)) return Record(key, out);
+  if (!Given(key)) return Record(key, out);
   const YAML::Node list = node_[key];
   if (!list.IsSequence()) Fail(key, "must be a list of numbers, got " + Describe(list));
+  if (list.size() > kMaxListLength) {
+    Fail(key, "has " + std::to_string(list.size()) + " entries, more than " +
+                  std::to_string(kMaxListLength));
+  }
   for (const auto& item : list) {
     double v = 0;
     try {
@@ -228,7 +254,7 @@ std::vector<double> ConfigReader::Numbers(const std::string& key, double min, do
 std::vector<double> ConfigReader::Numbers(const std::string& key,
                                           const std::vector<double>& fallback, double min,
                                           double max) {
-  if (!Has(key)) {
+  if (!Given(key)) {
     read_.insert(key);
     return Record(key, fallback);
   }
@@ -242,7 +268,7 @@ std::vector<double> ConfigReader::Numbers(const std::string& key,
 
 Eigen::Vector3d ConfigReader::Vector3(const std::string& key, const Eigen::Vector3d& fallback) {
   read_.insert(key);
-  const Eigen::Vector3d v = Has(key) ? GetVector3(path_, node_, prefix_, key) : fallback;
+  const Eigen::Vector3d v = Given(key) ? GetVector3(path_, node_, prefix_, key) : fallback;
   Record(key, std::vector<double>{v.x(), v.y(), v.z()});
   return v;
 }
@@ -277,6 +303,15 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment) {
   }
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  if (text.size() > kMaxOverrideBytes) {
+    throw std::runtime_error("--set '" + key + "=...': the value has " +
+                             std::to_string(text.size()) + " characters, more than " +
+                             std::to_string(kMaxOverrideBytes));
+  }
+  if (text.find_first_not_of(" \t") == std::string::npos) {
+    throw std::runtime_error("--set '" + assignment + "': no value after '=' (an empty value "
+                             "is not the default: give one, or leave the key out)");
+  }
   YAML::Node value;
   try {
     value = YAML::Load(text);

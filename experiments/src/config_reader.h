@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
@@ -19,12 +20,16 @@ namespace nbv::experiments::internal {
 /// become a silent default). Sections nest: Sub("planner") reads "planner.*".
 class ConfigReader {
  public:
-  /// `node` must be a map (or null/undefined, read as an empty map).
+  /// `node` must be a map (or null/undefined, read as an empty map) without a repeated key.
   ConfigReader(std::string path, YAML::Node node, std::string prefix = "");
   ConfigReader(ConfigReader&&) = default;
   ~ConfigReader();
 
+  /// Whether `key` is present with a value (not absent, not null).
   bool Has(const std::string& key) const;
+  /// Like Has, but a key present with no value (`key:`, `key: ~`) is an error: an empty
+  /// value must not silently become the default. (Paths and sections may be null.)
+  bool Given(const std::string& key) const;
 
   double Number(const std::string& key, double fallback, double min, double max);
   double Number(const std::string& key, double min, double max);  ///< required
@@ -37,14 +42,14 @@ class ConfigReader {
   /// A string that must be one of `allowed`.
   std::string Choice(const std::string& key, const std::string& fallback,
                      std::initializer_list<const char*> allowed);
-  /// A list of strings each in `allowed` (empty allowed = any).
+  /// A list of strings each in `allowed` (empty allowed = any), at most kMaxListLength.
   std::vector<std::string> Choices(const std::string& key, std::vector<std::string> fallback,
                                    std::initializer_list<const char*> allowed);
   /// A path, resolved against the config file's folder when relative. An empty fallback is
-  /// recorded as null (~), which reads back as absent.
+  /// recorded as null (~), which reads back as absent (null is allowed for a path: none).
   std::string Path(const std::string& key, const std::string& fallback);
   std::string Path(const std::string& key);  ///< required
-  /// A list of numbers each in [min, max] (empty when absent).
+  /// A list of numbers each in [min, max] (empty when absent), at most kMaxListLength.
   std::vector<double> Numbers(const std::string& key, double min, double max);
   /// A list of exactly `fallback.size()` numbers each in [min, max]; `fallback` when absent.
   std::vector<double> Numbers(const std::string& key, const std::vector<double>& fallback,
@@ -52,7 +57,7 @@ class ConfigReader {
   /// A list of exactly three numbers.
   Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback);
 
-  /// The nested map at `key` (empty when absent).
+  /// The nested map at `key` (empty when absent or null).
   ConfigReader Sub(const std::string& key);
   /// Marks `key` read without reading it (a section another backend owns).
   void Ignore(const std::string& key);
@@ -84,9 +89,14 @@ class ConfigReader {
   std::set<std::string> read_;
 };
 
+/// The longest value ApplyOverride takes (characters).
+inline constexpr std::size_t kMaxOverrideBytes = 64 * 1024;
+
 /// Applies "a.b.c=value" to a parsed YAML tree (the value parsed as YAML, so numbers,
 /// booleans and [lists] keep their types); creates missing maps. Throws naming the
-/// override when it is malformed or a parent on the path is not a map.
+/// override when it is malformed (no '=', an empty key segment, an empty value, a value
+/// longer than kMaxOverrideBytes) or a
+/// parent on the path is not a map.
 void ApplyOverride(YAML::Node& root, const std::string& assignment);
 
 }  // namespace nbv::experiments::internal

@@ -1,6 +1,10 @@
 #include "yaml_errors.h"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,11 +23,25 @@ std::string Qualified(const std::string& where, const std::string& key) {
 }  // namespace
 
 YAML::Node LoadYamlFile(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) {
-    throw std::runtime_error(path + ": cannot read: no such file");
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw std::runtime_error(path + ": cannot read: no such file");
+  if (!fs::is_regular_file(path, ec)) {
+    throw std::runtime_error(path + ": cannot read: not a regular file (a directory?)");
+  }
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > kMaxYamlFileBytes) {
+    throw std::runtime_error(path + ": " + std::to_string(size) + " bytes is more than a config "
+                             "or model-set file may have (" + std::to_string(kMaxYamlFileBytes) +
+                             " bytes)");
+  }
+  std::ifstream in(path);
+  if (!in) {
+    throw std::runtime_error(path + ": cannot read: " + std::strerror(errno) +
+                             " (check the file's permissions)");
   }
   try {
-    return YAML::LoadFile(path);
+    return YAML::Load(in);
   } catch (const YAML::Exception& e) {
     std::ostringstream os;
     os << path << ":" << e.mark.line + 1 << ":" << e.mark.column + 1
@@ -40,10 +58,27 @@ void Fail(const std::string& path, const YAML::Node& node, const std::string& me
   throw std::runtime_error(os.str());
 }
 
+void RejectDuplicateKeys(const std::string& path, const YAML::Node& map, const std::string& where) {
+  if (!map.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& entry : map) {
+    if (!entry.first.IsScalar()) continue;
+    const std::string key = entry.first.Scalar();
+    const int line = entry.first.Mark().line + 1;
+    const auto [it, inserted] = first_line.emplace(key, line);
+    if (!inserted) {
+      Fail(path, entry.first,
+           "key '" + Qualified(where, key) + "' is given twice (first on line " +
+               std::to_string(it->second) + "); remove one");
+    }
+  }
+}
+
 void RequireKeys(const std::string& path, const YAML::Node& map, const std::string& where,
                  std::initializer_list<const char*> required,
                  std::initializer_list<const char*> allowed) {
   if (!map.IsMap()) Fail(path, map, (where.empty() ? "the file" : where) + " must be a map");
+  RejectDuplicateKeys(path, map, where);
   for (const char* key : required) {
     if (!map[key]) Fail(path, map, "missing key '" + Qualified(where, key) + "'");
   }

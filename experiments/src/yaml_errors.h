@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <initializer_list>
 #include <string>
 
@@ -8,15 +10,27 @@
 
 namespace nbv::experiments::internal {
 
+/// The largest config or model-set file LoadYamlFile parses (bytes): yaml-cpp needs ~300
+/// bytes of memory per byte of a long list, so a runaway file must fail before parsing.
+inline constexpr std::uintmax_t kMaxYamlFileBytes = 256 * 1024;
+/// The longest list a config key may hold (entries).
+inline constexpr std::size_t kMaxListLength = 10000;
+
 /// Parses a YAML file; throws std::runtime_error "FILE:LINE:COL: ..." on a syntax error
-/// and "FILE: cannot read" when it is missing.
+/// and "FILE: cannot read: <reason>" when it is missing, not a file or unreadable, or
+/// larger than kMaxYamlFileBytes.
 YAML::Node LoadYamlFile(const std::string& path);
 
 /// Throws "FILE:LINE: message" for the node (line numbers are 1-based).
 [[noreturn]] void Fail(const std::string& path, const YAML::Node& node, const std::string& message);
 
+/// Throws "FILE:LINE: key 'WHERE.KEY' is given twice (first on line N)" when a key of
+/// `map` repeats (yaml-cpp keeps both and reads the first). Does nothing for a non-map.
+void RejectDuplicateKeys(const std::string& path, const YAML::Node& map, const std::string& where);
+
 /// Checks that `map` has every key in `required` and no key outside `allowed`; an unknown
-/// key is an error naming it and listing the allowed ones. `where` prefixes key names.
+/// key is an error naming it and listing the allowed ones, a repeated key too
+/// (RejectDuplicateKeys). `where` prefixes key names.
 void RequireKeys(const std::string& path, const YAML::Node& map, const std::string& where,
                  std::initializer_list<const char*> required,
                  std::initializer_list<const char*> allowed);

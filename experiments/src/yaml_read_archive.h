@@ -124,7 +124,7 @@ class YamlReadArchive {
     } else if constexpr (std::is_same_v<T, std::string>) {
       *value = r_->String(key, *value);
     } else if constexpr (std::is_same_v<T, std::vector<double>>) {
-      if (r_->Has(key)) {
+      if (r_->Given(key)) {
         *value = r_->Numbers(key, b.min, b.max);
       } else {
         r_->Ignore(key);

@@ -35,3 +35,5 @@ nbv_add_test(NAME run_viewer_browser_test SOURCES run_viewer_browser_test.cc
              LIBS nbv::experiments nbv_test_common opencv_imgcodecs LABELS browser TIMEOUT 600)
 add_dependencies(run_viewer_browser_test nbv)
 set_tests_properties(run_viewer_browser_test PROPERTIES FIXTURES_REQUIRED box4_database)
+# Bad input that must fail at once with the file, line and key (config loader).
+nbv_add_test(NAME bad_input_test SOURCES bad_input_test.cc LIBS nbv::experiments LABELS unit)

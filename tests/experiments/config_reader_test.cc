@@ -96,5 +96,48 @@ TEST(ApplyOverride, MalformedAssignmentIsRejected) {
   ExpectErrorMentions([&] { ApplyOverride(root, "seed.x=3"); }, {"seed", "not a section"});
 }
 
+// `particles: ~` and `particles:` used to read as absent, i.e. the default.
+TEST(ConfigReader, KeyWithoutAValueIsAnErrorNamingFileLineAndKey) {
+  for (const char* text : {"seed: 1\nparticles: ~\n", "seed: 1\nparticles:\n"}) {
+    ConfigReader r("cfg.yaml", YAML::Load(text));
+    ExpectErrorMentions([&] { r.Integer("particles", 500, 1, 100000); },
+                        {"cfg.yaml:2", "key 'particles'", "has no value"});
+  }
+  ConfigReader r("cfg.yaml", YAML::Load("a: ~\nb: ~\nc: ~\nd: ~\ne: ~\nf: ~\ng: ~\n"));
+  ExpectErrorMentions([&] { r.Number("a", 1.0, 0, 10); }, {"cfg.yaml:1", "'a'", "no value"});
+  ExpectErrorMentions([&] { r.Bool("b", true); }, {"cfg.yaml:2", "'b'", "no value"});
+  ExpectErrorMentions([&] { r.Seed("c", 1); }, {"cfg.yaml:3", "'c'", "no value"});
+  ExpectErrorMentions([&] { r.String("d", "x"); }, {"cfg.yaml:4", "'d'", "no value"});
+  ExpectErrorMentions([&] { r.Numbers("e", 0, 1); }, {"cfg.yaml:5", "'e'", "no value"});
+  ExpectErrorMentions([&] { r.Choices("f", {"x"}, {}); }, {"cfg.yaml:6", "'f'", "no value"});
+  ExpectErrorMentions([&] { r.Vector3("g", Eigen::Vector3d::Zero()); },
+                      {"cfg.yaml:7", "'g'", "no value"});
+}
+
+// A resolved config writes "~" for a path that is not set; it must read back.
+TEST(ConfigReader, NullPathAndNullSectionStayAllowed) {
+  ConfigReader r("cfg.yaml", YAML::Load("dir: ~\nsection: ~\n"));
+  EXPECT_EQ(r.Path("dir", ""), "");
+  ConfigReader section = r.Sub("section");
+  EXPECT_EQ(section.Integer("n", 3, 0, 10), 3);
+  EXPECT_NO_THROW(r.Finish());
+}
+
+// yaml-cpp keeps both entries of a repeated key and reads the first.
+TEST(ConfigReader, RepeatedKeyIsAnErrorNamingBothLines) {
+  ExpectErrorMentions([] { ConfigReader("cfg.yaml", YAML::Load("seed: 1\nx: 2\nseed: 3\n")); },
+                      {"cfg.yaml:3", "key 'seed' is given twice", "first on line 1"});
+  ConfigReader root("cfg.yaml", YAML::Load("planner:\n  particles: 10\n  particles: 20\n"));
+  ExpectErrorMentions([&] { root.Sub("planner"); },
+                      {"cfg.yaml:3", "key 'planner.particles' is given twice", "first on line 2"});
+}
+
+TEST(ApplyOverride, EmptyValueIsAnErrorNotTheDefault) {
+  YAML::Node root = YAML::Load("planner:\n  particles: 500\n");
+  ExpectErrorMentions([&] { ApplyOverride(root, "planner.particles="); },
+                      {"--set 'planner.particles='", "no value after '='"});
+  ExpectErrorMentions([&] { ApplyOverride(root, "planner.particles=  "); }, {"no value"});
+}
+
 }  // namespace
 }  // namespace nbv::experiments::internal
