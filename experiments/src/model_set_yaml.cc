@@ -30,11 +30,20 @@ ModelSet LoadModelSet(const std::string& path) {
                           {"name", "mesh", "size", "prior", "distinguishing_normal"});
     ModelSpec spec;
     spec.name = internal::Get<std::string>(path, m, where, "name");
+    if (!ModelSpec::IsSafeName(spec.name)) {
+      internal::Fail(path, m["name"], where + ".name '" + spec.name + "' is not allowed: " +
+                                          ModelSpec::kSafeNameRule + " (names become CSV "
+                                          "columns and figure labels)");
+    }
     const std::string mesh = internal::Get<std::string>(path, m, where, "mesh");
     fs::path mesh_path = fs::path(mesh).is_absolute() ? fs::path(mesh) : dir / mesh;
     spec.mesh_path = mesh_path.lexically_normal().string();
-    if (!fs::is_regular_file(spec.mesh_path)) {
+    if (!fs::exists(spec.mesh_path)) {
       internal::Fail(path, m["mesh"], where + ".mesh: file '" + spec.mesh_path + "' does not exist");
+    }
+    if (!fs::is_regular_file(spec.mesh_path)) {
+      internal::Fail(path, m["mesh"], where + ".mesh: '" + spec.mesh_path +
+                                          "' is not a regular file (a directory?); give a mesh file");
     }
     spec.size_m = internal::GetVector3(path, m, where, "size");
     spec.prior = internal::Get<double>(path, m, where, "prior");

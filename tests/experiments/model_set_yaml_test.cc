@@ -102,6 +102,38 @@ TEST_F(ModelSetYaml, DuplicateNamesAreRejected) {
   EXPECT_NE(e.find("repeats"), std::string::npos) << e;
 }
 
+// A comma in a name gave frames.csv a header with more fields than its rows; a newline
+// broke the figure script.
+TEST_F(ModelSetYaml, NamesOutsideTheSafeSetAreRejectedWithFileLineAndRule) {
+  for (const char* name : {"\"a,b\"", "\"a\\nb\"", "\"a b\"", "\"..\"", "\"-a\"", "\"\""}) {
+    const std::string e = Error(std::string("models:\n  - {name: ") + name +
+                                ", mesh: a.obj, size: [1, 1, 1], prior: 1}\n");
+    EXPECT_NE(e.find("models.yaml:2"), std::string::npos) << name << ": " << e;
+    EXPECT_NE(e.find("models[0].name"), std::string::npos) << name << ": " << e;
+    EXPECT_NE(e.find("A-Z a-z 0-9 _ . -"), std::string::npos) << name << ": " << e;
+  }
+  EXPECT_EQ(Error("models:\n  - {name: Box_2.v-1, mesh: a.obj, size: [1, 1, 1], prior: 1}\n"),
+            "no error");
+  EXPECT_NE(Error("models:\n  - {name: " + std::string(65, 'a') +
+                  ", mesh: a.obj, size: [1, 1, 1], prior: 1}\n")
+                .find("1 to 64 characters"),
+            std::string::npos);
+}
+
+TEST_F(ModelSetYaml, MeshPathThatIsADirectoryIsCalledSo) {
+  fs::create_directories(dir_ / "meshdir");
+  const std::string e = Error("models:\n  - {name: a, mesh: meshdir, size: [1, 1, 1], prior: 1}\n");
+  EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
+  EXPECT_EQ(e.find("does not exist"), std::string::npos) << e;
+}
+
+TEST_F(ModelSetYaml, RepeatedKeyIsRejected) {
+  const std::string e = Error("models:\n  - name: a\n    mesh: a.obj\n    size: [1, 1, 1]\n"
+                              "    prior: 1\n    name: b\n");
+  EXPECT_NE(e.find("models.yaml:6"), std::string::npos) << e;
+  EXPECT_NE(e.find("'models[0].name' is given twice"), std::string::npos) << e;
+}
+
 TEST_F(ModelSetYaml, MissingFileIsNamed) {
   try {
     LoadModelSet((dir_ / "none.yaml").string());

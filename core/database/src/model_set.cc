@@ -29,6 +29,18 @@ void Append(std::string& bytes, double value) {
 
 }  // namespace
 
+bool ModelSpec::IsSafeName(const std::string& name) {
+  if (name.empty() || name.size() > static_cast<size_t>(kMaxNameLength)) return false;
+  auto alnum = [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9');
+  };
+  if (!alnum(name[0])) return false;
+  for (char c : name) {
+    if (!alnum(c) && c != '_' && c != '.' && c != '-') return false;
+  }
+  return true;
+}
+
 void ModelSet::Validate() const {
   const std::string where = source_path.empty() ? std::string("model set")
                                                 : "model set '" + source_path + "'";
@@ -39,6 +51,9 @@ void ModelSet::Validate() const {
     const ModelSpec& m = models[i];
     const std::string id = where + ", model " + std::to_string(i) + " ('" + m.name + "')";
     if (m.name.empty()) throw std::invalid_argument(id + ": name is empty");
+    if (!ModelSpec::IsSafeName(m.name)) {
+      throw std::invalid_argument(id + ": name is not allowed (" + ModelSpec::kSafeNameRule + ")");
+    }
     if (!names.insert(m.name).second) throw std::invalid_argument(id + ": name repeats");
     for (int k = 0; k < 3; ++k) {
       if (!(m.size_m[k] > 0) || !std::isfinite(m.size_m[k])) {
