@@ -47,10 +47,18 @@ ChessboardSpec ChessboardSpec::Parse(const std::string& board, double square_m) 
 }
 
 void ChessboardSpec::Validate() const {
-  if (cols < 2) throw std::invalid_argument("chessboard cols = " + std::to_string(cols) + " must be >= 2");
-  if (rows < 2) throw std::invalid_argument("chessboard rows = " + std::to_string(rows) + " must be >= 2");
-  if (!(square_m > 0)) {
-    throw std::invalid_argument("chessboard square = " + std::to_string(square_m) + " m must be > 0");
+  const std::string range = " must be in [2, " + std::to_string(kMaxCornersPerSide) +
+                            "] (inner corners per side)";
+  if (cols < 2 || cols > kMaxCornersPerSide) {
+    throw std::invalid_argument("chessboard cols = " + std::to_string(cols) + range);
+  }
+  if (rows < 2 || rows > kMaxCornersPerSide) {
+    throw std::invalid_argument("chessboard rows = " + std::to_string(rows) + range);
+  }
+  if (!(square_m > 0 && square_m <= kMaxSquareM)) {
+    std::ostringstream os;
+    os << "chessboard square = " << square_m << " m must be in (0, " << kMaxSquareM << "] m";
+    throw std::invalid_argument(os.str());
   }
 }
 

@@ -18,8 +18,11 @@ struct ChessboardSpec {
   /// Parses "COLSxROWS" (inner corners, e.g. "9x6"); throws std::invalid_argument naming
   /// the text and the expected form.
   static ChessboardSpec Parse(const std::string& board, double square_m);
-  /// Throws std::invalid_argument naming the field and value (each side >= 2, square > 0).
+  /// Throws std::invalid_argument naming the field and value (each side in
+  /// [2, kMaxCornersPerSide], square in (0, kMaxSquareM]).
   void Validate() const;
+  static constexpr int kMaxCornersPerSide = 100;
+  static constexpr double kMaxSquareM = 1.0;
 };
 
 /// OpenCV's stereo calibration of a raw pair and the rectification derived from it.
