@@ -5,7 +5,11 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <filesystem>
 #include <stdexcept>
 
@@ -57,12 +61,38 @@ void AddQuad(SubMesh* part, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
   for (unsigned int i : {0u, 1u, 2u, 0u, 2u, 3u}) part->indices.push_back(base + i);
 }
 
+// assimp reads an OBJ whose material library is missing as untextured (with a log line
+// no one sees); the model then has no features and training blames the texture.
+void CheckObjMaterialLibraries(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".obj") return;
+  std::ifstream in(path);
+  int line_number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    std::istringstream words(line);
+    std::string keyword, library;
+    if (!(words >> keyword) || keyword != "mtllib") continue;
+    std::getline(words >> std::ws, library);
+    while (!library.empty() && std::isspace(static_cast<unsigned char>(library.back()))) library.pop_back();
+    const fs::path file = fs::path(path).parent_path() / library;
+    if (!fs::is_regular_file(file)) {
+      throw std::runtime_error("mesh file '" + path + "' line " + std::to_string(line_number) +
+                               ": its material library '" + file.lexically_normal().string() +
+                               "' (mtllib) does not exist or is not a file");
+    }
+  }
+}
+
 }  // namespace
 
 MeshData LoadMeshFile(const std::string& path) {
+  if (!fs::exists(path)) throw std::runtime_error("mesh file '" + path + "' does not exist");
   if (!fs::is_regular_file(path)) {
-    throw std::runtime_error("mesh file '" + path + "' does not exist");
+    throw std::runtime_error("mesh file '" + path + "' is not a regular file (a directory?)");
   }
+  CheckObjMaterialLibraries(path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_GenNormals | aiProcess_FlipUVs |

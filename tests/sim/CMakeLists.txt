@@ -18,3 +18,5 @@ add_dependencies(model_set_generators_test nbv_make_box4_assets nbv_make_varied4
 nbv_add_test(NAME model_set_structure_test SOURCES model_set_structure_test.cc
              LIBS nbv::sim nbv::experiments LABELS unit)
 target_include_directories(model_set_structure_test PRIVATE ${NBV_SOURCE_DIR}/sim/src)
+nbv_add_test(NAME mesh_data_test SOURCES mesh_data_test.cc LIBS nbv::sim LABELS unit)
+target_include_directories(mesh_data_test PRIVATE ${NBV_SOURCE_DIR}/sim/src)
