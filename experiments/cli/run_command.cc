@@ -53,7 +53,14 @@ void AddRunCommand(CLI::App& app, int& status) {
     options.record_dir = *record;
     options.keep_frames = *keep_frames;
     StopSignal stop;
-    const experiments::RunOutcome o = experiments::RunExperiment(c, options, &stop.flag());
+    experiments::RunOutcome o;
+    try {
+      o = experiments::RunExperiment(c, options, &stop.flag());
+    } catch (const experiments::RunInterrupted& e) {
+      std::cout << "nbv run: " << e.what() << "\n";
+      status = stop.exit_status();
+      return;
+    }
     const auto& s = o.summary;
     std::cout << "nbv run: " << (s.interrupted ? "interrupted" : "finished") << " after "
               << s.simulated_duration_s << " s simulated (" << s.wall_time_s << " s wall), "
@@ -68,7 +75,7 @@ void AddRunCommand(CLI::App& app, int& status) {
       std::cout << "  viewer:  nbv view " << o.out_dir << "  (writes " << o.out_dir
                 << "/view.html)\n";
     }
-    status = s.interrupted ? 130 : 0;
+    status = s.interrupted ? stop.exit_status() : 0;
   });
 }
 

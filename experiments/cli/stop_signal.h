@@ -1,16 +1,23 @@
 #pragma once
 
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
+#include <cstring>
 
 namespace nbv::cli {
 
 /// While alive, SIGINT and SIGTERM set a flag instead of killing the process, so that a
-/// run stops its robot and leaves a flushed, valid run directory. A second signal kills.
+/// run stops its robot and leaves a flushed, valid run directory; signal() says which
+/// (the exit status is then 128 + signal: 130 for SIGINT, 143 for SIGTERM, as a shell
+/// reports a process killed by it). A second signal says on stderr that the final report
+/// is skipped, then kills.
 class StopSignal {
  public:
   StopSignal() {
     Flag().store(false);
+    Signal().store(0);
     previous_int_ = std::signal(SIGINT, &Handle);
     previous_term_ = std::signal(SIGTERM, &Handle);
   }
@@ -21,14 +28,29 @@ class StopSignal {
   StopSignal(const StopSignal&) = delete;
   StopSignal& operator=(const StopSignal&) = delete;
   const std::atomic<bool>& flag() const { return Flag(); }
+  /// The first signal received (SIGINT or SIGTERM), 0 before any.
+  int signal() const { return Signal().load(); }
+  /// The exit status for a run the signal stopped: 128 + signal().
+  int exit_status() const { return 128 + signal(); }
 
  private:
   static std::atomic<bool>& Flag() {
     static std::atomic<bool> flag{false};
     return flag;
   }
+  static std::atomic<int>& Signal() {
+    static std::atomic<int> signal{0};
+    return signal;
+  }
   static void Handle(int signal) {
+    int none = 0;
+    Signal().compare_exchange_strong(none, signal);
     if (Flag().exchange(true)) {
+      // Only async-signal-safe calls here: write(2), signal, raise.
+      const char* message =
+          "\nnbv: second signal: stopping now, without the final report (the run "
+          "directory has every frame written so far)\n";
+      [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, message, std::strlen(message));
       std::signal(signal, SIG_DFL);
       std::raise(signal);
     }

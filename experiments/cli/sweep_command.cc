@@ -32,8 +32,8 @@ void AddSweepCommand(CLI::App& app, int& status) {
   auto no_figures = std::make_shared<bool>(false);
   auto keep_frames = std::make_shared<bool>(false);
   sub->add_option("config", *config, "experiment config (YAML)")->required()->check(CLI::ExistingFile);
-  sub->add_option("--trials", *trials, "seeded trials per model and planner")->check(CLI::PositiveNumber);
-  sub->add_option("--jobs", *jobs, "trials run at once (processes)")->check(CLI::PositiveNumber);
+  sub->add_option("--trials", *trials, "seeded trials per model and planner")->check(CLI::Range(1, 100000));
+  sub->add_option("--jobs", *jobs, "trials run at once (processes)")->check(CLI::Range(1, 1024));
   sub->add_option("--shard", *shard, "run only shard K of N (K/N), e.g. a cluster array index");
   sub->add_option("--out", *out, "sweep directory (default runs/<config>-sweep)");
   sub->add_option("--set", *overrides, "override a config key in every trial (repeatable)");

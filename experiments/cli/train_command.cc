@@ -71,6 +71,7 @@ class ProgressPrinter {
 int RunTrain(const TrainArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   args.options.Validate();
+  experiments::CheckDatabaseOutputPath(args.out_path);  // before the training, not after
   sim::SimOptions sim;
   sim.model_set = experiments::LoadModelSet(args.models_path);
   sim.pixel_noise_sigma = args.pixel_noise_sigma;

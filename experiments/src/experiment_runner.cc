@@ -1,9 +1,12 @@
 #include "nbv/experiments/experiment_runner.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -95,8 +98,14 @@ std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config) {
 
 namespace {
 
-TrainingProgressCallback TrainingProgressPrinter(bool verbose) {
-  return [verbose](const TrainingProgress& p) {
+// Prints training progress (when `verbose`) and cancels training, by throwing
+// RunInterrupted, once `stop` is set: the callback runs after every training view.
+TrainingProgressCallback TrainingProgressPrinter(bool verbose, const std::atomic<bool>* stop) {
+  return [verbose, stop](const TrainingProgress& p) {
+    if (stop != nullptr && stop->load()) {
+      if (verbose) std::cerr << "\n";
+      throw RunInterrupted("interrupted while training the model database (nothing saved)");
+    }
     if (!verbose) return;
     if (p.model_done) {
       std::cerr << "\rnbv train: " << p.model_name << " done, " << p.model_features
@@ -117,11 +126,36 @@ ModelDatabase SaveDatabase(ModelDatabase database, const std::string& out_path) 
 
 }  // namespace
 
+void CheckDatabaseOutputPath(const std::string& path) {
+  const std::string what = "model database output '" + path + "'";
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw std::runtime_error(what + " is a directory; give a file path, e.g. " +
+                             (fs::path(path) / "models.nbvdb").string());
+  }
+  const fs::path folder = fs::absolute(path).parent_path();
+  fs::create_directories(folder, ec);
+  if (ec) {
+    throw std::runtime_error(what + ": cannot create its folder '" + folder.string() +
+                             "': " + ec.message());
+  }
+  // Writing a file is the only honest test (permissions, read-only mounts, root).
+  const fs::path probe = folder / (".nbv-write-test-" + std::to_string(::getpid()));
+  const bool writable = static_cast<bool>(std::ofstream(probe));
+  fs::remove(probe, ec);
+  if (!writable) {
+    throw std::runtime_error(what + ": its folder '" + folder.string() +
+                             "' is not writable; train into a writable place (--out, or the "
+                             "config's database:)");
+  }
+}
+
 ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& out_path,
-                            bool verbose) {
+                            bool verbose, const std::atomic<bool>* stop) {
+  CheckDatabaseOutputPath(out_path);
   if (config.backend == BackendKind::kHw) {
     std::unique_ptr<Backend> robot = MakeBackend(config);
-    return TrainDatabaseOnRing(config, out_path, verbose, *robot, StdinOperatorPrompt());
+    return TrainDatabaseOnRing(config, out_path, verbose, *robot, StdinOperatorPrompt(), stop);
   }
   if (config.backend != BackendKind::kSim) {
     throw std::runtime_error("nbv train: backend '" + ToString(config.backend) +
@@ -133,7 +167,7 @@ ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& o
   clean.pixel_noise_sigma = 0.0;
   std::unique_ptr<TrainingStage> stage = sim::MakeSimTrainingStage(clean);
   return SaveDatabase(TrainModelDatabase(config.model_set, *stage, config.training,
-                                         TrainingProgressPrinter(verbose)),
+                                         TrainingProgressPrinter(verbose, stop)),
                       out_path);
 }
 
@@ -145,7 +179,9 @@ TrainingOptions RingTrainingOptions(const ExperimentConfig& config) {
 }
 
 ModelDatabase TrainDatabaseOnRing(const ExperimentConfig& config, const std::string& out_path,
-                                  bool verbose, Backend& backend, const OperatorPrompt& prompt) {
+                                  bool verbose, Backend& backend, const OperatorPrompt& prompt,
+                                  const std::atomic<bool>* stop) {
+  CheckDatabaseOutputPath(out_path);
   const TrainingOptions training = RingTrainingOptions(config);
   RingTrainingStageOptions ring;
   ring.ring_radius_m = config.ring_radius_m;
@@ -158,7 +194,7 @@ ModelDatabase TrainDatabaseOnRing(const ExperimentConfig& config, const std::str
   }
   std::unique_ptr<TrainingStage> stage = MakeRingTrainingStage(backend, ring, prompt);
   return SaveDatabase(
-      TrainModelDatabase(config.model_set, *stage, training, TrainingProgressPrinter(verbose)),
+      TrainModelDatabase(config.model_set, *stage, training, TrainingProgressPrinter(verbose, stop)),
       out_path);
 }
 
@@ -173,23 +209,23 @@ OperatorPrompt StdinOperatorPrompt() {
   };
 }
 
-ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose) {
+ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose,
+                              const std::atomic<bool>* stop) {
   // In simulation a database trained with other training options is retrained; a robot
   // uses whatever database was trained for its model set (in simulation or on the ring).
   const std::string stale =
       config.backend == BackendKind::kSim
           ? DatabaseStaleReason(config.database_path, config.model_set, config.training)
           : DatabaseStaleReason(config.database_path, config.model_set);
-  if (!stale.empty() && verbose) {
-    std::cerr << "nbv: training the model database (" << stale << ")\n";
-  }
-  if (!stale.empty() && config.backend != BackendKind::kSim) {
+  if (stale.empty()) return ModelDatabase::Load(config.database_path);
+  if (config.backend != BackendKind::kSim) {
     throw std::runtime_error("model database '" + config.database_path + "': " + stale +
                              "; train it first (nbv train) — automatic training runs in "
                              "simulation only");
   }
-  return stale.empty() ? ModelDatabase::Load(config.database_path)
-                       : TrainDatabase(config, config.database_path, verbose);
+  CheckDatabaseOutputPath(config.database_path);
+  if (verbose) std::cerr << "nbv: training the model database (" << stale << ")\n";
+  return TrainDatabase(config, config.database_path, verbose, stop);
 }
 
 std::unique_ptr<ActionPlanner> MakePlanner(const ExperimentConfig& config,
@@ -241,7 +277,10 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
 RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
                          std::unique_ptr<Backend> backend, const std::atomic<bool>* stop) {
   const auto wall_start = std::chrono::steady_clock::now();
-  const ModelDatabase database = PrepareDatabase(config, options.progress);
+  const ModelDatabase database = PrepareDatabase(config, options.progress, stop);
+  if (stop != nullptr && stop->load()) {
+    throw RunInterrupted("interrupted before the run started (no run directory written)");
+  }
 
   std::vector<std::string> names;
   for (const ModelSpec& m : config.model_set.models) names.push_back(m.name);

@@ -35,5 +35,9 @@ nbv_add_test(NAME run_viewer_browser_test SOURCES run_viewer_browser_test.cc
              LIBS nbv::experiments nbv_test_common opencv_imgcodecs LABELS browser TIMEOUT 600)
 add_dependencies(run_viewer_browser_test nbv)
 set_tests_properties(run_viewer_browser_test PROPERTIES FIXTURES_REQUIRED box4_database)
-# Bad input that must fail at once with the file, line and key (config loader).
+# Bad input that must fail at once with the file, line and key (config loader), and the
+# same through the `nbv` binary (signals, output paths, corrupt files, limits).
 nbv_add_test(NAME bad_input_test SOURCES bad_input_test.cc LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME cli_bad_input_test SOURCES cli_bad_input_test.cc LIBS nbv_test_common
+             nbv::core LABELS integration)
+add_dependencies(cli_bad_input_test nbv)

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,13 +39,26 @@ struct RunOutcome {
 /// Throws std::runtime_error naming the backend when it cannot be created.
 std::unique_ptr<Backend> MakeBackend(const ExperimentConfig& config);
 
+/// Thrown when `stop` turned true before a run started (while the model database was being
+/// trained): nothing was saved and no run directory was written.
+struct RunInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws std::runtime_error naming `path` when a model database cannot be written there:
+/// it is a directory, or its folder cannot be created or written. Called before training,
+/// so that a bad path fails at once instead of after the training.
+void CheckDatabaseOutputPath(const std::string& path);
+
 /// The training phase for the config's model set with config.training's viewpoints, saved
-/// to `out_path`; progress on stderr when `verbose`. Backend sim: the simulator's training
-/// stage with noise-free views. Backend hw: the robot on its ring (TrainDatabaseOnRing on
-/// MakeBackend(config), the operator prompted on stderr and confirming with Enter).
-/// Throws std::runtime_error for the replay backend.
+/// to `out_path` (checked first, CheckDatabaseOutputPath); progress on stderr when
+/// `verbose`. Backend sim: the simulator's training stage with noise-free views. Backend
+/// hw: the robot on its ring (TrainDatabaseOnRing on MakeBackend(config), the operator
+/// prompted on stderr and confirming with Enter). When `stop` turns true training ends
+/// after the current view with RunInterrupted. Throws std::runtime_error for the replay
+/// backend.
 ModelDatabase TrainDatabase(const ExperimentConfig& config, const std::string& out_path,
-                            bool verbose);
+                            bool verbose, const std::atomic<bool>* stop = nullptr);
 
 /// config.training with the object where the operator puts it on the real rig: O at the
 /// ring centre, hw.training.object_height_m above the floor, unturned.
@@ -54,7 +68,8 @@ TrainingOptions RingTrainingOptions(const ExperimentConfig& config);
 /// view of RingTrainingOptions(config) is checked to be reachable first (std::invalid_argument
 /// naming the keys to set otherwise), then `prompt` asks the operator to place each model.
 ModelDatabase TrainDatabaseOnRing(const ExperimentConfig& config, const std::string& out_path,
-                                  bool verbose, Backend& backend, const OperatorPrompt& prompt);
+                                  bool verbose, Backend& backend, const OperatorPrompt& prompt,
+                                  const std::atomic<bool>* stop = nullptr);
 
 /// Prints the instruction on stderr and waits for a line on stdin; throws
 /// std::runtime_error when stdin is closed.
@@ -64,8 +79,11 @@ OperatorPrompt StdinOperatorPrompt();
 /// config.database_path when it was built from this model set (and, in simulation, with
 /// these training options), otherwise trained on the config's backend (the simulator's
 /// training stage) and saved there first. The database is used as loaded: training wrote
-/// everything a run needs (its cross-model feature identities included).
-ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose);
+/// everything a run needs (its cross-model feature identities included). Off simulation a
+/// database that is missing or unusable is an error (no training is announced). `stop`:
+/// as for TrainDatabase.
+ModelDatabase PrepareDatabase(const ExperimentConfig& config, bool verbose,
+                              const std::atomic<bool>* stop = nullptr);
 
 /// The planner config.planner.kind names (information_gain or a baseline), deciding over
 /// the config's ring action space with the camera mount X_BC. Throws std::runtime_error
@@ -76,7 +94,8 @@ std::unique_ptr<ActionPlanner> MakePlanner(const ExperimentConfig& config,
 
 /// Runs the experiment: database, backend, the Agent loop until duration_s or until `stop`
 /// turns true (Ctrl-C), writing the run directory as it goes, then summary.json and the
-/// figures. The robot is stopped on every way out.
+/// figures. The robot is stopped on every way out. Throws RunInterrupted when `stop` turns
+/// true before the agent starts (during the automatic training).
 RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,
                          const std::atomic<bool>* stop = nullptr);
 /// The same on a backend the caller made (an emulated rig, a custom robot).

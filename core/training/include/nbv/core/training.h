@@ -188,7 +188,8 @@ struct TrainingModelSummary {
 /// set.Fingerprint(). Deterministic: the same stage output gives the same
 /// database.
 /// Throws std::invalid_argument for bad options or a set that fails Validate(), and
-/// std::runtime_error when a model yields no features (naming it).
+/// std::runtime_error when a model yields no features (naming it). `progress` runs after
+/// every view; an exception it throws ends training there (how `nbv run` stops on Ctrl-C).
 ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
                                  const TrainingOptions& options,
                                  const TrainingProgressCallback& progress = {},
