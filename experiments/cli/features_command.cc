@@ -71,7 +71,14 @@ int RunFeatures(FeaturesArgs args) {
                                args.left_path + "' is " + SizeText(left));
     }
   }
-  const StereoMatches matches = extractor.Match(left, right);
+  StereoMatches matches;
+  try {
+    matches = extractor.Match(left, right);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("stereo features of '" + args.left_path + "' and '" +
+                             args.right_path + "' (" + SizeText(left) + "): OpenCV failed (" +
+                             e.err + " in " + e.func + ")");
+  }
 
   std::ofstream out(args.out_path);
   if (!out) throw std::runtime_error("cannot write output file '" + args.out_path + "'");

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
 
 #include "commands.h"
 
@@ -22,6 +23,11 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const cv::Exception& e) {
+    // Each command catches OpenCV's errors where user input enters OpenCV; one that gets
+    // here is told without OpenCV's source path.
+    std::cerr << "nbv: error: OpenCV failed in " << e.func << ": " << e.err << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "nbv: error: " << e.what() << "\n";
     return 1;

@@ -98,10 +98,13 @@ StereoCalibrationResult CalibrateStereo(const std::vector<cv::Mat>& left,
     }
     if (result.image_size.empty()) result.image_size = left[i].size();
     if (left[i].size() != result.image_size || right[i].size() != result.image_size) {
+      auto text = [](const cv::Size& s) {
+        return std::to_string(s.width) + "x" + std::to_string(s.height);
+      };
       throw std::invalid_argument("stereo calibration: " + name(i) + " is " +
-                                  std::to_string(left[i].cols) + "x" + std::to_string(left[i].rows) +
-                                  ", the first view is " + std::to_string(result.image_size.width) +
-                                  "x" + std::to_string(result.image_size.height));
+                                  text(left[i].size()) + " (left) and " + text(right[i].size()) +
+                                  " (right), the first left view is " + text(result.image_size) +
+                                  "; every image must have one size");
     }
     std::vector<cv::Point2f> cl, cr;
     if (!FindCorners(left[i], board, &cl) || !FindCorners(right[i], board, &cr)) {
@@ -121,6 +124,7 @@ StereoCalibrationResult CalibrateStereo(const std::vector<cv::Mat>& left,
   }
   std::vector<cv::Mat> rvecs, tvecs;
   const int mono_flags = cv::CALIB_FIX_K3;
+  try {
   cv::calibrateCamera(object, image_left, result.image_size, result.M1, result.D1, rvecs, tvecs,
                       mono_flags);
   cv::calibrateCamera(object, image_right, result.image_size, result.M2, result.D2, rvecs, tvecs,
@@ -133,6 +137,11 @@ StereoCalibrationResult CalibrateStereo(const std::vector<cv::Mat>& left,
   cv::stereoRectify(result.M1, result.D1, result.M2, result.D2, result.image_size, result.R,
                     result.T, result.R1, result.R2, result.P1, result.P2, result.Q,
                     cv::CALIB_ZERO_DISPARITY, 0.0);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("stereo calibration: OpenCV could not calibrate from the " +
+                             std::to_string(result.pairs_used) + " views with the board found (" +
+                             e.err + " in " + e.func + "); check the images and the board size");
+  }
   return result;
 }
 

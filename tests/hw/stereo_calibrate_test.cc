@@ -130,5 +130,27 @@ TEST(StereoCalibrate, TooFewBoardsOrMismatchedListsAreClearErrors) {
   EXPECT_THROW(ExpandGlob("/tmp/nbv_no_such_dir_*/x*.png"), std::invalid_argument);
 }
 
+// A right image of another size was reported as "is 320x240, the first view is 320x240".
+TEST(StereoCalibrate, ImagesOfAnotherSizeNameBothSizes) {
+  std::vector<cv::Mat> left(3, cv::Mat(240, 320, CV_8UC3, cv::Scalar(128, 128, 128)));
+  std::vector<cv::Mat> right = left;
+  right[1] = cv::Mat(240, 400, CV_8UC3, cv::Scalar(128, 128, 128));
+  try {
+    CalibrateStereo(left, right, ChessboardSpec{kCols, kRows, kSquare});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("view 1 is 320x240 (left) and 400x240 (right)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ChessboardSpec, BoardsOverTheLimitAreRejected) {
+  EXPECT_NO_THROW(ChessboardSpec::Parse("100x100", 0.02));
+  EXPECT_THROW(ChessboardSpec::Parse("101x6", 0.02), std::invalid_argument);
+  EXPECT_THROW(ChessboardSpec::Parse("9x100000", 0.02), std::invalid_argument);
+  EXPECT_THROW(ChessboardSpec::Parse("9x6", 2.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace nbv::hw
