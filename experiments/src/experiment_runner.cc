@@ -318,7 +318,10 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   outcome.summary.interrupted = stop != nullptr && stop->load();
   dir.WriteSummary(outcome.summary);
-  if (options.figures) outcome.figures = DrawFigures("run", dir.dir());
+  // A signal before the first frame leaves nothing to draw (the script fails on no frames).
+  if (options.figures && !recorder.frames().empty()) {
+    outcome.figures = DrawFigures("run", dir.dir());
+  }
   return outcome;
 }
 
