@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -157,6 +158,14 @@ TEST(StereoCalibration, ValidateChecksTheSameRanges) {
   c = Bumblebee320();
   c.size = cv::Size(1, 1);
   EXPECT_THROW(c.Validate(), std::invalid_argument);
+  c = Bumblebee320();
+  c.K(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  try {
+    c.Validate();
+    ADD_FAILURE() << "a NaN in K was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("K(1, 2) = nan"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -79,7 +79,14 @@ std::pair<std::string, std::string> FindProblem(const StereoCalibration& c) {
                                   std::to_string(C::kMaxImageSidePx) + "] px");
     }
   }
-  if (!c.K.allFinite()) return bad("K", c.K.cwiseAbs().maxCoeff(), "every entry must be finite");
+  for (int r = 0; r < 3; ++r) {
+    for (int col = 0; col < 3; ++col) {
+      if (!std::isfinite(c.K(r, col))) {
+        return bad("K(" + std::to_string(r) + ", " + std::to_string(col) + ")", c.K(r, col),
+                   "every entry of K must be finite");
+      }
+    }
+  }
   if (c.K(1, 0) != 0.0 || c.K(2, 0) != 0.0 || c.K(2, 1) != 0.0 || c.K(2, 2) != 1.0) {
     return bad("K(2, 2)", c.K(2, 2),
                "K must be a pinhole matrix [fx s cx; 0 fy cy; 0 0 1] (K(1,0), K(2,0), K(2,1) "
