@@ -50,10 +50,10 @@ void AddSweepCommand(CLI::App& app, int& status) {
   auto dependent_collect = std::make_shared<bool>(false);
   auto wait = std::make_shared<bool>(false);
   sub->add_option("config", *config, "experiment config (YAML)")->required()->check(CLI::ExistingFile);
-  sub->add_option("--trials", *trials, "seeded trials per model and planner")->check(CLI::PositiveNumber);
+  sub->add_option("--trials", *trials, "seeded trials per model and planner")->check(CLI::Range(1, 100000));
   CLI::Option* jobs_opt =
       sub->add_option("--jobs", *jobs, "trials run at once (processes; with --slurm: per array task)")
-          ->check(CLI::PositiveNumber);
+          ->check(CLI::Range(1, 1024));
   CLI::Option* shard_opt =
       sub->add_option("--shard", *shard, "run only shard K of N (K/N), e.g. a cluster array index");
   sub->add_option("--out", *out, "sweep directory (default runs/<config>-sweep)");

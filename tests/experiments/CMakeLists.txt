@@ -65,3 +65,9 @@ add_dependencies(slurm_sweep_cluster_test nbv)
 set_tests_properties(slurm_sweep_cluster_test PROPERTIES
                      FIXTURES_REQUIRED "slurm_cluster;box4_database" PROCESSORS 2
                      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+# Bad input that must fail at once with the file, line and key (config loader), and the
+# same through the `nbv` binary (signals, output paths, corrupt files, limits).
+nbv_add_test(NAME bad_input_test SOURCES bad_input_test.cc LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME cli_bad_input_test SOURCES cli_bad_input_test.cc LIBS nbv_test_common
+             nbv::core LABELS integration)
+add_dependencies(cli_bad_input_test nbv)
