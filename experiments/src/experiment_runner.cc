@@ -91,18 +91,6 @@ class RunRecorder final : public AgentObserver {
   std::unique_ptr<FrameKeeper> keeper_;
 };
 
-// Stops the motors on every way out of RunAgent.
-class StopMotorsOnExit {
- public:
-  explicit StopMotorsOnExit(MobileBase& base) : base_(base) {}
-  ~StopMotorsOnExit() { base_.Stop(); }
-  StopMotorsOnExit(const StopMotorsOnExit&) = delete;
-  StopMotorsOnExit& operator=(const StopMotorsOnExit&) = delete;
-
- private:
-  MobileBase& base_;
-};
-
 // Agent::Run with the stopping rule: frames until the duration passes, `stop` turns true
 // (checked before every frame) or the rule is met (after the frame that met it, its
 // decision included).

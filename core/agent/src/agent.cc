@@ -13,18 +13,6 @@
 namespace nbv {
 namespace {
 
-// Stops the motors on every way out of a scope.
-class StopOnExit {
- public:
-  explicit StopOnExit(MobileBase& base) : base_(base) {}
-  ~StopOnExit() { base_.Stop(); }
-  StopOnExit(const StopOnExit&) = delete;
-  StopOnExit& operator=(const StopOnExit&) = delete;
-
- private:
-  MobileBase& base_;
-};
-
 // Number of different poses among the particles (exact equality: resampling copies).
 int DistinctPoses(const std::vector<Pose6>& particles) {
   std::vector<std::array<double, 6>> poses;
@@ -176,7 +164,7 @@ bool Agent::Step(AgentObserver* observer) {
 }
 
 int Agent::Run(AgentObserver* observer, const std::atomic<bool>* stop) {
-  StopOnExit guard(backend_.base());
+  const StopMotorsOnExit guard(backend_.base());
   while (stop == nullptr || !stop->load()) {
     if (!Step(observer)) break;
   }

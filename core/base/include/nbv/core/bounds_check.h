@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -33,8 +34,8 @@ class BoundsCheckArchive {
     } else {
       int k = 0;
       for (const auto& item : v) {
-        const std::string entry = std::string(nv.name()) + "[" + std::to_string(k++) + "]";
-        Check(entry.c_str(), static_cast<double>(item), b, false);
+        Check(std::string(nv.name()) + "[" + std::to_string(k++) + "]", static_cast<double>(item), b,
+              false);
       }
     }
   }
@@ -47,12 +48,18 @@ class BoundsCheckArchive {
   }
 
  private:
-  void Check(const char* name, double v, const Bounds& b, bool integral) const {
+  // An integer field's value and range print as integers.
+  void Check(const std::string& name, double v, const Bounds& b, bool integral) const {
     if (v >= b.min && v <= b.max) return;
-    NBV_THROW_UNLESS(!integral, prefix_ << name << " = " << static_cast<long long>(v)
-                                        << " is out of range [" << static_cast<long long>(b.min)
-                                        << ", " << static_cast<long long>(b.max) << "]");
-    NBV_THROW_UNLESS(false, prefix_ << name << " = " << v << " is out of range " << RangeText(b));
+    std::ostringstream os;
+    os << prefix_ << name << " = ";
+    if (integral) {
+      os << static_cast<long long>(v) << " is out of range [" << static_cast<long long>(b.min)
+         << ", " << static_cast<long long>(b.max) << "]";
+    } else {
+      os << v << " is out of range " << RangeText(b);
+    }
+    throw std::invalid_argument(os.str());
   }
   std::string prefix_;
 };

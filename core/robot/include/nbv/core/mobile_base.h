@@ -31,4 +31,16 @@ class MobileBase {
   virtual void DoStop() noexcept = 0;
 };
 
+/// Stops the motors of `base` on every way out of a scope, an exception included.
+class StopMotorsOnExit {
+ public:
+  explicit StopMotorsOnExit(MobileBase& base) : base_(base) {}
+  ~StopMotorsOnExit() { base_.Stop(); }
+  StopMotorsOnExit(const StopMotorsOnExit&) = delete;
+  StopMotorsOnExit& operator=(const StopMotorsOnExit&) = delete;
+
+ private:
+  MobileBase& base_;
+};
+
 }  // namespace nbv
