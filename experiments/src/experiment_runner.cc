@@ -95,13 +95,16 @@ class RunRecorder final : public AgentObserver {
 // (checked before every frame) or the rule is met (after the frame that met it, its
 // decision included).
 RunEnd RunAgent(Agent& agent, AgentObserver& observer, const StopRule& rule,
-                const std::atomic<bool>* stop, MobileBase& base) {
-  const StopMotorsOnExit guard(base);
-  while (true) {
-    if (stop != nullptr && stop->load()) return RunEnd::kInterrupted;
-    if (!agent.Step(&observer)) return RunEnd::kDuration;
-    if (rule.met()) return RunEnd::kIdentifiedHold;
+                const std::atomic<bool>* stop) {
+  switch (agent.Run(&observer, stop, [&rule] { return rule.met(); })) {
+    case Agent::RunEnd::kStopped:
+      return RunEnd::kInterrupted;
+    case Agent::RunEnd::kDone:
+      return RunEnd::kIdentifiedHold;
+    case Agent::RunEnd::kDuration:
+      break;
   }
+  return RunEnd::kDuration;
 }
 
 }  // namespace
@@ -331,7 +334,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     recorder.KeepFrames(std::make_unique<FrameKeeper>(dir.dir(), names, agent.tracker()));
   }
   if (times != nullptr) times->Add(setup_stage, StageTimes::Clock::now() - wall_start);
-  const RunEnd end = RunAgent(agent, recorder, stop_rule, stop, backend->base());
+  const RunEnd end = RunAgent(agent, recorder, stop_rule, stop);
   if (options.progress) std::cerr << "\n";
 
   RunOutcome outcome;

@@ -163,12 +163,14 @@ bool Agent::Step(AgentObserver* observer) {
   return true;
 }
 
-int Agent::Run(AgentObserver* observer, const std::atomic<bool>* stop) {
+Agent::RunEnd Agent::Run(AgentObserver* observer, const std::atomic<bool>* stop,
+                         const std::function<bool()>& done) {
   const StopMotorsOnExit guard(backend_.base());
-  while (stop == nullptr || !stop->load()) {
-    if (!Step(observer)) break;
+  while (true) {
+    if (stop != nullptr && stop->load()) return RunEnd::kStopped;
+    if (!Step(observer)) return RunEnd::kDuration;
+    if (done && done()) return RunEnd::kDone;
   }
-  return frames_;
 }
 
 }  // namespace nbv

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 
 #include "nbv/core/action_planner.h"
 #include "nbv/core/agent_records.h"
@@ -63,9 +64,16 @@ class Agent {
         const ModelDatabase& database, const MultiModelTrackerOptions& tracker_options,
         ActionPlanner& planner, const AgentOptions& options);
 
-  /// Runs until the clock passes duration_s or `stop` becomes true (checked every frame).
-  /// Returns the number of frames processed.
-  int Run(AgentObserver* observer, const std::atomic<bool>* stop = nullptr);
+  /// Why Run returned.
+  enum class RunEnd {
+    kDuration,  ///< the clock passed duration_s (or the backend ran out of frames)
+    kStopped,   ///< `stop` was true before a frame
+    kDone,      ///< `done()` was true after a frame (that frame's decision included)
+  };
+  /// Runs frames until the clock passes duration_s, `stop` becomes true (checked before
+  /// every frame) or `done` (if given) returns true (checked after every frame).
+  RunEnd Run(AgentObserver* observer, const std::atomic<bool>* stop = nullptr,
+             const std::function<bool()>& done = {});
 
   /// One frame of the loop (for tests and for callers that drive the loop themselves).
   /// Returns false when the duration has passed.
