@@ -42,7 +42,8 @@ using Rig = test::PlannerRig;
 std::unique_ptr<Rig> MakePlanner(const ModelDatabase& db, Mode mode, int samples,
                                                  int particles, int positions,
                                                  double cost_per_m = 0.0, std::uint64_t seed = 5,
-                                                 bool symmetric_outliers = true) {
+                                                 bool symmetric_outliers = true,
+                                                 bool skip_unwinnable = true) {
   RingActionSpaceOptions ring;
   ring.ring_radius_m = kRingRadius;
   ring.num_positions = positions;
@@ -51,6 +52,7 @@ std::unique_ptr<Rig> MakePlanner(const ModelDatabase& db, Mode mode, int samples
   po.mode = mode;
   po.num_samples = samples;
   po.seed = seed;
+  po.fast_skip_unwinnable = skip_unwinnable;
   MultiModelTrackerOptions to;
   to.filter.num_particles = particles;
   to.seed = 3;
@@ -95,7 +97,8 @@ TEST(NextBestViewPlanner, FastPathAgreesWithReference) {
   for (const bool symmetric : {true, false}) {
     for (const Case& c : {Case{face - 100 * deg, 0, 0.8}, Case{face + M_PI, 2, 0.1}}) {
       SCOPED_TRACE(symmetric ? "symmetric outliers" : "plain outliers");
-      auto fast = MakePlanner(w.db, Mode::kFast, 200, 60, 9, c.cost_per_m, 5, symmetric);
+      // Every candidate evaluated (no fast_skip_unwinnable), to compare every gain.
+      auto fast = MakePlanner(w.db, Mode::kFast, 200, 60, 9, c.cost_per_m, 5, symmetric, false);
       auto reference = MakePlanner(w.db, Mode::kReference, 100, 60, 9, c.cost_per_m, 5, symmetric);
       Observe(*fast, w.world, c.true_model, X_WO, c.start, 3, 21);
       Observe(*reference, w.world, c.true_model, X_WO, c.start, 3, 21);
@@ -205,10 +208,61 @@ TEST(NextBestViewPlanner, ActionCostIsSubtractedFromTheGain) {
   EXPECT_EQ(d.chosen, SelectBestScore(d.score));
 }
 
+TEST(NextBestViewPlanner, SkipsOnlyCandidatesThatCannotBeChosen) {
+  // With lambda = 2 bits/m the candidates farther than H_k / 2 m cost more than any gain
+  // (E[H+] >= 0): the fast path skips them (NaN) and chooses what evaluating every
+  // candidate chooses, with bit-identical gains for the others (each candidate has its own
+  // draws).
+  const World& w = GetWorld();
+  auto make = [&](bool skip) {
+    RingActionSpaceOptions ring;
+    ring.ring_radius_m = kRingRadius;
+    ring.num_positions = 36;
+    ring.cost_per_m = 2.0;
+    NextBestViewPlannerOptions po;
+    po.seed = 5;
+    po.fast_skip_unwinnable = skip;
+    MultiModelTrackerOptions to;
+    to.filter.num_particles = 50;
+    to.seed = 3;
+    return std::make_unique<Rig>(w.db, std::make_unique<RingActionSpace>(ring), po, to);
+  };
+  int skipped = 0, evaluated = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    auto with_skip = make(true);
+    auto without = make(false);
+    const double start = 0.7 + 2.0 * trial;
+    Observe(*with_skip, w.world, trial, Eigen::Isometry3d::Identity(), start, 2, 30 + trial);
+    Observe(*without, w.world, trial, Eigen::Isometry3d::Identity(), start, 2, 30 + trial);
+    const Decision a = with_skip->SelectAction(AtRingAngle(start));
+    const Decision b = without->SelectAction(AtRingAngle(start));
+    ASSERT_EQ(a.current_entropy_bits, b.current_entropy_bits);
+    ASSERT_GT(a.current_entropy_bits, 0.0);
+    EXPECT_EQ(a.chosen, b.chosen) << "trial " << trial;
+    for (size_t m = 0; m < a.candidates.size(); ++m) {
+      if (a.candidates[m].cost >= a.current_entropy_bits) {
+        ++skipped;
+        EXPECT_TRUE(std::isnan(a.information_gain_bits[m]) && std::isnan(a.score[m]) &&
+                    std::isnan(a.expected_entropy_bits[m]));
+        EXPECT_LE(b.score[m], 0.0) << a.candidates[m].label;  // could not have been u*
+      } else {
+        ++evaluated;
+        EXPECT_EQ(a.information_gain_bits[m], b.information_gain_bits[m]);
+        EXPECT_EQ(a.score[m], b.score[m]);
+      }
+    }
+  }
+  EXPECT_GT(skipped, 0);
+  EXPECT_GT(evaluated, 0);
+}
+
 TEST(SelectBestScore, IsAlgorithmOnesArgmaxWithNullWhenNothingGains) {
   EXPECT_EQ(SelectBestScore({0.1, 0.5, 0.5, 0.2}), 1);
   EXPECT_EQ(SelectBestScore({0.0, -0.1}), -1);  // u* = NULL
   EXPECT_EQ(SelectBestScore({}), -1);
+  const double not_evaluated = std::nan("");
+  EXPECT_EQ(SelectBestScore({not_evaluated, 0.2, not_evaluated}), 1);
+  EXPECT_EQ(SelectBestScore({not_evaluated, not_evaluated}), -1);
 }
 
 class EmptyActionSpace : public ActionSpace {

@@ -1,5 +1,6 @@
 #include "nbv/core/next_best_view_planner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -22,7 +23,8 @@ std::mt19937_64 StreamFor(std::uint64_t seed, std::uint64_t decision, std::uint6
 }  // namespace
 
 int SelectBestScore(const std::vector<double>& scores) {
-  // Algorithm 1 lines 2-13: I_max = 0, u* = NULL; keep a candidate only if it beats I_max.
+  // Algorithm 1 lines 2-13: I_max = 0, u* = NULL; keep a candidate only if it beats I_max
+  // (a NaN score, a candidate not evaluated, never does).
   double best = 0.0;
   int chosen = -1;
   for (size_t m = 0; m < scores.size(); ++m) {
@@ -70,12 +72,26 @@ Decision NextBestViewPlanner::DoDecide(const MultiModelTracker& state, const Odo
   d.information_gain_bits.resize(n);
   d.score.resize(n);
   const std::uint64_t decision = static_cast<std::uint64_t>(num_decisions_++);
+  const bool fast_mode = options_.mode == NextBestViewPlannerOptions::Mode::kFast;
+  // A candidate with cost >= H_k scores at most H_k - cost <= 0 = I_max (E[H+] >= 0):
+  // never u*. The fast path does not evaluate it (fast_skip_unwinnable).
+  std::vector<bool> evaluate(n, true);
+  if (fast_mode && options_.fast_skip_unwinnable) {
+    for (size_t m = 0; m < n; ++m) {
+      evaluate[m] = d.candidates[m].cost < d.current_entropy_bits;
+    }
+  }
   std::unique_ptr<internal::FastExpectedEntropy> fast;
-  if (options_.mode == NextBestViewPlannerOptions::Mode::kFast) {
+  if (fast_mode && std::find(evaluate.begin(), evaluate.end(), true) != evaluate.end()) {
     std::mt19937_64 rng = StreamFor(options_.seed, decision, ~0ull);
     fast = std::make_unique<internal::FastExpectedEntropy>(state, options_, rng);
   }
   for (size_t m = 0; m < n; ++m) {  // lines 6-13
+    if (!evaluate[m]) {
+      const double not_evaluated = std::numeric_limits<double>::quiet_NaN();
+      d.expected_entropy_bits[m] = d.information_gain_bits[m] = d.score[m] = not_evaluated;
+      continue;
+    }
     std::mt19937_64 rng = StreamFor(options_.seed, decision, m);
     const double H_plus = fast ? fast->Evaluate(d.candidates[m], rng)
                                : internal::ExpectedEntropyReference(state, d.candidates[m],

@@ -42,6 +42,12 @@ struct NextBestViewPlannerOptions {
   /// Models with p_k,i below this are not simulated as the source of D~ (their share of
   /// Eq. 19 is dropped and the rest renormalised), in [0, 1).
   double fast_prune_probability = 1e-6;
+  /// Skip F2 for a candidate that cannot be chosen: E[H+] >= 0, so its score
+  /// H_k - E[H+] - cost is at most H_k - cost, and Algorithm 1 keeps only a score above
+  /// I_max = 0; with cost >= H_k (every candidate once H_k = 0, as after identification
+  /// with lambda = 0) u* is the same without evaluating it. Its expected entropy, gain and
+  /// score are then NaN (not evaluated). The reference mode evaluates every candidate.
+  bool fast_skip_unwinnable = true;
 
   /// The config names of `mode`.
   static EnumNames<Mode> ModeNames() {
@@ -58,6 +64,7 @@ struct NextBestViewPlannerOptions {
     a->Visit(NBV_NVP(fast_pose_samples), Bounds{1, kMaxInt});
     a->Visit(NBV_NVP(fast_uninformative_tolerance_nats), Bounds{0.0, kFiniteMax});
     a->Visit(NBV_NVP(fast_prune_probability), Bounds{0.0, 0.999});
+    a->Visit(NBV_NVP(fast_skip_unwinnable));
   }
 
   /// Throws std::invalid_argument naming the field and value outside the Bounds
@@ -99,7 +106,8 @@ class NextBestViewPlanner final : public ActionPlanner {
   int num_decisions_ = 0;
 };
 
-/// Algorithm 1's selection rule: the first index with the largest score > 0, or -1.
+/// Algorithm 1's selection rule: the first index with the largest score > 0, or -1 (a NaN
+/// score is never chosen).
 int SelectBestScore(const std::vector<double>& scores);
 
 }  // namespace nbv
