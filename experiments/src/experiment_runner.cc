@@ -50,9 +50,11 @@ class RunRecorder final : public AgentObserver {
     }
   }
   void OnMeasurement(const FrameRecord& record, const StereoFrame& frame,
-                     const Measurement& measurement, const Eigen::Isometry3d& X_WC) override {
+                     const Measurement& measurement,
+                     const std::vector<std::vector<FeatureMatch>>& matches,
+                     const Eigen::Isometry3d& X_WC) override {
     const ScopedStageTimer timer(times_, "records");
-    if (keeper_) keeper_->Keep(record, frame.left, measurement, X_WC);
+    if (keeper_) keeper_->Keep(record, frame.left, measurement, matches, X_WC);
   }
   /// Keeps the frames for the run viewer from now on.
   void KeepFrames(std::unique_ptr<FrameKeeper> keeper) { keeper_ = std::move(keeper); }

@@ -80,7 +80,14 @@ std::string FrameKeeper::ImageName(int frame) {
 }
 
 void FrameKeeper::Keep(const FrameRecord& record, const cv::Mat& left,
-                       const Measurement& measurement, const Eigen::Isometry3d& X_WC) {
+                       const Measurement& measurement,
+                       const std::vector<std::vector<FeatureMatch>>& matches,
+                       const Eigen::Isometry3d& X_WC) {
+  if (static_cast<int>(matches.size()) != tracker_.num_models()) {
+    throw std::invalid_argument("FrameKeeper::Keep: " + std::to_string(matches.size()) +
+                                " match lists for " + std::to_string(tracker_.num_models()) +
+                                " models");
+  }
   const fs::path image = fs::path(dir_) / ImageName(record.frame);
   if (!left.empty() &&
       !cv::imwrite(image.string(), left, {cv::IMWRITE_JPEG_QUALITY, jpeg_quality_})) {
@@ -90,18 +97,24 @@ void FrameKeeper::Keep(const FrameRecord& record, const cv::Mat& left,
   // Per model and measured feature: the model feature matched (-1 none) and whether the
   // pose estimate explains it (-1 no estimate or no match, 0 no, 1 yes).
   const int num_features = static_cast<int>(measurement.features.size());
-  const std::vector<std::vector<FeatureMatch>> matches = tracker_.matcher().Match(measurement);
   std::vector<std::vector<int>> feature(tracker_.num_models(), std::vector<int>(num_features, -1));
   std::vector<std::vector<int>> inlier(tracker_.num_models(), std::vector<int>(num_features, -1));
   std::vector<int> inliers(tracker_.num_models(), 0);
+  std::vector<ModelEstimate> estimates;
   for (int i = 0; i < tracker_.num_models(); ++i) {
-    const ModelEstimate estimate = tracker_.Estimate(i);
+    estimates.push_back(tracker_.Estimate(i));
+    const ModelEstimate& estimate = estimates.back();
     const PoseFilter& filter = tracker_.filter(i);
     const MeasurementModel& model = filter.measurement_model();
     const Eigen::Isometry3d X_CO = X_WC.inverse() * estimate.mean_X_WO.ToIsometry();
     const double chi2 = filter.options().inlier_chi2;
     for (size_t j = 0; j < matches[i].size(); ++j) {
       const int measured = matches[i][j].measured;
+      if (measured < 0 || measured >= num_features) {
+        throw std::invalid_argument("FrameKeeper::Keep: a match of model " + std::to_string(i) +
+                                    " names measured feature " + std::to_string(measured) +
+                                    " of " + std::to_string(num_features));
+      }
       feature[i][measured] = matches[i][j].model_feature;
       if (!estimate.initialized) continue;
       // The match's term as the estimator prepares it (its information matrix).
@@ -129,7 +142,7 @@ void FrameKeeper::Keep(const FrameRecord& record, const cv::Mat& left,
   details_ << (record.true_X_WC ? CameraColumns(Pose6::FromVector(*record.true_X_WC).ToIsometry())
                                 : std::string(",,"));
   for (int i = 0; i < tracker_.num_models(); ++i) {
-    const ModelEstimate e = tracker_.Estimate(i);
+    const ModelEstimate& e = estimates[i];
     details_ << "," << Num(e.log_likelihood) << "," << matches[i].size() << "," << inliers[i];
   }
   details_ << "\n" << std::flush;

@@ -122,7 +122,7 @@ bool Agent::Step(AgentObserver* observer) {
   const bool idle = base.IsIdle();
   record.robot_idle = idle;
   if (observer != nullptr) observer->OnFrame(record);
-  if (observer != nullptr) observer->OnMeasurement(record, frame, measurement, X_WC);
+  if (observer != nullptr) observer->OnMeasurement(record, frame, measurement, matches, X_WC);
   ++frames_;
 
   if (!idle) {

@@ -23,8 +23,7 @@ namespace nbv::experiments {
 ///                       log-likelihood, matches and inliers
 /// "Explains" is the estimator's own inlier test (MeasurementModel::CountInliers): the
 /// Mahalanobis square of the match's residual at the filter mean after the frame's update
-/// below PoseFilterOptions::inlier_chi2. The matches are the tracker's matcher run again
-/// on the same measurement (deterministic, so they are the ones F1 used; their count per
+/// below PoseFilterOptions::inlier_chi2. The matches are the ones F1 used (their count per
 /// model is frames.csv's matches_<model>). Every row is flushed as it is written.
 class FrameKeeper {
  public:
@@ -35,9 +34,11 @@ class FrameKeeper {
               const MultiModelTracker& tracker, int jpeg_quality = 85);
 
   /// Keeps one frame: `record` as the agent logged it, the left image, the measurement
-  /// D_k and the camera pose X_WC it was given to the tracker with.
+  /// D_k, its matches to every model (matches[i] for model i) and the camera pose X_WC it
+  /// was given to the tracker with. Throws std::invalid_argument for a match list count
+  /// other than the number of models.
   void Keep(const FrameRecord& record, const cv::Mat& left, const Measurement& measurement,
-            const Eigen::Isometry3d& X_WC);
+            const std::vector<std::vector<FeatureMatch>>& matches, const Eigen::Isometry3d& X_WC);
 
   /// "frames/000012.jpg" for frame 12: the image's path relative to the run directory.
   static std::string ImageName(int frame);

@@ -40,10 +40,13 @@ class AgentObserver {
   /// `left` is the left image the decision was made on.
   virtual void OnDecision(const DecisionRecord& record, const cv::Mat& left) {}
   /// Right after OnFrame, what the frame's record was computed from: the stereo pair, the
-  /// measurement D_k given to F1 and the camera pose X_WC (from odometry) it was taken at.
-  /// For observers that keep the frames (the run viewer's images and features).
+  /// measurement D_k given to F1, its matches to every model (matches[i] for model i, as
+  /// F1 used them) and the camera pose X_WC (from odometry) it was taken at. For observers
+  /// that keep the frames (the run viewer's images and features).
   virtual void OnMeasurement(const FrameRecord& record, const StereoFrame& frame,
-                             const Measurement& measurement, const Eigen::Isometry3d& X_WC) {}
+                             const Measurement& measurement,
+                             const std::vector<std::vector<FeatureMatch>>& matches,
+                             const Eigen::Isometry3d& X_WC) {}
 };
 
 /// The loop of DESIGN's data flow, identical for every backend: every frame, grab a stereo
