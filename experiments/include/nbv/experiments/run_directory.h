@@ -20,8 +20,8 @@ namespace nbv::experiments {
 ///                   M_cov_<a>_<b> (a before or equal to b in x y z alpha beta gamma) of
 ///                   the covariance the filter reports (ModelEstimateRecord)
 ///   decisions.csv   one row per candidate per decision: time, candidate target angle,
-///                   camera position, information gain (nan: not evaluated, its cost exceeds H_k so it could
-///                   not be chosen), whether it was chosen
+///                   camera position, information gain (nan: not evaluated, as its cost
+///                   exceeds H_k and it could not be chosen), whether it was chosen
 ///   decision_NNN.png  the left camera image at each decision (Fig. 3)
 ///   summary.json    RunSummary
 ///   fig2.png, fig3.png  figures (written by experiments/plot/nbv_figures.py)
