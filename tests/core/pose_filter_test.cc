@@ -81,6 +81,40 @@ TEST(PoseFilter, MeanAndCovarianceWrapAngles) {
   EXPECT_EQ(moments.covariance, cov);
 }
 
+TEST(PoseFilter, StoredMomentsAreDroppedWhenTheParticlesChange) {
+  // StoreMoments keeps MeanAndCovariance() bit-identical to computing it; each change of
+  // the particle set (Predict, Update, SetParticles, Initialize) must drop it, or Mean()
+  // would report the set before the change.
+  const World& w = GetWorld();
+  PoseFilterOptions o;
+  o.num_particles = 200;
+  PoseFilter f(w.db.model(0), o, MeasurementModelOptions{}, 11);
+  auto expect_fresh = [&](const char* after) {
+    const Pose6 mean = PoseMean(f.particles(), f.weights());
+    EXPECT_EQ(f.Mean().ToVector(), mean.ToVector()) << after;
+    EXPECT_EQ(f.Covariance(), PoseResidualCovariance(f.particles(), f.weights(), mean)) << after;
+  };
+  f.StoreMoments();  // uninitialised: nothing to store
+  f.Initialize(Pose6{0.01, 0.0, 0.0, 0.0, 0.0, 0.2}, Vector6d::Constant(0.02));
+  f.StoreMoments();
+  expect_fresh("StoreMoments");
+  f.Predict(1.0);
+  expect_fresh("Predict");
+  f.StoreMoments();
+  std::mt19937_64 rng(4);
+  const Measurement m = w.world.Observe(0, Eigen::Isometry3d::Identity(), Camera(), 0, rng);
+  f.Update(m, w.matcher.MatchModel(m, 0), Camera());
+  expect_fresh("Update");
+  f.StoreMoments();
+  f.SetParticles({{0.1, 0, 0, 0, 0, 0}, {0.3, 0, 0, 0, 0, 0}}, {1.0, 3.0});
+  expect_fresh("SetParticles");
+  EXPECT_NEAR(f.Mean().x, 0.25, 1e-12);
+  f.StoreMoments();
+  f.Initialize(Pose6{-0.2, 0.0, 0.0, 0.0, 0.0, 0.0}, Vector6d::Zero());
+  expect_fresh("Initialize");
+  EXPECT_NEAR(f.Mean().x, -0.2, 1e-12);
+}
+
 TEST(PoseFilter, PredictIsARandomWalkWithTheConfiguredSpread) {  // Eq. (11)
   const World& w = GetWorld();
   PoseFilterOptions o;

@@ -87,6 +87,8 @@ double MultiModelTracker::Update(const Measurement& measurement,
                                               : filters_[i].last_update_ess();
   }
   if (options_.shared_support && shared_initialized_) SharedResample();
+  // The particle sets are final for this frame: their moments once, for every reader.
+  for (PoseFilter& f : filters_) f.StoreMoments();
   last_log_likelihoods_ = log_likelihoods;
   last_stamp_s_ = measurement.stamp_s;
   ++num_updates_;

@@ -50,6 +50,7 @@ void PoseFilter::Initialize(const Pose6& X_WO, const Vector6d& spread) {
     throw std::invalid_argument("PoseFilter::Initialize: pose is not finite: " + X_WO.ToString());
   }
   CheckVector("(Initialize) spread", spread);
+  moments_.reset();
   particles_.resize(options_.num_particles);
   weights_.assign(options_.num_particles, 1.0 / options_.num_particles);
   for (Pose6& p : particles_) p = AddNoise(X_WO, spread, rng_);
@@ -113,6 +114,7 @@ void PoseFilter::Predict(double dt_s) {
                                 ", must be finite and >= 0");
   }
   if (!initialized_) return;
+  moments_.reset();
   const Vector6d sigma = (options_.motion_sigma_per_sqrt_s.cwiseAbs2() * dt_s +
                           options_.min_step_sigma.cwiseAbs2())
                              .cwiseSqrt();
@@ -134,6 +136,7 @@ double PoseFilter::Update(const Measurement& measurement,
     throw std::invalid_argument("PoseFilter::Update: X_WC is not finite");
   }
   const PreparedMeasurement prepared = measurement_model_.Prepare(measurement, matches);
+  moments_.reset();
   if (!initialized_) {
     const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
                                            options_.ransac_iterations, options_.inlier_chi2,
@@ -234,6 +237,7 @@ std::vector<int> PoseFilter::SystematicResample(const std::vector<double>& weigh
 }
 
 void PoseFilter::Resample() {
+  moments_.reset();
   const int n = static_cast<int>(particles_.size());
   std::vector<Pose6> out(n);
   const std::vector<int> index = SystematicResample(weights_, n, rng_);
@@ -251,16 +255,24 @@ double PoseFilter::EffectiveSampleSize() const {
 
 Pose6 PoseFilter::Mean() const {
   NBV_DEMAND(initialized_, "PoseFilter::Mean on an uninitialised filter");
+  if (moments_) return moments_->mean;
   return PoseMean(particles_, weights_);
 }
 
 Matrix6d PoseFilter::Covariance() const { return MeanAndCovariance().covariance; }
 
 PoseFilter::Moments PoseFilter::MeanAndCovariance() const {
+  if (moments_) return *moments_;
   Moments m;
   m.mean = Mean();
   m.covariance = PoseResidualCovariance(particles_, weights_, m.mean);
   return m;
+}
+
+void PoseFilter::StoreMoments() {
+  if (!initialized_) return;
+  moments_.reset();
+  moments_ = MeanAndCovariance();
 }
 
 void PoseFilter::SetParticles(std::vector<Pose6> particles, std::vector<double> weights) {
@@ -277,6 +289,7 @@ void PoseFilter::SetParticles(std::vector<Pose6> particles, std::vector<double> 
   }
   if (!(sum > 0.0)) throw std::invalid_argument("PoseFilter::SetParticles: weights sum to 0");
   for (double& w : weights) w /= sum;
+  moments_.reset();
   particles_ = std::move(particles);
   weights_ = std::move(weights);
   initialized_ = true;

@@ -49,8 +49,9 @@ constexpr double kLn2 = 0.69314718055994530942;
 constexpr double kNotComputed = std::numeric_limits<double>::infinity();
 
 // p (+) (sigma .* z): the random walk of PoseFilter::RandomWalk with given unit noise z.
-Eigen::Isometry3d AddScaled(const Pose6& p, const Vector6d& sigma, const Vector6d& z) {
-  return PosePlus(p.ToIsometry(), sigma.cwiseProduct(z));
+Eigen::Isometry3d AddScaled(const Eigen::Isometry3d& p, const Vector6d& sigma,
+                            const Vector6d& z) {
+  return PosePlus(p, sigma.cwiseProduct(z));
 }
 
 Vector6d StepSigma(const PoseFilterOptions& o, double horizon_s) {
@@ -220,7 +221,7 @@ FastExpectedEntropy::FastExpectedEntropy(const MultiModelTracker& state,
     size_t k = 0;
     for (int s = 0; s < S; ++s) {
       while (pointer > cumulative && k + 1 < w.size()) cumulative += w[++k];
-      pose_samples_[j].push_back(f.particles()[k]);
+      pose_samples_[j].push_back(f.particles()[k].ToIsometry());  // once, not per candidate
       Vector6d z;
       for (int a = 0; a < 6; ++a) z[a] = normal(pose_rng);
       unit_noise_[j].push_back(z);

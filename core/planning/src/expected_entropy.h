@@ -83,7 +83,7 @@ class FastExpectedEntropy {
   std::vector<Pose6> mean_;             // [model]
   std::vector<double> var_position_;    // [model] isotropic position variance (m^2)
   std::vector<double> var_rotation_;    // [model] isotropic rotation-vector variance (rad^2)
-  std::vector<std::vector<Pose6>> pose_samples_;    // [model][s]
+  std::vector<std::vector<Eigen::Isometry3d>> pose_samples_;  // [model][s]
   std::vector<std::vector<Vector6d>> unit_noise_;   // [model][s]
   std::vector<int> sources_;            // models simulated as the source of D~
   double source_weight_sum_ = 0.0;

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -115,6 +116,8 @@ class PoseFilter {
   /// weight) and the covariance of their residuals X_p (-) mean in tangent coordinates
   /// (rho m, theta rad about W's axes; PoseResidualCovariance), not of Euler angles: an
   /// error to test against it (NEES) is estimate (-) truth. Abort if uninitialised.
+  /// After StoreMoments() both are read from what it stored until the particle set next
+  /// changes; otherwise each call computes them.
   Pose6 Mean() const;
   Matrix6d Covariance() const;
   /// Mean() and Covariance() together, the Karcher mean computed once.
@@ -123,6 +126,12 @@ class PoseFilter {
     Matrix6d covariance;
   };
   Moments MeanAndCovariance() const;
+  /// Computes MeanAndCovariance() once and keeps it for Mean(), Covariance() and
+  /// MeanAndCovariance() until the particles or weights next change (Initialize, Predict,
+  /// Update, SetParticles). MultiModelTracker calls it after the last change of a frame,
+  /// for the frame's readers (its own view memory, the frame record, the planner).
+  /// Results are bit-identical either way. No-op while uninitialised.
+  void StoreMoments();
   double EffectiveSampleSize() const;
   /// The effective sample size of the last Update's posterior, before it resampled.
   double last_update_ess() const { return last_update_ess_; }
@@ -179,6 +188,9 @@ class PoseFilter {
   double last_update_ess_ = 0.0;
   std::vector<Pose6> particles_;
   std::vector<double> weights_;
+  // StoreMoments()'s MeanAndCovariance() of (particles_, weights_); empty after any
+  // change of them. Set only by StoreMoments, never by a const method.
+  std::optional<Moments> moments_;
 };
 
 }  // namespace nbv
