@@ -2,7 +2,8 @@
 // both images, epipolar matching, sub-pixel disparity, triangulation (and, with a
 // database, matching to it). The frame is a rendered box4 scene as the robot sees it:
 // box1 on the ground 1 m away, two faces in view, 2 grey levels of pixel noise.
-// The argument is the OpenCV thread count (cv::setNumThreads).
+// The first argument is the OpenCV thread count (cv::setNumThreads); where there is a
+// second, it is the detector (0 StereoDetector::kReference, 1 kFast: the same matches).
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
@@ -46,11 +47,17 @@ void BM_SiftOneImage(benchmark::State& state) {
 }
 BENCHMARK(BM_SiftOneImage)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+StereoFeatureOptions DetectorOptions(int64_t arg) {
+  StereoFeatureOptions o;
+  o.detector = arg == 0 ? StereoDetector::kReference : StereoDetector::kFast;
+  return o;
+}
+
 void BM_ExtractStereoFrame(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(0)));
   const StereoCalibration calib = test::Bumblebee320();
   const StereoFrame& f = BenchScene().frame;
-  const StereoFeatureExtractor extractor;
+  const StereoFeatureExtractor extractor(DetectorOptions(state.range(1)));
   size_t n = 0;
   for (auto _ : state) {
     const Measurement m = extractor.Extract(f, calib);
@@ -59,7 +66,7 @@ void BM_ExtractStereoFrame(benchmark::State& state) {
   }
   state.counters["features"] = static_cast<double>(n);
 }
-BENCHMARK(BM_ExtractStereoFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExtractStereoFrame)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The box4 database with the default training; trained once and kept in the temp directory
 // (retrained when the model set changes).
@@ -87,7 +94,7 @@ void BM_FrameWithDatabaseMatching(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(0)));
   const StereoCalibration calib = test::Bumblebee320();
   const StereoFrame& f = BenchScene().frame;
-  const StereoFeatureExtractor extractor;
+  const StereoFeatureExtractor extractor(DetectorOptions(state.range(1)));
   const ModelMatcher matcher(db, ModelMatcherOptions{});
   size_t matches = 0;
   for (auto _ : state) {
@@ -99,9 +106,11 @@ void BM_FrameWithDatabaseMatching(benchmark::State& state) {
   }
   state.counters["matches"] = static_cast<double>(matches);
 }
-BENCHMARK(BM_FrameWithDatabaseMatching)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameWithDatabaseMatching)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Database matching alone (the measurement extracted once).
+// Database matching alone (the measurement extracted once). Second argument: 0 Best-Bin-
+// First, 1 brute force; third: 1 identity-consistent matching (UseIdentities, the
+// tracker's default), 0 per model.
 void BM_DatabaseMatching(benchmark::State& state) {
   const ModelDatabase& db = Box4Database();
   cv::setNumThreads(static_cast<int>(state.range(0)));
@@ -109,14 +118,15 @@ void BM_DatabaseMatching(benchmark::State& state) {
   ModelMatcherOptions options;
   options.method = state.range(1) == 0 ? ModelMatcherOptions::Method::kBestBinFirst
                                        : ModelMatcherOptions::Method::kBruteForce;
-  const ModelMatcher matcher(db, options);
+  ModelMatcher matcher(db, options);
+  if (state.range(2) == 1) matcher.UseIdentities();
   for (auto _ : state) {
     const auto all = matcher.Match(m);
     benchmark::DoNotOptimize(all.data());
   }
   state.counters["features"] = static_cast<double>(m.features.size());
 }
-BENCHMARK(BM_DatabaseMatching)->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DatabaseMatching)->ArgsProduct({{1}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace nbv

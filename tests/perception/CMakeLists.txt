@@ -15,3 +15,5 @@ nbv_add_test(NAME rendered_perception_test SOURCES rendered_perception_test.cc
 nbv_add_test(NAME train_command_test SOURCES train_command_test.cc
              LIBS nbv::core nbv::experiments nbv_test_common LABELS integration)
 add_dependencies(train_command_test nbv)
+nbv_add_test(NAME stereo_accuracy_test SOURCES stereo_accuracy_test.cc
+             LIBS nbv::core nbv::sim nbv_test_common opencv_imgproc opencv_imgcodecs LABELS render)

@@ -222,11 +222,175 @@ double RefineDisparity(const cv::Mat& grey_left_f, const cv::Mat& grey_right_f,
   return disparity;
 }
 
+// kFast's partner search: the disparity of left keypoint `uv` by normalised
+// cross-correlation along its row of the right image over [d_lo, d_hi] (whole pixels),
+// with the checks StereoDetector::kFast lists; nullopt when one fails.
+struct RowCorrelation {
+  double disparity = 0.0;  // sub-pixel
+  int peak_shift = 0;      // whole-pixel disparity of the peak
+};
+
+// NCC of `patch` ((2h+1)^2, CV_32F) against every window of the row strip of `image_f`
+// centred at x = u - d, d = d_hi, d_hi - 1, ..., d_lo, on row v: result[k] is for
+// d = d_hi - k (-1 where the window is flat). The strip is sampled at u's sub-pixel
+// position (cv::getRectSubPix); the window sums slide along its columns.
+cv::Mat CorrelateAlongRow(const cv::Mat& image_f, const cv::Mat& patch, float u, float v, int d_lo,
+                          int d_hi) {
+  const int w = patch.rows;
+  const int n = d_hi - d_lo + 1;
+  cv::Mat strip;
+  cv::getRectSubPix(image_f, cv::Size(w - 1 + n, w),
+                    cv::Point2f(u - 0.5f * static_cast<float>(d_lo + d_hi), v), strip);
+  // Zero-mean patch: sum (p - mean p) s = sum (p - mean p)(s - mean s).
+  cv::Mat p0 = patch - cv::mean(patch)[0];
+  const double spp = p0.dot(p0);
+  // Column sums of s and s^2 along the strip.
+  std::vector<double> col_s(strip.cols, 0.0), col_ss(strip.cols, 0.0);
+  for (int r = 0; r < w; ++r) {
+    const float* row = strip.ptr<float>(r);
+    for (int c = 0; c < strip.cols; ++c) {
+      col_s[c] += row[c];
+      col_ss[c] += static_cast<double>(row[c]) * row[c];
+    }
+  }
+  cv::Mat result(1, n, CV_32F);
+  double ws = 0.0, wss = 0.0;
+  for (int c = 0; c < w - 1; ++c) {
+    ws += col_s[c];
+    wss += col_ss[c];
+  }
+  const double area = static_cast<double>(w) * w;
+  for (int k = 0; k < n; ++k) {
+    ws += col_s[k + w - 1];
+    wss += col_ss[k + w - 1];
+    float sps = 0.0f;
+    for (int r = 0; r < w; ++r) {
+      const float* pr = p0.ptr<float>(r);
+      const float* sr = strip.ptr<float>(r) + k;
+      for (int c = 0; c < w; ++c) sps += pr[c] * sr[c];
+    }
+    const double sss = wss - ws * ws / area;
+    result.at<float>(0, k) =
+        spp > 1e-6 && sss > 1e-6 ? static_cast<float>(sps / std::sqrt(spp * sss)) : -1.0f;
+    ws -= col_s[k];
+    wss -= col_ss[k];
+  }
+  return result;
+}
+
+// Index of the maximum of a 1 x n CV_32F row.
+int ArgMax(const cv::Mat& row) {
+  const float* p = row.ptr<float>(0);
+  return static_cast<int>(std::max_element(p, p + row.cols) - p);
+}
+
+std::optional<RowCorrelation> SearchRow(const cv::Mat& left_f, const cv::Mat& right_f,
+                                        const cv::Point2f& uv, const StereoFeatureOptions& o) {
+  const int h = o.search_half_window_px;
+  const double margin = h + 1.0;
+  if (!(uv.x - margin >= 0 && uv.x + margin < left_f.cols && uv.y - margin >= 0 &&
+        uv.y + margin < left_f.rows)) {
+    return std::nullopt;
+  }
+  // Whole-pixel disparities one beyond the range either side (a peak on the edge of the
+  // searched span is rejected), no further than the right image reaches.
+  const int d_lo = std::max(0, static_cast<int>(std::floor(o.min_disparity_px)) - 1);
+  const int d_hi =
+      std::min(static_cast<int>(std::ceil(o.max_disparity_px)) + 1, static_cast<int>(uv.x - margin));
+  if (d_hi - d_lo < 2) return std::nullopt;
+  const cv::Size patch_size(2 * h + 1, 2 * h + 1);
+  cv::Mat patch;
+  cv::getRectSubPix(left_f, patch_size, uv, patch);
+  const cv::Mat ncc = CorrelateAlongRow(right_f, patch, uv.x, uv.y, d_lo, d_hi);
+  const float* c = ncc.ptr<float>(0);
+  const int k = ArgMax(ncc);
+  if (k == 0 || k == ncc.cols - 1 || !(c[k] >= o.search_min_correlation)) return std::nullopt;
+  for (int j = 0; j < ncc.cols; ++j) {
+    if (std::abs(j - k) > 2 && !(c[j] < o.search_uniqueness * c[k])) return std::nullopt;
+  }
+  const int d = d_hi - k;
+  // Left-right check: the right window's best match in the left image, searched over the
+  // same range, is the keypoint (within 1 px).
+  cv::Mat back_patch;
+  cv::getRectSubPix(right_f, patch_size, cv::Point2f(uv.x - static_cast<float>(d), uv.y), back_patch);
+  const int back_lo = d_lo, back_hi = std::min(d_hi, static_cast<int>(left_f.cols - 1 - margin - (uv.x - d)));
+  if (back_hi - back_lo < 2) return std::nullopt;
+  // Left windows at x = (u - d) + e for e = back_hi ... back_lo (mirror of the search).
+  const cv::Mat back = CorrelateAlongRow(left_f, back_patch, uv.x - static_cast<float>(d),
+                                         uv.y, -back_hi, -back_lo);
+  const int e = back_lo + ArgMax(back);  // x offset of the best left window from u - d
+  if (std::abs(e - d) > 1) return std::nullopt;
+  // Every half of the window (left, right, top, bottom) matches on its own: near a depth
+  // edge the half across it does not (the window's other half holds the peak).
+  {
+    cv::Mat window;
+    cv::getRectSubPix(right_f, patch_size, cv::Point2f(uv.x - static_cast<float>(d), uv.y), window);
+    const cv::Rect halves[4] = {cv::Rect(0, 0, h + 1, 2 * h + 1), cv::Rect(h, 0, h + 1, 2 * h + 1),
+                                cv::Rect(0, 0, 2 * h + 1, h + 1), cv::Rect(0, h, 2 * h + 1, h + 1)};
+    for (const cv::Rect& r : halves) {
+      if (!(Ncc(patch(r), window(r)) >= o.search_min_half_correlation)) return std::nullopt;
+    }
+  }
+  const double cm = c[k - 1], c0 = c[k], cp = c[k + 1];
+  const double denom = cm - 2.0 * c0 + cp;
+  // Along k the disparity falls: d(k) = d_hi - k.
+  const double offset = denom < 0 ? 0.5 * (cm - cp) / denom : 0.0;
+  return RowCorrelation{d - offset, d};
+}
+
+// StereoDetector::kFast: SIFT on the left image, correlation along the rows of the right.
+StereoMatches MatchByCorrelation(const cv::Mat& grey_left, const cv::Mat& grey_right,
+                                 const StereoFeatureOptions& o, StageTimes* times) {
+  std::vector<cv::KeyPoint> kp;
+  cv::Mat desc;
+  {
+    const ScopedStageTimer detection(times, "perception/detection");
+    const cv::Ptr<cv::SIFT> sift = cv::SIFT::create(o.sift_max_features, o.sift_octave_layers,
+                                                    o.sift_contrast_threshold,
+                                                    o.sift_edge_threshold, o.sift_sigma);
+    sift->detectAndCompute(grey_left, cv::noArray(), kp, desc);
+  }
+  const ScopedStageTimer matching(times, "perception/stereo_matching");
+  StereoMatches out;
+  out.left_keypoints = static_cast<int>(kp.size());
+  out.descriptors = cv::Mat(0, 128, CV_32F);
+  if (kp.empty()) return out;
+  NBV_DEMAND(desc.type() == CV_32F, "SIFT descriptors are expected to be CV_32F");
+  cv::Mat left_f, right_f;
+  grey_left.convertTo(left_f, CV_32F);
+  grey_right.convertTo(right_f, CV_32F);
+  std::vector<std::optional<RowCorrelation>> found(kp.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(kp.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) found[i] = SearchRow(left_f, right_f, kp[i].pt, o);
+  });
+  std::vector<int> kept_rows;
+  for (int i = 0; i < static_cast<int>(kp.size()); ++i) {
+    if (!found[i]) continue;
+    const double disparity = found[i]->disparity;
+    if (disparity < o.min_disparity_px || disparity > o.max_disparity_px) continue;
+    StereoMatch m;
+    m.uv = Eigen::Vector2d(kp[i].pt.x, kp[i].pt.y);
+    m.disparity_px = disparity;
+    m.left_index = i;
+    m.size_px = kp[i].size;
+    out.matches.push_back(m);
+    kept_rows.push_back(i);
+  }
+  out.descriptors = cv::Mat(static_cast<int>(kept_rows.size()), 128, CV_32F);
+  for (size_t k = 0; k < kept_rows.size(); ++k) {
+    desc.row(kept_rows[k]).copyTo(out.descriptors.row(static_cast<int>(k)));
+  }
+  return out;
+}
+
 }  // namespace
 
 StereoMatches StereoFeatureExtractor::Match(const cv::Mat& left, const cv::Mat& right,
                                             StageTimes* times) const {
   CheckStereoPair(left, right);
+  if (options_.detector == StereoDetector::kFast) {
+    return MatchByCorrelation(ToGrey(left), ToGrey(right), options_, times);
+  }
   cv::Mat grey_left, grey_right;
   SiftPair sift;
   {

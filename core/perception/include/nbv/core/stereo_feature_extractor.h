@@ -26,6 +26,24 @@ enum class SubpixelMethod {
   kCorrelation,
 };
 
+/// How the right image is searched for the partner of a left SIFT keypoint.
+enum class StereoDetector {
+  /// SIFT on both images (cv::SIFT::detectAndCompute), right keypoints along the
+  /// epipolar line compared by descriptor (ratio test, size check, left-right check),
+  /// then the sub-pixel refinement `subpixel` says. The pipeline of the paper.
+  kReference,
+  /// SIFT on the left image only; the partner is the peak of the normalised
+  /// cross-correlation of a (2 search_half_window_px + 1)^2 patch along the same row of
+  /// the right image over the whole disparity range, kept when the peak reaches
+  /// search_min_correlation, is not on the range's edge, is unique (no other peak, more
+  /// than 2 px away, above search_uniqueness times it), each half of the window matches
+  /// (search_min_half_correlation) and the search back from the right image lands within
+  /// 1 px of the keypoint; sub-pixel by a parabola through the peak (`subpixel` is not
+  /// used). About half the time of kReference at 320x240: SIFT's descriptors and its
+  /// upsampled first octave are paid once instead of twice.
+  kFast,
+};
+
 /// Options of the sparse stereo pipeline (paper Sec. IV-A: "SIFT features augmented with
 /// 3D sparse stereo data"). Defaults suit rectified 320x240 pairs (BumbleBee2, fx ~ 256 px,
 /// baseline 0.12 m: disparity 31 px at 1 m).
@@ -36,6 +54,7 @@ struct StereoFeatureOptions {
   double sift_contrast_threshold = 0.04;  ///< > 0
   double sift_edge_threshold = 10.0;      ///< > 0
   double sift_sigma = 1.6;                ///< > 0
+  StereoDetector detector = StereoDetector::kReference;  ///< see StereoDetector
 
   // --- epipolar matching ---
   double row_tolerance_px = 1.0;     ///< |v_left - v_right| allowed (px), >= 0
@@ -52,6 +71,15 @@ struct StereoFeatureOptions {
   int correlation_search_px = 2;       ///< whole-pixel shifts either side, >= 1
   double min_correlation = 0.8;        ///< NCC peak needed to accept the refinement, in [-1, 1]
 
+  // --- StereoDetector::kFast's correlation search (tuned on Middlebury Cones) ---
+  int search_half_window_px = 3;          ///< patch (2h+1)^2, >= 1
+  double search_min_correlation = 0.93;   ///< NCC the peak must reach, in [-1, 1]
+  /// A second peak (> 2 px from the best) must stay below this times the best, in (0, 1].
+  double search_uniqueness = 0.95;
+  /// NCC each half of the window (left, right, top, bottom) must reach at the peak, in
+  /// [-1, 1]: a window across a depth edge matches with one half only.
+  double search_min_half_correlation = 0.8;
+
   // --- noise model for the covariance of p_C ---
   double pixel_sigma_px = 0.3;      ///< std. dev. of u and v (px), > 0
   double disparity_sigma_px = 0.2;  ///< std. dev. of the disparity (px), > 0
@@ -64,6 +92,8 @@ struct StereoFeatureOptions {
     a->Visit(NBV_NVP(sift_contrast_threshold), Bounds{kAboveZero, kFiniteMax});
     a->Visit(NBV_NVP(sift_edge_threshold), Bounds{kAboveZero, kFiniteMax});
     a->Visit(NBV_NVP(sift_sigma), Bounds{kAboveZero, kFiniteMax});
+    a->Visit(NBV_NVP(detector), EnumNames<StereoDetector>{{{"reference", StereoDetector::kReference},
+                                                            {"fast", StereoDetector::kFast}}});
     a->Visit(NBV_NVP(row_tolerance_px), Bounds{0.0, kFiniteMax});
     a->Visit(NBV_NVP(min_disparity_px), Bounds{kAboveZero, kFiniteMax});
     a->Visit(NBV_NVP(max_disparity_px), Bounds{kAboveZero, kFiniteMax});
@@ -77,6 +107,10 @@ struct StereoFeatureOptions {
     a->Visit(NBV_NVP(correlation_half_window_px), Bounds{1, 1000});
     a->Visit(NBV_NVP(correlation_search_px), Bounds{1, 1000});
     a->Visit(NBV_NVP(min_correlation), Bounds{-1.0, 1.0});
+    a->Visit(NBV_NVP(search_half_window_px), Bounds{1, 1000});
+    a->Visit(NBV_NVP(search_min_correlation), Bounds{-1.0, 1.0});
+    a->Visit(NBV_NVP(search_uniqueness), Bounds{kAboveZero, 1.0});
+    a->Visit(NBV_NVP(search_min_half_correlation), Bounds{-1.0, 1.0});
     a->Visit(NBV_NVP(pixel_sigma_px), Bounds{kAboveZero, kFiniteMax});
     a->Visit(NBV_NVP(disparity_sigma_px), Bounds{kAboveZero, kFiniteMax});
   }
@@ -93,7 +127,7 @@ struct StereoMatch {
   int left_index = -1;                           ///< keypoint index in the left image
   int right_index = -1;                          ///< keypoint index in the right image
   float size_px = 0.0f;                          ///< left keypoint diameter (px)
-  float descriptor_distance = 0.0f;              ///< L2 between the two descriptors
+  float descriptor_distance = 0.0f;  ///< L2 between the two descriptors; 0 for kFast
 };
 
 /// All stereo matches of one pair; row i of `descriptors` (CV_32F, 128 columns) is the
@@ -102,7 +136,7 @@ struct StereoMatches {
   std::vector<StereoMatch> matches;
   cv::Mat descriptors;
   int left_keypoints = 0;   ///< SIFT keypoints found in the left image
-  int right_keypoints = 0;  ///< ... and in the right
+  int right_keypoints = 0;  ///< ... and in the right (0 for StereoDetector::kFast)
 };
 
 /// The sparse stereo front end: SIFT on both rectified images, matching along epipolar
