@@ -88,14 +88,17 @@ const ModelDatabase& Box4Database() {
 }
 
 // The whole front end of one agent cycle: stereo features, then Best-Bin-First matching to
-// all four models (ModelMatcher defaults: one kd-tree per model, 64 checks).
+// all four models (ModelMatcher defaults: one kd-tree per model, 64 checks). Third
+// argument 1: identity-consistent matching instead (UseIdentities, as the tracker does by
+// default: MultiModelTrackerOptions::identity_matching).
 void BM_FrameWithDatabaseMatching(benchmark::State& state) {
   const ModelDatabase& db = Box4Database();
   cv::setNumThreads(static_cast<int>(state.range(0)));
   const StereoCalibration calib = test::Bumblebee320();
   const StereoFrame& f = BenchScene().frame;
   const StereoFeatureExtractor extractor(DetectorOptions(state.range(1)));
-  const ModelMatcher matcher(db, ModelMatcherOptions{});
+  ModelMatcher matcher(db, ModelMatcherOptions{});
+  if (state.range(2) == 1) matcher.UseIdentities();
   size_t matches = 0;
   for (auto _ : state) {
     const Measurement m = extractor.Extract(f, calib);
@@ -106,7 +109,7 @@ void BM_FrameWithDatabaseMatching(benchmark::State& state) {
   }
   state.counters["matches"] = static_cast<double>(matches);
 }
-BENCHMARK(BM_FrameWithDatabaseMatching)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameWithDatabaseMatching)->ArgsProduct({{1, 2}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Database matching alone (the measurement extracted once). Second argument: 0 Best-Bin-
 // First, 1 brute force; third: 1 identity-consistent matching (UseIdentities, the

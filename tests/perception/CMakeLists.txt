@@ -17,3 +17,9 @@ nbv_add_test(NAME train_command_test SOURCES train_command_test.cc
 add_dependencies(train_command_test nbv)
 nbv_add_test(NAME stereo_accuracy_test SOURCES stereo_accuracy_test.cc
              LIBS nbv::core nbv::sim nbv_test_common opencv_imgproc opencv_imgcodecs LABELS render)
+# The fast detector against the reference in a short trial; trains its own database for
+# the fast detector (build/databases/box4_fast.nbvdb).
+nbv_add_test(NAME detector_trial_test SOURCES detector_trial_test.cc LIBS nbv_test_common
+             LABELS integration TIMEOUT 900)
+add_dependencies(detector_trial_test nbv)
+set_tests_properties(detector_trial_test PROPERTIES FIXTURES_REQUIRED box4_database)
