@@ -181,6 +181,70 @@ TEST(StereoFeatureExtractor, SameOutputWithOneOrTwoThreads) {
   EXPECT_EQ(cv::norm(one.descriptors, two.descriptors, cv::NORM_INF), 0.0);
 }
 
+StereoFeatureOptions Fast() {
+  StereoFeatureOptions o;
+  o.detector = StereoDetector::kFast;
+  return o;
+}
+
+TEST(StereoFeatureExtractorFast, FrontoParallelPlaneGivesTheExactDisparity) {
+  const StereoCalibration calib = Bumblebee320();
+  const StereoFrame frame = RenderPlanePair(FrontoParallelAt1m(), calib);
+  const StereoMatches m = StereoFeatureExtractor(Fast()).Match(frame.left, frame.right);
+  const StereoMatches reference = StereoFeatureExtractor().Match(frame.left, frame.right);
+  ASSERT_GE(m.matches.size(), reference.matches.size()) << "fewer points than the reference";
+  EXPECT_EQ(m.descriptors.rows, static_cast<int>(m.matches.size()));
+  EXPECT_EQ(m.right_keypoints, 0) << "no SIFT on the right image";
+  const double expected = calib.fx() * calib.baseline_m / 1.0;
+  std::vector<double> errors;
+  for (const StereoMatch& s : m.matches) errors.push_back(std::abs(s.disparity_px - expected));
+  EXPECT_LT(Median(errors), 0.05) << "median disparity error (px), expected d = " << expected;
+  const auto gross = std::count_if(errors.begin(), errors.end(), [](double e) { return e > 1.0; });
+  EXPECT_LE(gross, static_cast<long>(errors.size() / 100)) << gross << " of " << errors.size();
+}
+
+TEST(StereoFeatureExtractorFast, SearchesOnlyTheRowAndTheDisparityRange) {
+  const StereoCalibration calib = Bumblebee320();
+  const StereoFrame frame = RenderPlanePair(FrontoParallelAt1m(), calib);  // d ~ 30.7 px
+  const size_t all = StereoFeatureExtractor(Fast()).Match(frame.left, frame.right).matches.size();
+  // With the true disparity outside the range, no point has a disparity outside it and
+  // hardly any passes the checks (a stray peak of the texture's own: 2 and 3 of ~300
+  // when this was written).
+  StereoFeatureOptions near_only = Fast();
+  near_only.min_disparity_px = 35.0;
+  StereoFeatureOptions far_only = Fast();
+  far_only.max_disparity_px = 27.0;
+  for (const StereoFeatureOptions& o : {near_only, far_only}) {
+    const StereoMatches m = StereoFeatureExtractor(o).Match(frame.left, frame.right);
+    EXPECT_LE(m.matches.size(), all / 50);
+    for (const StereoMatch& s : m.matches) {
+      EXPECT_GE(s.disparity_px, o.min_disparity_px);
+      EXPECT_LE(s.disparity_px, o.max_disparity_px);
+    }
+  }
+  // Three rows off: the patches along the row no longer correlate.
+  const StereoFrame shifted = RenderPlanePair(FrontoParallelAt1m(), calib, 3.0);
+  EXPECT_LT(StereoFeatureExtractor(Fast()).Match(shifted.left, shifted.right).matches.size(),
+            all / 10);
+}
+
+TEST(StereoFeatureExtractorFast, SameOutputWithOneOrTwoThreads) {
+  const StereoCalibration calib = Bumblebee320();
+  const StereoFrame frame =
+      RenderPlanePair(TexturedPlane::Make(MakeTexture(800, 5), Eigen::Vector3d(0, 0, 1.1), 1.6, 0.3), calib);
+  const StereoFeatureExtractor extractor(Fast());
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const Measurement one = extractor.Extract(frame, calib);
+  cv::setNumThreads(2);
+  const Measurement two = extractor.Extract(frame, calib);
+  cv::setNumThreads(threads);
+  ASSERT_EQ(one.features.size(), two.features.size());
+  ASSERT_GT(one.features.size(), 0u);
+  for (size_t i = 0; i < one.features.size(); ++i) EXPECT_EQ(one.features[i].p_C, two.features[i].p_C);
+  EXPECT_EQ(cv::norm(one.descriptors, two.descriptors, cv::NORM_INF), 0.0);
+}
+
 TEST(StereoFeatureExtractor, AcceptsBgrImages) {
   const StereoCalibration calib = Bumblebee320();
   const StereoFrame grey = RenderPlanePair(FrontoParallelAt1m(), calib);
@@ -238,6 +302,17 @@ TEST(StereoFeatureOptions, ValidateNamesTheField) {
   StereoFeatureOptions s;
   s.disparity_sigma_px = 0.0;
   EXPECT_THROW(s.Validate(), std::invalid_argument);
+  StereoFeatureOptions f;
+  f.search_uniqueness = 0.0;
+  try {
+    f.Validate();
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("search_uniqueness"), std::string::npos) << e.what();
+  }
+  f = StereoFeatureOptions{};
+  f.search_half_window_px = 0;
+  EXPECT_THROW(f.Validate(), std::invalid_argument);
 }
 
 }  // namespace
