@@ -34,22 +34,34 @@ TexturedPlane FrontoParallelAt1m() {
   return TexturedPlane::Make(MakeTexture(700, 7), Eigen::Vector3d(0, 0, 1.0), 1.4, 0.0);
 }
 
+// Both detectors (StereoDetector): the fast one with at least as many matches, none of
+// them from SIFT on the right image.
 TEST(StereoFeatureExtractor, FrontoParallelPlaneGivesTheExactDisparity) {
   const StereoCalibration calib = Bumblebee320();
   const StereoFrame frame = RenderPlanePair(FrontoParallelAt1m(), calib);
-  const StereoFeatureExtractor extractor;
-  const StereoMatches m = extractor.Match(frame.left, frame.right);
-  ASSERT_GT(m.matches.size(), 100u) << "too few stereo matches on a feature-rich plane";
-  EXPECT_EQ(m.descriptors.rows, static_cast<int>(m.matches.size()));
-  EXPECT_EQ(m.descriptors.cols, 128);
-  const double expected = calib.fx() * calib.baseline_m / 1.0;
-  std::vector<double> errors;
-  for (const StereoMatch& s : m.matches) errors.push_back(std::abs(s.disparity_px - expected));
-  EXPECT_LT(Median(errors), 0.05) << "median disparity error (px), expected d = " << expected;
-  // Few gross errors: at most 2% of the matches off by more than a pixel (large blobs
-  // localise to a few pixels only; those are the ones that remain).
-  const auto gross = std::count_if(errors.begin(), errors.end(), [](double e) { return e > 1.0; });
-  EXPECT_LE(gross, static_cast<long>(errors.size() / 50)) << gross << " of " << errors.size();
+  size_t reference_matches = 0;
+  for (const StereoDetector detector : {StereoDetector::kReference, StereoDetector::kFast}) {
+    StereoFeatureOptions o;
+    o.detector = detector;
+    const StereoMatches m = StereoFeatureExtractor(o).Match(frame.left, frame.right);
+    ASSERT_GT(m.matches.size(), 100u) << "too few stereo matches on a feature-rich plane";
+    EXPECT_EQ(m.descriptors.rows, static_cast<int>(m.matches.size()));
+    EXPECT_EQ(m.descriptors.cols, 128);
+    if (detector == StereoDetector::kReference) {
+      reference_matches = m.matches.size();
+    } else {
+      EXPECT_GE(m.matches.size(), reference_matches) << "fast: fewer points than the reference";
+      EXPECT_EQ(m.right_keypoints, 0) << "fast: no SIFT on the right image";
+    }
+    const double expected = calib.fx() * calib.baseline_m / 1.0;
+    std::vector<double> errors;
+    for (const StereoMatch& s : m.matches) errors.push_back(std::abs(s.disparity_px - expected));
+    EXPECT_LT(Median(errors), 0.05) << "median disparity error (px), expected d = " << expected;
+    // Few gross errors: at most 2% of the matches off by more than a pixel (large blobs
+    // localise to a few pixels only; those are the ones that remain).
+    const auto gross = std::count_if(errors.begin(), errors.end(), [](double e) { return e > 1.0; });
+    EXPECT_LE(gross, static_cast<long>(errors.size() / 50)) << gross << " of " << errors.size();
+  }
 }
 
 TEST(StereoFeatureExtractor, SlantedPlanePointsLieOnThePlane) {
@@ -165,42 +177,30 @@ TEST(StereoFeatureExtractor, SameOutputWithOneOrTwoThreads) {
   const StereoCalibration calib = Bumblebee320();
   const StereoFrame frame =
       RenderPlanePair(TexturedPlane::Make(MakeTexture(800, 5), Eigen::Vector3d(0, 0, 1.1), 1.6, 0.3), calib);
-  const StereoFeatureExtractor extractor;
-  const int threads = cv::getNumThreads();
-  cv::setNumThreads(1);
-  const Measurement one = extractor.Extract(frame, calib);
-  cv::setNumThreads(2);
-  const Measurement two = extractor.Extract(frame, calib);
-  cv::setNumThreads(threads);
-  ASSERT_EQ(one.features.size(), two.features.size());
-  ASSERT_GT(one.features.size(), 0u);
-  for (size_t i = 0; i < one.features.size(); ++i) {
-    EXPECT_EQ(one.features[i].p_C, two.features[i].p_C) << "feature " << i;
-    EXPECT_EQ(one.features[i].uv, two.features[i].uv) << "feature " << i;
+  for (const StereoDetector detector : {StereoDetector::kReference, StereoDetector::kFast}) {
+    StereoFeatureOptions o;
+    o.detector = detector;
+    const StereoFeatureExtractor extractor(o);
+    const int threads = cv::getNumThreads();
+    cv::setNumThreads(1);
+    const Measurement one = extractor.Extract(frame, calib);
+    cv::setNumThreads(2);
+    const Measurement two = extractor.Extract(frame, calib);
+    cv::setNumThreads(threads);
+    ASSERT_EQ(one.features.size(), two.features.size());
+    ASSERT_GT(one.features.size(), 0u);
+    for (size_t i = 0; i < one.features.size(); ++i) {
+      EXPECT_EQ(one.features[i].p_C, two.features[i].p_C) << "feature " << i;
+      EXPECT_EQ(one.features[i].uv, two.features[i].uv) << "feature " << i;
+    }
+    EXPECT_EQ(cv::norm(one.descriptors, two.descriptors, cv::NORM_INF), 0.0);
   }
-  EXPECT_EQ(cv::norm(one.descriptors, two.descriptors, cv::NORM_INF), 0.0);
 }
 
 StereoFeatureOptions Fast() {
   StereoFeatureOptions o;
   o.detector = StereoDetector::kFast;
   return o;
-}
-
-TEST(StereoFeatureExtractorFast, FrontoParallelPlaneGivesTheExactDisparity) {
-  const StereoCalibration calib = Bumblebee320();
-  const StereoFrame frame = RenderPlanePair(FrontoParallelAt1m(), calib);
-  const StereoMatches m = StereoFeatureExtractor(Fast()).Match(frame.left, frame.right);
-  const StereoMatches reference = StereoFeatureExtractor().Match(frame.left, frame.right);
-  ASSERT_GE(m.matches.size(), reference.matches.size()) << "fewer points than the reference";
-  EXPECT_EQ(m.descriptors.rows, static_cast<int>(m.matches.size()));
-  EXPECT_EQ(m.right_keypoints, 0) << "no SIFT on the right image";
-  const double expected = calib.fx() * calib.baseline_m / 1.0;
-  std::vector<double> errors;
-  for (const StereoMatch& s : m.matches) errors.push_back(std::abs(s.disparity_px - expected));
-  EXPECT_LT(Median(errors), 0.05) << "median disparity error (px), expected d = " << expected;
-  const auto gross = std::count_if(errors.begin(), errors.end(), [](double e) { return e > 1.0; });
-  EXPECT_LE(gross, static_cast<long>(errors.size() / 100)) << gross << " of " << errors.size();
 }
 
 TEST(StereoFeatureExtractorFast, SearchesOnlyTheRowAndTheDisparityRange) {
@@ -226,23 +226,6 @@ TEST(StereoFeatureExtractorFast, SearchesOnlyTheRowAndTheDisparityRange) {
   const StereoFrame shifted = RenderPlanePair(FrontoParallelAt1m(), calib, 3.0);
   EXPECT_LT(StereoFeatureExtractor(Fast()).Match(shifted.left, shifted.right).matches.size(),
             all / 10);
-}
-
-TEST(StereoFeatureExtractorFast, SameOutputWithOneOrTwoThreads) {
-  const StereoCalibration calib = Bumblebee320();
-  const StereoFrame frame =
-      RenderPlanePair(TexturedPlane::Make(MakeTexture(800, 5), Eigen::Vector3d(0, 0, 1.1), 1.6, 0.3), calib);
-  const StereoFeatureExtractor extractor(Fast());
-  const int threads = cv::getNumThreads();
-  cv::setNumThreads(1);
-  const Measurement one = extractor.Extract(frame, calib);
-  cv::setNumThreads(2);
-  const Measurement two = extractor.Extract(frame, calib);
-  cv::setNumThreads(threads);
-  ASSERT_EQ(one.features.size(), two.features.size());
-  ASSERT_GT(one.features.size(), 0u);
-  for (size_t i = 0; i < one.features.size(); ++i) EXPECT_EQ(one.features[i].p_C, two.features[i].p_C);
-  EXPECT_EQ(cv::norm(one.descriptors, two.descriptors, cv::NORM_INF), 0.0);
 }
 
 TEST(StereoFeatureExtractor, AcceptsBgrImages) {

@@ -227,7 +227,6 @@ double RefineDisparity(const cv::Mat& grey_left_f, const cv::Mat& grey_right_f,
 // with the checks StereoDetector::kFast lists; nullopt when one fails.
 struct RowCorrelation {
   double disparity = 0.0;  // sub-pixel
-  int peak_shift = 0;      // whole-pixel disparity of the peak
 };
 
 // NCC of `patch` ((2h+1)^2, CV_32F) against every window of the row strip of `image_f`
@@ -315,7 +314,7 @@ std::optional<RowCorrelation> SearchRow(const cv::Mat& left_f, const cv::Mat& ri
   cv::getRectSubPix(right_f, patch_size, cv::Point2f(uv.x - static_cast<float>(d), uv.y), back_patch);
   const int back_lo = d_lo, back_hi = std::min(d_hi, static_cast<int>(left_f.cols - 1 - margin - (uv.x - d)));
   if (back_hi - back_lo < 2) return std::nullopt;
-  // Left windows at x = (u - d) + e for e = back_hi ... back_lo (mirror of the search).
+  // back[k] is the left window at x = (u - d) + back_lo + k (the search mirrored).
   const cv::Mat back = CorrelateAlongRow(left_f, back_patch, uv.x - static_cast<float>(d),
                                          uv.y, -back_hi, -back_lo);
   const int e = back_lo + ArgMax(back);  // x offset of the best left window from u - d
@@ -335,7 +334,7 @@ std::optional<RowCorrelation> SearchRow(const cv::Mat& left_f, const cv::Mat& ri
   const double denom = cm - 2.0 * c0 + cp;
   // Along k the disparity falls: d(k) = d_hi - k.
   const double offset = denom < 0 ? 0.5 * (cm - cp) / denom : 0.0;
-  return RowCorrelation{d - offset, d};
+  return RowCorrelation{d - offset};
 }
 
 // StereoDetector::kFast: SIFT on the left image, correlation along the rows of the right.
