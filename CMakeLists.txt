@@ -11,9 +11,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(NBV_WERROR "Treat compiler warnings in project targets as errors" OFF)
+option(NBV_PCH "Tests reuse one precompiled header (GoogleTest, Eigen, OpenCV core)" OFF)
+option(NBV_BUILD_BENCHMARKS "Build the Google Benchmarks under tests/bench (make bench)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(NbvTargets)
+include(NbvSanitizers)
 
 # Third-party dependencies, all from Debian 12 packages (.ci/debian-packages.txt).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

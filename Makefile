@@ -2,6 +2,8 @@
 #   make demo   install missing Debian packages, build Release, run the default experiment
 #   make test   the same set-up, then every ctest label (unit, render, integration, hw, browser)
 #   make bench  build and run the Google Benchmarks; JSON goes to build/bench/
+#   make test-sanitize  every ctest test again, built with AddressSanitizer and
+#               UndefinedBehaviorSanitizer in build-sanitize/ (no benchmarks); CI runs it
 
 BUILD      ?= build
 JOBS       ?= $(shell nproc)
@@ -9,7 +11,7 @@ NBV_WERROR ?= OFF
 PACKAGES   := $(shell sed -e 's/\#.*//' .ci/debian-packages.txt)
 NBV        := $(BUILD)/experiments/nbv
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test test-sanitize bench clean
 
 all: build
 
@@ -46,6 +48,19 @@ demo: build
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# The sanitizer tree (cmake/NbvSanitizers.cmake): any ASan/UBSan/LSan report fails its test.
+# Leaks inside uninstrumented Debian libraries are suppressed in tests/sanitizer/lsan.supp.
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_ENV   := ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_init_order=1:detect_stack_use_after_return=1 \
+                  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+                  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp:print_suppressions=0
+
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DNBV_WERROR=$(NBV_WERROR) \
+	      -DNBV_SANITIZE=address,undefined -DNBV_BUILD_BENCHMARKS=OFF -DNBV_PCH=ON
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
+
 bench: build
 	@mkdir -p $(BUILD)/bench
 	@set -e; for b in $(BUILD)/tests/bench/nbv_bench_*; do \
@@ -55,4 +70,4 @@ bench: build
 	done; echo "bench: results in $(BUILD)/bench/"
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD)

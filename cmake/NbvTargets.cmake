@@ -26,6 +26,9 @@ function(nbv_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  if(NBV_SANITIZE)  # instrumented code runs a few times slower; the limit is not a measurement
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * 3")
+  endif()
   if(NOT T_WORKING_DIRECTORY)
     set(T_WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endif()
@@ -36,8 +39,30 @@ function(nbv_add_test)
     NBV_BINARY_DIR="${CMAKE_BINARY_DIR}"
     NBV_EXE="$<TARGET_FILE:nbv>")
   nbv_target_warnings(${T_NAME})
+  nbv_test_precompiled_headers(${T_NAME})
   add_test(NAME ${T_NAME} COMMAND ${T_NAME} WORKING_DIRECTORY ${T_WORKING_DIRECTORY})
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+# nbv_test_precompiled_headers(<target>): with NBV_PCH ON, the test reuses one precompiled
+# header of GoogleTest/GoogleMock, Eigen and OpenCV core (the headers nearly every test parses;
+# ~6 s of a sanitized test's ~26 s compile). The PCH target has the tests' warning flags, so
+# gcc accepts it for every test (-Winvalid-pch makes a mismatch an error, not a silent miss).
+function(nbv_test_precompiled_headers target)
+  if(NOT NBV_PCH)
+    return()
+  endif()
+  if(NOT TARGET nbv_test_pch)
+    file(WRITE ${CMAKE_BINARY_DIR}/nbv_test_pch.cc "// The translation unit of the tests' PCH.\n")
+    add_library(nbv_test_pch OBJECT ${CMAKE_BINARY_DIR}/nbv_test_pch.cc)
+    target_link_libraries(nbv_test_pch PRIVATE GTest::gmock GTest::gtest Eigen3::Eigen opencv_core)
+    target_precompile_headers(nbv_test_pch PRIVATE <gmock/gmock.h> <gtest/gtest.h> <Eigen/Core>
+                              <Eigen/Geometry> <opencv2/core.hpp> <filesystem> <fstream> <random>
+                              <sstream> <string> <vector>)
+    nbv_target_warnings(nbv_test_pch)
+  endif()
+  target_precompile_headers(${target} REUSE_FROM nbv_test_pch)
+  target_compile_options(${target} PRIVATE -Winvalid-pch)
 endfunction()
 
 # nbv_add_benchmark(NAME <name> SOURCES <files...> LIBS <targets...>)

@@ -10,4 +10,6 @@ add_subdirectory(perception)
 add_subdirectory(sim)
 add_subdirectory(hw)
 add_subdirectory(experiments)
-add_subdirectory(bench)
+if(NBV_BUILD_BENCHMARKS)  # OFF in the sanitizer tree: benchmarks are not tests
+  add_subdirectory(bench)
+endif()
