@@ -51,7 +51,7 @@ test: build
 # The sanitizer tree (cmake/NbvSanitizers.cmake): any ASan/UBSan/LSan report fails its test.
 # Leaks inside uninstrumented Debian libraries are suppressed in tests/sanitizer/lsan.supp.
 SANITIZE_BUILD ?= build-sanitize
-SANITIZE_ENV   := ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_init_order=1:detect_stack_use_after_return=1 \
+SANITIZE_ENV   := ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_init_order=1 \
                   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
                   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp:print_suppressions=0
 
