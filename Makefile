@@ -50,7 +50,9 @@ test: build
 
 # The sanitizer tree (cmake/NbvSanitizers.cmake): any ASan/UBSan/LSan report fails its test.
 # Leaks inside uninstrumented Debian libraries are suppressed in tests/sanitizer/lsan.supp.
+# SANITIZE_CTEST_ARGS passes a selection to ctest (e.g. -R model_database); empty: every test.
 SANITIZE_BUILD ?= build-sanitize
+SANITIZE_CTEST_ARGS ?=
 SANITIZE_ENV   := ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_init_order=1 \
                   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
                   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp:print_suppressions=0
@@ -59,7 +61,7 @@ test-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DNBV_WERROR=$(NBV_WERROR) \
 	      -DNBV_SANITIZE=address,undefined -DNBV_BUILD_BENCHMARKS=OFF -DNBV_PCH=ON
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
-	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
+	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
 
 bench: build
 	@mkdir -p $(BUILD)/bench
