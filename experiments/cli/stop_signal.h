@@ -6,13 +6,16 @@
 #include <csignal>
 #include <cstring>
 
+#include "nbv/core/emergency_stop.h"
+
 namespace nbv::cli {
 
 /// While alive, SIGINT and SIGTERM set a flag instead of killing the process, so that a
 /// run stops its robot and leaves a flushed, valid run directory; signal() says which
 /// (the exit status is then 128 + signal: 130 for SIGINT, 143 for SIGTERM, as a shell
-/// reports a process killed by it). A second signal says on stderr that the final report
-/// is skipped, then kills.
+/// reports a process killed by it). A second signal runs the emergency stops (a robot base
+/// in use is commanded to stop: nbv/core/emergency_stop.h), says on stderr that the final
+/// report is skipped, then kills.
 class StopSignal {
  public:
   StopSignal() {
@@ -46,7 +49,8 @@ class StopSignal {
     int none = 0;
     Signal().compare_exchange_strong(none, signal);
     if (Flag().exchange(true)) {
-      // Only async-signal-safe calls here: write(2), signal, raise.
+      // Only async-signal-safe calls here: the emergency stops, write(2), signal, raise.
+      RunEmergencyStops();
       const char* message =
           "\nnbv: second signal: stopping now, without the final report (the run "
           "directory has every frame written so far)\n";

@@ -1,6 +1,7 @@
 #include "nbv/hw/er1_base.h"
 
 #include "nbv/core/action_space.h"
+#include "nbv/core/emergency_stop.h"
 
 #include <csignal>
 #include <cmath>
@@ -11,12 +12,17 @@ namespace {
 
 using SteadyClock = std::chrono::steady_clock;
 
-// SIGINT is process-wide: one Er1Base at a time owns the handler.
-std::atomic<bool> g_sigint{false};
-std::atomic<bool> g_sigint_owned{false};
+// Signals are process-wide: one Er1Base at a time owns the SIGINT and SIGTERM handlers.
+std::atomic<int> g_stop_signal{0};  // the signal received, 0 for none
+std::atomic<bool> g_signals_owned{false};
 struct sigaction g_previous_sigint {};
+struct sigaction g_previous_sigterm {};
 
-extern "C" void OnSigint(int) { g_sigint.store(true); }
+extern "C" void OnStopSignal(int signal) { g_stop_signal.store(signal); }
+
+const struct sigaction& PreviousAction(int signal) {
+  return signal == SIGTERM ? g_previous_sigterm : g_previous_sigint;
+}
 
 std::int64_t NowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -64,14 +70,18 @@ Er1Base::Er1Base(const Er1BaseOptions& options, const Clock* clock)
   odometry_.ring_angle_rad = options_.initial_ring_angle_rad;
   odometry_.stamp_s = clock_->Now();
   last_ticks_ = driver_.ReadTicks();
-  if (options_.handle_sigint && !g_sigint_owned.exchange(true)) {
-    g_sigint.store(false);
+  // Before our own SIGINT/SIGTERM handlers, so that a fatal-stop handler installed where
+  // they had the default action becomes the "previous" one re-raised after our stop.
+  InstallFatalStopHandlers();
+  if (options_.handle_stop_signals && !g_signals_owned.exchange(true)) {
+    g_stop_signal.store(0);
     struct sigaction action {};
-    action.sa_handler = OnSigint;
+    action.sa_handler = OnStopSignal;
     sigemptyset(&action.sa_mask);
     action.sa_flags = 0;
     sigaction(SIGINT, &action, &g_previous_sigint);
-    sigint_installed_ = true;
+    sigaction(SIGTERM, &action, &g_previous_sigterm);
+    signals_installed_ = true;
   }
   heartbeat_ns_ = NowNs();
   control_ = std::thread([this] { ControlLoop(); });
@@ -94,9 +104,10 @@ Er1Base::~Er1Base() {
   if (watchdog_.joinable()) watchdog_.join();
   // Shutting down always leaves the motors stopped (Player's Shutdown does the same).
   driver_.StopNoThrow();
-  if (sigint_installed_) {
+  if (signals_installed_) {
     sigaction(SIGINT, &g_previous_sigint, nullptr);
-    g_sigint_owned.store(false);
+    sigaction(SIGTERM, &g_previous_sigterm, nullptr);
+    g_signals_owned.store(false);
   }
 }
 
@@ -182,11 +193,11 @@ void Er1Base::WatchdogLoop() {
       if (quit_) return;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (sigint_installed_ && g_sigint.exchange(false)) {
-      EmergencyStop("interrupted by SIGINT");
-      if (options_.reraise_sigint) {
-        sigaction(SIGINT, &g_previous_sigint, nullptr);
-        std::raise(SIGINT);
+    if (const int signal = signals_installed_ ? g_stop_signal.exchange(0) : 0; signal != 0) {
+      EmergencyStop(signal == SIGTERM ? "interrupted by SIGTERM" : "interrupted by SIGINT");
+      if (options_.reraise_stop_signal) {
+        sigaction(signal, &PreviousAction(signal), nullptr);
+        std::raise(signal);
       }
       continue;
     }

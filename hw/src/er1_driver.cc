@@ -1,5 +1,10 @@
 #include "nbv/hw/er1_driver.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -29,6 +34,39 @@ void Er1Options::Validate() const {
 Er1Driver::Er1Driver(const Er1Options& options) : options_(options) {
   options_.Validate();
   port_ = std::make_unique<SerialPort>(options_.serial);
+  emergency_fd_.store(port_->fd());
+}
+
+std::array<std::uint8_t, 24> Er1Driver::EmergencyStopBytes() {
+  std::array<std::uint8_t, 24> bytes{};
+  std::size_t n = 0;
+  for (std::uint8_t axis : {kEr1LeftAxis, kEr1RightAxis}) {
+    for (const Er1Command& c : {Er1Command{axis, Er1Opcode::kSetVel, 0},
+                                Er1Command{axis, Er1Opcode::kUpdate, 0}}) {
+      for (std::uint8_t b : EncodeEr1Command(c)) bytes.at(n++) = b;
+    }
+  }
+  if (n != bytes.size()) throw std::logic_error("ER-1 emergency stop: packet size changed");
+  return bytes;
+}
+
+// Runs inside signal handlers: lock-free atomics and write(2) only.
+void Er1Driver::EmergencyStopAction(void* driver) noexcept {
+  auto* self = static_cast<Er1Driver*>(driver);
+  self->inhibited_.store(true);
+  const int fd = self->emergency_fd_.load();
+  if (fd < 0) return;
+  const std::uint8_t* data = self->emergency_bytes_.data();
+  std::size_t left = self->emergency_bytes_.size();
+  for (int attempt = 0; left > 0 && attempt < 1000; ++attempt) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n > 0) {
+      data += n;
+      left -= static_cast<std::size_t>(n);
+    } else if (n < 0 && errno != EAGAIN && errno != EINTR) {
+      return;  // hung up: nothing can carry the stop
+    }
+  }
 }
 
 int Er1Driver::dtr_failures() const {
@@ -41,12 +79,35 @@ Er1Reply Er1Driver::Transact(const Er1Command& command) {
   return TransactLocked(command);
 }
 
+double Er1Driver::reply_timeout_now_s() const {
+  std::lock_guard lock(mutex_);
+  return ReplyTimeoutLocked();
+}
+
+double Er1Driver::ReplyTimeoutLocked() const {
+  return round_trip_count_ < kMinRoundTrips ? options_.reply_timeout_s : adaptive_timeout_s_;
+}
+
+void Er1Driver::RecordRoundTripLocked(double seconds) {
+  round_trips_s_[round_trip_count_ % kRoundTrips] = seconds;
+  ++round_trip_count_;
+  const std::size_t n = std::min(round_trip_count_, kRoundTrips);
+  std::array<double, kRoundTrips> sorted = round_trips_s_;
+  const auto q = sorted.begin() + static_cast<std::ptrdiff_t>((n - 1) * 99 / 100);
+  std::nth_element(sorted.begin(), q, sorted.begin() + static_cast<std::ptrdiff_t>(n));
+  adaptive_timeout_s_ =
+      std::min(options_.reply_timeout_s,
+               std::max(options_.reply_timeout_floor_s, options_.reply_timeout_rtt_factor * *q));
+}
+
 Er1Reply Er1Driver::TransactLocked(const Er1Command& command, double timeout_s) {
-  if (timeout_s < 0) timeout_s = options_.reply_timeout_s;
+  const bool measured = timeout_s < 0;  // hurried stop commands are not round-trip samples
+  if (timeout_s < 0) timeout_s = ReplyTimeoutLocked();
   const std::vector<std::uint8_t> packet = EncodeEr1Command(command);
   const std::string where = "ER-1 on '" + options_.serial.path + "', " + command.ToString();
   try {
     port_->DiscardInput();
+    const auto sent = std::chrono::steady_clock::now();
     port_->Write(packet);
     const int expected = Er1ReplyBytes(command.opcode);
     const std::vector<std::uint8_t> reply =
@@ -56,7 +117,12 @@ Er1Reply Er1Driver::TransactLocked(const Er1Command& command, double timeout_s) 
       os << where << ": no reply within " << timeout_s * 1e3 << " ms";
       throw Er1Error(Er1Fault::kTimeout, os.str());
     }
-    return DecodeEr1Reply(command.opcode, reply);
+    Er1Reply decoded = DecodeEr1Reply(command.opcode, reply);
+    if (measured) {
+      RecordRoundTripLocked(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count());
+    }
+    return decoded;
   } catch (const Er1Error& e) {
     if (std::string(e.what()).rfind("ER-1 on", 0) == 0) throw;
     throw Er1Error(e.fault(), where + ": " + e.what());
@@ -185,7 +251,9 @@ Er1Ticks Er1Driver::ReadTicks() {
 
 void Er1Driver::Reconnect() {
   std::lock_guard lock(mutex_);
+  emergency_fd_.store(-1);  // never write the stop to whatever reuses the old number
   port_->Reopen();
+  emergency_fd_.store(port_->fd());
 }
 
 }  // namespace nbv::hw

@@ -25,3 +25,14 @@ set_tests_properties(hw_paper_box4_test PROPERTIES FIXTURES_REQUIRED box4_databa
 nbv_add_test(NAME ring_training_test SOURCES ring_training_test.cc
              LIBS nbv::experiments nbv::sim nbv::hw nbv::hw_testing nbv_test_common LABELS hw integration
              TIMEOUT 600)
+# Every way of dying stops the motors: er1_die_helper drives an Er1Base against the emulator
+# in a child process and dies (NBV_DEMAND, std::terminate, SIGHUP, SIGABRT, SIGQUIT, SIGTERM,
+# a second SIGINT); the test asserts the emulator saw the stop within 100 ms.
+add_executable(er1_die_helper er1_die_helper.cc)
+target_link_libraries(er1_die_helper PRIVATE nbv::hw)
+target_include_directories(er1_die_helper PRIVATE ${NBV_SOURCE_DIR}/experiments/cli)
+nbv_target_warnings(er1_die_helper)
+nbv_add_test(NAME er1_fatal_stop_test SOURCES er1_fatal_stop_test.cc LIBS nbv::hw nbv::hw_testing
+             LABELS hw TIMEOUT 120)
+target_compile_definitions(er1_fatal_stop_test PRIVATE NBV_ER1_DIE_HELPER="$<TARGET_FILE:er1_die_helper>")
+add_dependencies(er1_fatal_stop_test er1_die_helper)

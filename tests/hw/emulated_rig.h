@@ -41,7 +41,7 @@ struct EmulatedRig {
     options.base.follower.ring_radius_m = radius_m;
     options.base.initial_ring_angle_rad = ring_angle_rad;
     options.base.er1.reply_timeout_s = 0.6;
-    options.base.handle_sigint = false;
+    options.base.handle_stop_signals = false;
     options.camera.calibration_path = Calibration320Path();
     hw::Er1EmulatorOptions emulated;
     emulated.initial_X_WB = RingBasePose(ring_angle_rad, radius_m);

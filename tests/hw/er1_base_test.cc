@@ -23,7 +23,7 @@ Er1BaseOptions TestOptions(const Er1Emulator& emulator) {
   o.er1.serial.path = emulator.port_path();
   o.er1.reply_timeout_s = 0.6;  // generous: test machines are loaded
   o.follower.ring_radius_m = 1.0;
-  o.handle_sigint = false;
+  o.handle_stop_signals = false;
   return o;
 }
 
@@ -136,14 +136,24 @@ TEST_P(Er1Watchdog, FaultIsReportedAndMotorsStopInTime) {
 
   ASSERT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 3.0)) << "motors still running";
   const auto stopped = *emulator.stopped_at();
+  // The fault happens when the emulator first applies it to a byte on the wire (the next
+  // exchange after the request: up to a control period later).
+  ASSERT_TRUE(emulator.fault_applied_at().has_value());
+  const auto happened = *emulator.fault_applied_at();
   const double detect_s = Seconds(fault.detected - injected);
   const double latency_s = Seconds(stopped - fault.detected);
+  const double fault_to_stopped_s = Seconds(stopped - happened);
   std::cout << "[ latency ] " << GetParam().name << ": detected after " << detect_s * 1e3
-            << " ms, motors stopped " << latency_s * 1e3 << " ms after detection ("
+            << " ms, motors stopped " << latency_s * 1e3 << " ms after detection, "
+            << fault_to_stopped_s * 1e3 << " ms after the fault hit the wire ("
             << fault.message << ")\n";
   RecordProperty("stop_latency_ms", std::to_string(latency_s * 1e3));
+  RecordProperty("fault_to_stopped_ms", std::to_string(fault_to_stopped_s * 1e3));
   if (GetParam().device_away_s == 0.0) {
     EXPECT_LT(latency_s, kStopDeadlineS);
+    // The link still carries a stop: the adaptive reply timeout (max(30 ms, 4 x p99 round
+    // trip)) notices the fault, so the motors stop within the bound of the fault itself.
+    EXPECT_LT(fault_to_stopped_s, kStopDeadlineS);
   } else {
     // The device could not hear anything meanwhile: stopped within the deadline of its return.
     EXPECT_LT(Seconds(stopped - injected), GetParam().device_away_s + kStopDeadlineS + 0.1);
@@ -163,8 +173,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Er1Watchdog, SigintStopsTheMotorsWithinTheDeadline) {
   Er1Emulator emulator;
   Er1BaseOptions options = TestOptions(emulator);
-  options.handle_sigint = true;
-  options.reraise_sigint = false;  // the test process must survive
+  options.handle_stop_signals = true;
+  options.reraise_stop_signal = false;  // the test process must survive
   Er1Base base(options);
   base.Execute(LongAction());
   ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 1.0));

@@ -1,9 +1,12 @@
 // The ER-1 driver against the emulated Robot Control Module on a pseudo-terminal.
 #include "nbv/hw/er1_driver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -43,6 +46,8 @@ TEST(Er1Options, DefaultsArePlayersAndValidateNamesTheBadField) {
   EXPECT_DOUBLE_EQ(o.metres_per_tick, 5.8351e-6);
   EXPECT_DOUBLE_EQ(o.axle_length_m, 0.38);
   EXPECT_DOUBLE_EQ(o.reply_timeout_s, 0.1);
+  EXPECT_DOUBLE_EQ(o.reply_timeout_floor_s, 0.03);
+  EXPECT_DOUBLE_EQ(o.reply_timeout_rtt_factor, 4.0);
   EXPECT_EQ(o.serial.baud, 230400);
   EXPECT_EQ(o.left_sign, -1);
   EXPECT_EQ(o.right_sign, 1);
@@ -273,6 +278,61 @@ INSTANTIATE_TEST_SUITE_P(
                     std::this_thread::sleep_for(std::chrono::milliseconds(10));
                   }}),
     [](const ::testing::TestParamInfo<FaultCase>& p) { return p.param.name; });
+
+// The adaptive reply timeout: the configured bound until 32 round trips were measured, then
+// max(floor, 4 x p99 round trip), so a lost command byte is a fault in tens of ms.
+TEST(Er1DriverReplyTimeout, AdaptsToTheMeasuredRoundTripWithinFloorAndBound) {
+  Er1Emulator emulator;
+  const Er1Options options = TestOptions(emulator);  // bound 0.6 s, floor 30 ms
+  Er1Driver driver(options);
+  EXPECT_DOUBLE_EQ(driver.reply_timeout_now_s(), 0.6);
+  for (int i = 0; i < 31; ++i) driver.Transact({0, Er1Opcode::kGetCmdPos, 0});
+  EXPECT_DOUBLE_EQ(driver.reply_timeout_now_s(), 0.6) << "adapted before 32 round trips";
+  std::vector<double> rtt;
+  for (int i = 0; i < 256; ++i) {
+    const auto t0 = steady_clock::now();
+    driver.Transact({0, Er1Opcode::kGetCmdPos, 0});
+    rtt.push_back(std::chrono::duration<double>(steady_clock::now() - t0).count());
+  }
+  // The window now holds exactly these 256 (measured here around each call: a little
+  // more than the driver's own write-to-reply time), so 4 x their p99 bounds it above.
+  std::sort(rtt.begin(), rtt.end());
+  const double p99 = rtt[(rtt.size() - 1) * 99 / 100];
+  const double now = driver.reply_timeout_now_s();
+  std::cout << "[ timeout ] adaptive " << now * 1e3 << " ms, p99 round trip " << p99 * 1e3
+            << " ms\n";
+  EXPECT_GE(now, options.reply_timeout_floor_s);
+  EXPECT_LE(now, std::max(options.reply_timeout_floor_s, 4 * p99) + 1e-9);
+  EXPECT_LT(now, options.reply_timeout_s);
+
+  // A lost command byte: the RCM never replies; noticed after the adaptive timeout.
+  emulator.DropCommandBytes(1);
+  const auto t0 = steady_clock::now();
+  EXPECT_THROW(driver.Transact({0, Er1Opcode::kGetCmdPos, 0}), Er1Error);
+  const double detect_s = std::chrono::duration<double>(steady_clock::now() - t0).count();
+  std::cout << "[ timeout ] lost command byte noticed after " << detect_s * 1e3 << " ms\n";
+  EXPECT_LT(detect_s, 0.1);
+  EXPECT_GE(detect_s, now - 0.002);
+}
+
+TEST(Er1DriverReplyTimeout, ASlowLinkRaisesTheTimeoutInsteadOfFaulting) {
+  Er1EmulatorOptions slow;
+  slow.reply_delay_s = 0.015;  // every reply 15 ms late: 4 x 15 ms > the 30 ms floor
+  Er1Emulator emulator(slow);
+  Er1Driver driver(TestOptions(emulator));
+  for (int i = 0; i < 40; ++i) ASSERT_NO_THROW(driver.Transact({0, Er1Opcode::kGetCmdPos, 0}));
+  EXPECT_GE(driver.reply_timeout_now_s(), 4 * 0.015);
+  EXPECT_LE(driver.reply_timeout_now_s(), 0.6);
+}
+
+TEST(Er1DriverReplyTimeout, AFloorAtTheBoundKeepsTheFixedTimeout) {
+  Er1Emulator emulator;
+  Er1Options options = TestOptions(emulator);
+  options.reply_timeout_floor_s = options.reply_timeout_s;
+  Er1Driver driver(options);
+  for (int i = 0; i < 40; ++i) driver.Transact({0, Er1Opcode::kGetCmdPos, 0});
+  EXPECT_DOUBLE_EQ(driver.reply_timeout_now_s(), options.reply_timeout_s);
+}
 
 }  // namespace
 }  // namespace nbv::hw

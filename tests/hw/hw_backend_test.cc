@@ -22,7 +22,7 @@ HwBackendOptions TestOptions(const Er1Emulator& emulator) {
   HwBackendOptions o;
   o.base.er1.serial.path = emulator.port_path();
   o.base.er1.reply_timeout_s = 0.6;  // generous: test machines are loaded
-  o.base.handle_sigint = false;
+  o.base.handle_stop_signals = false;
   o.camera.calibration_path = kCalibration;
   return o;
 }

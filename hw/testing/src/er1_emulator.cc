@@ -121,6 +121,11 @@ int Er1Emulator::rejected_packets() const {
   return rejected_;
 }
 
+std::optional<Clock::time_point> Er1Emulator::fault_applied_at() const {
+  std::lock_guard lock(mutex_);
+  return fault_applied_at_;
+}
+
 void Er1Emulator::DropReplyBytes(int count) {
   std::lock_guard lock(mutex_);
   drop_bytes_ += count;
@@ -138,7 +143,8 @@ void Er1Emulator::CorruptReplies(int count) {
 
 void Er1Emulator::Stall(double seconds) {
   std::lock_guard lock(mutex_);
-  stall_until_ = Clock::now() + Seconds(seconds);
+  fault_applied_at_ = Clock::now();
+  stall_until_ = *fault_applied_at_ + Seconds(seconds);
 }
 
 void Er1Emulator::Disconnect(double replug_after_s) {
@@ -210,14 +216,21 @@ std::vector<std::uint8_t> Er1Emulator::Handle(const Er1Command& command) {
 }
 
 void Er1Emulator::SendReply(std::vector<std::uint8_t> reply) {
+  if (options_.reply_delay_s > 0) {
+    mutex_.unlock();  // called with the lock held (Run); the delay must not block readers
+    std::this_thread::sleep_for(Seconds(options_.reply_delay_s));
+    mutex_.lock();
+  }
   if (corrupt_replies_ > 0) {
     reply[1] ^= 0x5A;
     --corrupt_replies_;
+    fault_applied_at_ = Clock::now();
   }
   if (drop_bytes_ > 0) {
     const int n = std::min<int>(drop_bytes_, static_cast<int>(reply.size()));
     reply.resize(reply.size() - static_cast<std::size_t>(n));
     drop_bytes_ -= n;
+    fault_applied_at_ = Clock::now();
   }
   std::size_t written = 0;
   while (written < reply.size()) {
@@ -242,6 +255,7 @@ void Er1Emulator::Run() {
       std::lock_guard lock(mutex_);
       if (disconnect_requested_) {
         disconnect_requested_ = false;
+        fault_applied_at_ = now;
         ClosePty();
         ::unlink(link_path_.c_str());
         buffer.clear();
@@ -279,6 +293,7 @@ void Er1Emulator::Run() {
     while (drop_command_bytes_ > 0 && !buffer.empty()) {
       buffer.erase(buffer.begin());
       --drop_command_bytes_;
+      fault_applied_at_ = now;
     }
     // Parse every complete packet; resynchronise byte by byte on garbage.
     while (buffer.size() >= 4) {

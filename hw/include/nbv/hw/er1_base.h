@@ -25,11 +25,12 @@ struct Er1BaseOptions {
   /// The watchdog's bound: after a fault, timeout, exception or SIGINT the stop command
   /// must have gone out within this (s). The watchdog thread checks 200 times a second.
   double stop_deadline_s = 0.1;
-  /// Install a SIGINT handler that stops the motors (one Er1Base at a time).
-  bool handle_sigint = true;
-  /// After stopping on SIGINT, restore the previous handler and re-raise SIGINT so the
-  /// program ends as the user asked. Tests turn this off.
-  bool reraise_sigint = true;
+  /// Install SIGINT and SIGTERM handlers that stop the motors (one Er1Base at a time).
+  bool handle_stop_signals = true;
+  /// After stopping on SIGINT / SIGTERM, restore that signal's previous handler and
+  /// re-raise it, so the program ends as the user asked (the CLI's StopSignal: a graceful
+  /// stop, exit 130 / 143). Tests turn this off.
+  bool reraise_stop_signal = true;
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;
@@ -49,6 +50,12 @@ struct Er1FaultRecord {
 /// SIGINT, a stalled control loop or destruction commands the motors to stop at once;
 /// a fault is sticky: later Execute() calls throw its message. After a hang-up the
 /// watchdog keeps reopening the port and re-sending the stop until it goes through.
+/// Constructing one installs the process's fatal stop handlers (InstallFatalStopHandlers,
+/// nbv/core/emergency_stop.h) and its driver registers the emergency stop, so a failed
+/// NBV_DEMAND, std::terminate or a fatal signal (SIGABRT, SIGHUP, SIGSEGV, ...) commands
+/// the motors to stop before the process dies. SIGKILL cannot be caught, and the RCM's
+/// protocol has no command timeout to set (shared/reference/hardware.md): a killed process
+/// leaves the motors at their last velocity.
 class Er1Base final : public MobileBase {
  public:
   /// Opens the port and initialises the controller (Player's init). `clock` stamps
@@ -97,7 +104,7 @@ class Er1Base final : public MobileBase {
 
   std::atomic<std::int64_t> heartbeat_ns_{0};
   std::atomic<bool> fault_flag_{false};
-  bool sigint_installed_ = false;
+  bool signals_installed_ = false;
   std::thread control_;
   std::thread watchdog_;
 };

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -7,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "nbv/core/emergency_stop.h"
 #include "nbv/core/name_value.h"
 #include "nbv/hw/er1_protocol.h"
 #include "nbv/hw/serial_port.h"
@@ -23,7 +25,16 @@ struct Er1Options {
   double max_wheel_speed_mps = 0.5;    ///< commands are scaled down to this (m/s)
   int left_sign = -1;                  ///< axis 0 direction (Player: -1, the left motor is mirrored)
   int right_sign = 1;                  ///< axis 1 direction
-  double reply_timeout_s = 0.1;        ///< a reply not complete after this is a fault (s)
+  /// A reply not complete after this is a fault (s): the upper bound of the adaptive
+  /// timeout below, and the timeout until enough round trips were measured.
+  double reply_timeout_s = 0.1;
+  /// Adaptive reply timeout: once 32 exchanges succeeded, a reply is awaited
+  /// min(reply_timeout_s, max(reply_timeout_floor_s, reply_timeout_rtt_factor x the 99th
+  /// percentile of the last 256 measured round trips)), so a dropped byte or a stalled
+  /// controller is noticed in tens of ms, not after the generous fixed bound. A floor equal
+  /// to reply_timeout_s turns adaptation off.
+  double reply_timeout_floor_s = 0.03;
+  double reply_timeout_rtt_factor = 4.0;
   bool read_position_twice = true;     ///< Player discards the first position reply
   bool use_actual_position = false;    ///< GETACTUALPOS instead of Player's GETCMDPOS
   std::int32_t motor_command = 0x6590; ///< SETMOTORCMD when starting to drive (Player)
@@ -40,6 +51,8 @@ struct Er1Options {
     a->Visit(NBV_NVP(left_sign), Bounds{-1, 1});
     a->Visit(NBV_NVP(right_sign), Bounds{-1, 1});
     a->Visit(NBV_NVP(reply_timeout_s), Bounds{1e-3, 5.0});
+    a->Visit(NBV_NVP(reply_timeout_floor_s), Bounds{1e-3, 5.0});
+    a->Visit(NBV_NVP(reply_timeout_rtt_factor), Bounds{1.0, 100.0});
     a->Visit(NBV_NVP(read_position_twice));
     a->Visit(NBV_NVP(use_actual_position));
     a->Visit(NBV_NVP(motor_command), Bounds{0, 0xFFFF});
@@ -62,6 +75,12 @@ struct Er1Ticks {
 /// throws Er1Error naming the port and command on a timeout, short reply, bad checksum
 /// or hang-up. Before each command stale input is discarded, so a late or partial reply
 /// never shifts later replies.
+///
+/// While a driver lives it is registered with the process-wide emergency stop
+/// (nbv/core/emergency_stop.h): when the process dies (failed NBV_DEMAND, std::terminate,
+/// a fatal signal once InstallFatalStopHandlers ran) the action latches InhibitMotion and
+/// writes the pre-encoded SETVEL 0 + UPDATE of both axes to the port with one write(2),
+/// without the driver's lock and without waiting for replies.
 class Er1Driver {
  public:
   /// Opens the port (std::runtime_error naming it when it cannot be opened).
@@ -99,15 +118,33 @@ class Er1Driver {
   std::int32_t VelocityUnits(double speed_mps, int axis_sign) const;
   const Er1Options& options() const { return options_; }
   int dtr_failures() const;
+  /// The reply timeout the next exchange will use (s): reply_timeout_s until 32 round
+  /// trips were measured, then the adaptive one (Er1Options::reply_timeout_floor_s).
+  double reply_timeout_now_s() const;
+  /// The bytes the emergency stop writes: SETVEL 0, UPDATE on the left axis, then on the
+  /// right (4 packets, 24 bytes).
+  static std::array<std::uint8_t, 24> EmergencyStopBytes();
 
  private:
+  static void EmergencyStopAction(void* driver) noexcept;
+
   Er1Reply TransactLocked(const Er1Command& command, double timeout_s = -1.0);
+  double ReplyTimeoutLocked() const;
+  void RecordRoundTripLocked(double seconds);
 
   Er1Options options_;
   mutable std::mutex mutex_;
   std::unique_ptr<SerialPort> port_;
   bool stopped_ = true;
   std::atomic<bool> inhibited_{false};
+  static constexpr std::size_t kRoundTrips = 256;  // window of the round-trip quantile
+  static constexpr std::size_t kMinRoundTrips = 32;
+  std::array<double, kRoundTrips> round_trips_s_{};
+  std::size_t round_trip_count_ = 0;  // total measured (the window holds the last 256)
+  double adaptive_timeout_s_ = 0.0;   // recomputed after each measured round trip
+  const std::array<std::uint8_t, 24> emergency_bytes_ = EmergencyStopBytes();
+  std::atomic<int> emergency_fd_{-1};  // the port's fd, -1 while it is being reopened
+  EmergencyStopRegistration emergency_{&EmergencyStopAction, this};  // last: unregistered first
 };
 
 }  // namespace nbv::hw

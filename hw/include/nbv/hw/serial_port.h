@@ -55,6 +55,8 @@ class SerialPort {
   /// Number of DTR toggles whose ioctl failed (ENOTTY on a pty), for diagnostics.
   int dtr_failures() const { return dtr_failures_; }
   const std::string& path() const { return options_.path; }
+  /// The open descriptor (-1 while closed), for the emergency stop's write(2).
+  int fd() const { return fd_; }
 
  private:
   void Open();

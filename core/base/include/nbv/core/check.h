@@ -10,7 +10,9 @@ namespace nbv::internal {
 }  // namespace nbv::internal
 
 /// Always-on invariant check (a broken invariant is a bug, not bad input): prints the
-/// condition, location and message to stderr and aborts. Bad input throws instead.
+/// condition, location and message to stderr and aborts, after running the emergency stops
+/// (emergency_stop.h: a robot base in use is commanded to stop first). Bad input throws
+/// instead.
 #define NBV_DEMAND(condition, message)                                             \
   do {                                                                             \
     if (!(condition)) {                                                            \

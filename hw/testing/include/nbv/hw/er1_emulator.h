@@ -23,6 +23,9 @@ struct Er1EmulatorOptions {
   std::int32_t version_word = 0x00020105;  ///< GETVERSION reply
   /// A partial command older than this is discarded (the PMD chip's packet timeout), s.
   double inter_byte_timeout_s = 0.02;
+  /// Each reply is sent this long after its command was parsed (a slow link or USB
+  /// adapter latency), s.
+  double reply_delay_s = 0.0;
   /// RESET zeroes the positions (PMD power-up state), as a real Navigator does.
   bool reset_clears_position = true;
   /// The emulated robot's geometry, for its true planar pose (the ground truth a test
@@ -81,6 +84,10 @@ class Er1Emulator {
   std::vector<LoggedCommand> log() const;
   /// Command packets rejected for a bad checksum or framing.
   int rejected_packets() const;
+  /// When an injected fault last took effect on the wire (a reply byte dropped, a reply
+  /// corrupted, a command byte lost, a stall or hang-up begun), if one did: the moment the
+  /// fault happens, as opposed to when it was requested.
+  std::optional<std::chrono::steady_clock::time_point> fault_applied_at() const;
 
   // Fault injection.
   /// Drops the last `count` bytes of the next replies (a reply comes back short).
@@ -117,6 +124,7 @@ class Er1Emulator {
   mutable std::chrono::steady_clock::time_point last_integration_;
   mutable Eigen::Vector3d pose_xy_yaw_ = Eigen::Vector3d::Zero();
   std::optional<std::chrono::steady_clock::time_point> stopped_at_;
+  std::optional<std::chrono::steady_clock::time_point> fault_applied_at_;
   std::vector<LoggedCommand> log_;
   int rejected_ = 0;
   int drop_bytes_ = 0;
