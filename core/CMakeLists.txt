@@ -3,7 +3,8 @@
 # A layer depends only on the layers below it and on Eigen and OpenCV (no Bullet, GL,
 # assimp, dc1394 or yaml-cpp anywhere in core):
 #
-#   base        checks, pose algebra (Pose6, plus/minus), option field lists, LookAt
+#   base        checks, the emergency stop, pose algebra (Pose6, plus/minus), option field
+#               lists, LookAt
 #   perception  stereo frames, calibration, camera interface, stereo SIFT front end (D_k)
 #   database    model sets, view tables, the model database and its feature identities,
 #               descriptor matching

@@ -35,6 +35,7 @@ Er1Driver::Er1Driver(const Er1Options& options) : options_(options) {
   options_.Validate();
   port_ = std::make_unique<SerialPort>(options_.serial);
   emergency_fd_.store(port_->fd());
+  if (options_.stop_guardian) guardian_ = std::make_unique<StopGuardian>(port_->fd(), emergency_bytes_);
 }
 
 std::array<std::uint8_t, 24> Er1Driver::EmergencyStopBytes() {
@@ -252,8 +253,10 @@ Er1Ticks Er1Driver::ReadTicks() {
 void Er1Driver::Reconnect() {
   std::lock_guard lock(mutex_);
   emergency_fd_.store(-1);  // never write the stop to whatever reuses the old number
+  guardian_.reset();
   port_->Reopen();
   emergency_fd_.store(port_->fd());
+  if (options_.stop_guardian) guardian_ = std::make_unique<StopGuardian>(port_->fd(), emergency_bytes_);
 }
 
 }  // namespace nbv::hw

@@ -1,12 +1,14 @@
 // A process that drives a real Er1Base against an emulated ER-1 and then dies a given way,
 // for er1_fatal_stop_test (each way of dying must still stop the motors).
 //
-//   er1_die_helper PORT MODE
+//   er1_die_helper PORT MODE [guardian]
 //
+// Without "guardian" the driver runs no StopGuardian child, so the in-process handlers
+// alone must stop the motors.
 // It starts a long ring action, prints "driving" on stdout once the base is moving, then:
 //   demand     reads one byte on stdin, then fails an NBV_DEMAND (abort)
 //   terminate  reads one byte on stdin, then throws from a thread (std::terminate)
-//   signal     waits to be killed by a signal (SIGHUP, SIGABRT, ...)
+//   signal     waits to be killed by a signal (SIGHUP, SIGABRT, SIGKILL, ...)
 //   sigterm    as `nbv run`: StopSignal, on the flag waits 0.5 s (a frame in progress: the
 //              stop must come from the base's own handler), then stops the base and exits
 //              with StopSignal's status (143)
@@ -28,8 +30,9 @@
 #include "stop_signal.h"
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::cerr << "usage: er1_die_helper PORT demand|terminate|signal|sigterm|second-sigint\n";
+  if (argc < 3 || argc > 4 || (argc == 4 && std::string(argv[3]) != "guardian")) {
+    std::cerr << "usage: er1_die_helper PORT demand|terminate|signal|sigterm|second-sigint "
+                 "[guardian]\n";
     return 2;
   }
   const std::string mode = argv[2];
@@ -40,6 +43,7 @@ int main(int argc, char** argv) {
   nbv::hw::Er1BaseOptions options;
   options.er1.serial.path = argv[1];
   options.er1.reply_timeout_s = 0.6;
+  options.er1.stop_guardian = argc == 4;
   options.follower.ring_radius_m = 1.0;
   options.handle_stop_signals = mode != "second-sigint";
   nbv::hw::Er1Base base(options);

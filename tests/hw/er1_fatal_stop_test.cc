@@ -40,15 +40,16 @@ bool WaitFor(const std::function<bool()>& condition, double timeout_s) {
 // The helper as a child process with a pipe to its stdin.
 class Child {
  public:
-  Child(const std::string& port, const std::string& mode) {
+  Child(const std::string& port, const std::string& mode, bool guardian = false) {
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
     std::string exe = NBV_ER1_DIE_HELPER;
+    std::string guardian_arg = "guardian";
     char* argv[] = {exe.data(), const_cast<char*>(port.c_str()), const_cast<char*>(mode.c_str()),
-                    nullptr};
+                    guardian ? guardian_arg.data() : nullptr, nullptr};
     const int rc = posix_spawn(&pid_, exe.c_str(), &actions, nullptr, argv, environ);
     posix_spawn_file_actions_destroy(&actions);
     ::close(fds[0]);
@@ -158,6 +159,38 @@ TEST(Er1FatalStop, SecondSigintAloneStopsTheMotors) {
   const int status = child.Wait(10.0);
   ASSERT_NE(status, -1);
   DiedOf(SIGINT, status);
+}
+
+// SIGKILL cannot be caught and the RCM has no command timeout: only the StopGuardian child
+// (Er1Options::stop_guardian, on by default) can stop the motors, and it does.
+TEST(Er1FatalStop, SigkillIsStoppedByTheGuardianProcess) {
+  Er1Emulator emulator;
+  Child child(emulator.port_path(), "signal", /*guardian=*/true);
+  ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 10.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  const auto killed = steady_clock::now();
+  child.Signal(SIGKILL);
+  ASSERT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 3.0))
+      << "SIGKILL left the motors running";
+  const double latency_s = std::chrono::duration<double>(*emulator.stopped_at() - killed).count();
+  std::cout << "[ latency ] SIGKILL (guardian): motors stopped " << latency_s * 1e3
+            << " ms after kill()\n";
+  EXPECT_LT(latency_s, kStopDeadlineS);
+  const int status = child.Wait(10.0);
+  ASSERT_NE(status, -1);
+  DiedOf(SIGKILL, status);
+}
+
+// Without the guardian nothing stops a killed process's motors (why it exists; and the
+// emulator, like the RCM, has no command timeout that would hide a missing stop above).
+TEST(Er1FatalStop, SigkillWithoutTheGuardianLeavesTheMotorsRunning) {
+  Er1Emulator emulator;
+  Child child(emulator.port_path(), "signal");
+  ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 10.0));
+  child.Signal(SIGKILL);
+  ASSERT_NE(child.Wait(10.0), -1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(emulator.motors_stopped());
 }
 
 // The action the handlers run is exactly SETVEL 0 + UPDATE per axis, all checksums valid.

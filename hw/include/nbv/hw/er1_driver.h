@@ -12,6 +12,7 @@
 #include "nbv/core/name_value.h"
 #include "nbv/hw/er1_protocol.h"
 #include "nbv/hw/serial_port.h"
+#include "nbv/hw/stop_guardian.h"
 
 namespace nbv::hw {
 
@@ -39,6 +40,9 @@ struct Er1Options {
   bool use_actual_position = false;    ///< GETACTUALPOS instead of Player's GETCMDPOS
   std::int32_t motor_command = 0x6590; ///< SETMOTORCMD when starting to drive (Player)
   std::int32_t acceleration = 0x7E;    ///< SETACCEL when driving (Player)
+  /// Keep a StopGuardian child process that writes the stop packets when this process is
+  /// killed (SIGKILL) while the port is open: the RCM has no command timeout of its own.
+  bool stop_guardian = true;
 
   /// The fields and their ranges (name_value.h): the one place each range is written.
   template <typename Archive>
@@ -57,6 +61,7 @@ struct Er1Options {
     a->Visit(NBV_NVP(use_actual_position));
     a->Visit(NBV_NVP(motor_command), Bounds{0, 0xFFFF});
     a->Visit(NBV_NVP(acceleration), Bounds{0, std::numeric_limits<std::int32_t>::max()});
+    a->Visit(NBV_NVP(stop_guardian));
   }
 
   /// Throws std::invalid_argument naming the field and value outside the Bounds
@@ -80,7 +85,9 @@ struct Er1Ticks {
 /// (nbv/core/emergency_stop.h): when the process dies (failed NBV_DEMAND, std::terminate,
 /// a fatal signal once InstallFatalStopHandlers ran) the action latches InhibitMotion and
 /// writes the pre-encoded SETVEL 0 + UPDATE of both axes to the port with one write(2),
-/// without the driver's lock and without waiting for replies.
+/// without the driver's lock and without waiting for replies. With
+/// Er1Options::stop_guardian a StopGuardian child writes the same bytes if the process is
+/// killed outright (re-forked on Reconnect, for the new descriptor).
 class Er1Driver {
  public:
   /// Opens the port (std::runtime_error naming it when it cannot be opened).
@@ -144,6 +151,7 @@ class Er1Driver {
   double adaptive_timeout_s_ = 0.0;   // recomputed after each measured round trip
   const std::array<std::uint8_t, 24> emergency_bytes_ = EmergencyStopBytes();
   std::atomic<int> emergency_fd_{-1};  // the port's fd, -1 while it is being reopened
+  std::unique_ptr<StopGuardian> guardian_;  // for the current fd
   EmergencyStopRegistration emergency_{&EmergencyStopAction, this};  // last: unregistered first
 };
 
