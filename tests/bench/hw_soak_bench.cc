@@ -9,7 +9,9 @@
 // Two variants in the same run: the fixed 0.6 s reply timeout (reply_timeout_floor_s =
 // reply_timeout_s: main's behaviour before the adaptive timeout) and the adaptive one
 // (defaults: max(30 ms, 4 x p99 round trip), bounded by 0.6 s). Counters: median, p90 and
-// max of fault-to-stopped and of fault-to-detected (the stop sent), in ms. The iteration
+// max of fault-to-stopped (from the injection request: includes the wait for the next
+// exchange, up to a control period), wire-to-stopped (from the moment the emulator applied
+// the fault to a byte: Er1Emulator::fault_applied_at) and fault-to-detected, in ms. The iteration
 // time (manual) is fault-to-stopped, so Google Benchmark's mean is its mean.
 #include <benchmark/benchmark.h>
 
@@ -62,7 +64,7 @@ void BM_FaultToStopped(benchmark::State& state) {
   const bool adaptive = state.range(1) != 0;
   std::mt19937 rng(1234u + static_cast<unsigned>(fault));
   std::uniform_real_distribution<double> delay_s(0.0, 0.1);  // a random phase of the 50 ms loop
-  std::vector<double> stopped_ms, detected_ms;
+  std::vector<double> stopped_ms, detected_ms, wire_ms;
   int missed = 0;
   for (auto _ : state) {
     Er1Emulator emulator;
@@ -90,11 +92,18 @@ void BM_FaultToStopped(benchmark::State& state) {
     const double d = std::chrono::duration<double>(base.fault()->detected - injected).count();
     stopped_ms.push_back(s * 1e3);
     detected_ms.push_back(d * 1e3);
+    if (emulator.fault_applied_at()) {
+      wire_ms.push_back(
+          std::chrono::duration<double>(*emulator.stopped_at() - *emulator.fault_applied_at())
+              .count() * 1e3);
+    }
     state.SetIterationTime(s);
   }
   state.counters["stopped_median_ms"] = Quantile(stopped_ms, 0.5);
   state.counters["stopped_p90_ms"] = Quantile(stopped_ms, 0.9);
   state.counters["stopped_max_ms"] = Quantile(stopped_ms, 1.0);
+  state.counters["wire_median_ms"] = Quantile(wire_ms, 0.5);
+  state.counters["wire_max_ms"] = Quantile(wire_ms, 1.0);
   state.counters["detected_median_ms"] = Quantile(detected_ms, 0.5);
   state.counters["detected_max_ms"] = Quantile(detected_ms, 1.0);
   state.counters["not_stopped"] = missed;
