@@ -25,20 +25,14 @@
 #include "nbv/core/action_space.h"
 #include "nbv/hw/er1_base.h"
 #include "nbv/hw/er1_emulator.h"
+#include "wait_for.h"
 
 namespace nbv::hw {
 namespace {
 
-using std::chrono::steady_clock;
+using test::WaitFor;
 
-bool WaitFor(const std::function<bool()>& condition, double timeout_s) {
-  const auto deadline = steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (steady_clock::now() < deadline) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-  return condition();
-}
+using std::chrono::steady_clock;
 
 double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;

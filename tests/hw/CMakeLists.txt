@@ -1,7 +1,9 @@
 # Hardware backend tests against emulated devices (issue 7), label hw.
 nbv_add_test(NAME er1_protocol_test SOURCES er1_protocol_test.cc LIBS nbv::hw LABELS hw TIMEOUT 60)
-nbv_add_test(NAME er1_driver_test SOURCES er1_driver_test.cc LIBS nbv::hw nbv::hw_testing LABELS hw TIMEOUT 60)
-nbv_add_test(NAME er1_base_test SOURCES er1_base_test.cc LIBS nbv::hw nbv::hw_testing LABELS hw TIMEOUT 60)
+nbv_add_test(NAME er1_driver_test SOURCES er1_driver_test.cc LIBS nbv::hw nbv::hw_testing nbv_test_common
+             LABELS hw TIMEOUT 60)
+nbv_add_test(NAME er1_base_test SOURCES er1_base_test.cc LIBS nbv::hw nbv::hw_testing nbv_test_common
+             LABELS hw TIMEOUT 60)
 nbv_add_test(NAME bumblebee2_frame_test SOURCES bumblebee2_frame_test.cc LIBS nbv::hw LABELS hw
              TIMEOUT 60)
 nbv_add_test(NAME stereo_calibrate_test SOURCES stereo_calibrate_test.cc
@@ -27,12 +29,13 @@ nbv_add_test(NAME ring_training_test SOURCES ring_training_test.cc
              TIMEOUT 600)
 # Every way of dying stops the motors: er1_die_helper drives an Er1Base against the emulator
 # in a child process and dies (NBV_DEMAND, std::terminate, SIGHUP, SIGABRT, SIGQUIT, SIGTERM,
-# a second SIGINT); the test asserts the emulator saw the stop within 100 ms.
+# a second SIGINT, SIGKILL); the test asserts the emulator saw the stop within 100 ms.
 add_executable(er1_die_helper er1_die_helper.cc)
 target_link_libraries(er1_die_helper PRIVATE nbv::hw)
 target_include_directories(er1_die_helper PRIVATE ${NBV_SOURCE_DIR}/experiments/cli)
 nbv_target_warnings(er1_die_helper)
-nbv_add_test(NAME er1_fatal_stop_test SOURCES er1_fatal_stop_test.cc LIBS nbv::hw nbv::hw_testing
+nbv_add_test(NAME er1_fatal_stop_test SOURCES er1_fatal_stop_test.cc
+             LIBS nbv::hw nbv::hw_testing nbv_test_common
              LABELS hw TIMEOUT 120)
 target_compile_definitions(er1_fatal_stop_test PRIVATE NBV_ER1_DIE_HELPER="$<TARGET_FILE:er1_die_helper>")
 add_dependencies(er1_fatal_stop_test er1_die_helper)

@@ -11,9 +11,12 @@
 
 #include "nbv/core/action_space.h"
 #include "nbv/hw/er1_emulator.h"
+#include "wait_for.h"
 
 namespace nbv::hw {
 namespace {
+
+using test::WaitFor;
 
 using std::chrono::steady_clock;
 constexpr double kStopDeadlineS = 0.1;  // the bound
@@ -25,15 +28,6 @@ Er1BaseOptions TestOptions(const Er1Emulator& emulator) {
   o.follower.ring_radius_m = 1.0;
   o.handle_stop_signals = false;
   return o;
-}
-
-bool WaitFor(const std::function<bool()>& condition, double timeout_s) {
-  const auto deadline = steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (steady_clock::now() < deadline) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return condition();
 }
 
 double Seconds(steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }

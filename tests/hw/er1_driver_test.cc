@@ -11,9 +11,12 @@
 #include <gtest/gtest.h>
 
 #include "nbv/hw/er1_emulator.h"
+#include "wait_for.h"
 
 namespace nbv::hw {
 namespace {
+
+using test::WaitFor;
 
 using std::chrono::steady_clock;
 
@@ -22,15 +25,6 @@ Er1Options TestOptions(const Er1Emulator& emulator) {
   o.serial.path = emulator.port_path();
   o.reply_timeout_s = 0.6;  // generous: test machines are loaded
   return o;
-}
-
-bool WaitFor(const std::function<bool()>& condition, double timeout_s) {
-  const auto deadline = steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (steady_clock::now() < deadline) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return condition();
 }
 
 std::vector<Er1Command> Commands(const Er1Emulator& emulator, std::size_t from = 0) {

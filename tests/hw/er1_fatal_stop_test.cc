@@ -1,8 +1,9 @@
 // Every way of dying stops the motors: a child process (er1_die_helper) drives a real
 // Er1Base against the emulated ER-1 on its pty, then dies of a failed NBV_DEMAND,
-// std::terminate, SIGHUP, SIGABRT, SIGTERM (the graceful path, exit 143) or a second
-// SIGINT; the emulator must see both axes latch velocity zero within 100 ms of the
-// trigger (steady_clock on both sides of the pty: CLOCK_MONOTONIC is system-wide).
+// std::terminate, SIGHUP, SIGABRT, SIGQUIT, SIGTERM (the graceful path, exit 143), a second
+// SIGINT or SIGKILL (the StopGuardian child); the emulator must see both axes latch velocity
+// zero within 100 ms of the trigger (steady_clock on both sides of the pty: CLOCK_MONOTONIC
+// is system-wide).
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -19,23 +20,17 @@
 
 #include "nbv/hw/er1_driver.h"
 #include "nbv/hw/er1_emulator.h"
+#include "wait_for.h"
 
 extern char** environ;
 
 namespace nbv::hw {
 namespace {
 
+using test::WaitFor;
+
 using std::chrono::steady_clock;
 constexpr double kStopDeadlineS = 0.1;  // the bound
-
-bool WaitFor(const std::function<bool()>& condition, double timeout_s) {
-  const auto deadline = steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (steady_clock::now() < deadline) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-  return condition();
-}
 
 // The helper as a child process with a pipe to its stdin.
 class Child {
@@ -82,6 +77,8 @@ class Child {
 struct DeathCase {
   const char* name;
   const char* mode;
+  bool guardian;                                     // run the StopGuardian child
+  std::function<void(Child&, Er1Emulator&)> before;  // while driving, before the trigger
   std::function<void(Child&)> trigger;
   std::function<void(int status)> check_status;
 };
@@ -93,14 +90,17 @@ void DiedOf(int signal, int status) {
   EXPECT_EQ(WTERMSIG(status), signal);
 }
 
+void Nothing(Child&, Er1Emulator&) {}
+
 class Er1FatalStop : public ::testing::TestWithParam<DeathCase> {};
 
 TEST_P(Er1FatalStop, EmulatorSeesTheStopWithin100Ms) {
   Er1Emulator emulator;
-  Child child(emulator.port_path(), GetParam().mode);
+  Child child(emulator.port_path(), GetParam().mode, GetParam().guardian);
   ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 10.0))
       << "the helper never started the motors";
   std::this_thread::sleep_for(std::chrono::milliseconds(150));  // a few control steps
+  GetParam().before(child, emulator);
   ASSERT_FALSE(emulator.motors_stopped());
   const auto triggered = steady_clock::now();
   GetParam().trigger(child);
@@ -119,67 +119,42 @@ TEST_P(Er1FatalStop, EmulatorSeesTheStopWithin100Ms) {
   EXPECT_EQ(emulator.axis(1).active_velocity, 0);
 }
 
+// Without "guardian" the in-process handlers alone must stop the motors.
 INSTANTIATE_TEST_SUITE_P(
     WaysOfDying, Er1FatalStop,
     ::testing::Values(
-        DeathCase{"NbvDemand", "demand", [](Child& c) { c.Poke(); },
+        DeathCase{"NbvDemand", "demand", false, Nothing, [](Child& c) { c.Poke(); },
                   [](int s) { DiedOf(SIGABRT, s); }},
-        DeathCase{"StdTerminate", "terminate", [](Child& c) { c.Poke(); },
+        DeathCase{"StdTerminate", "terminate", false, Nothing, [](Child& c) { c.Poke(); },
                   [](int s) { DiedOf(SIGABRT, s); }},
-        DeathCase{"Sighup", "signal", [](Child& c) { c.Signal(SIGHUP); },
+        DeathCase{"Sighup", "signal", false, Nothing, [](Child& c) { c.Signal(SIGHUP); },
                   [](int s) { DiedOf(SIGHUP, s); }},
-        DeathCase{"Sigabrt", "signal", [](Child& c) { c.Signal(SIGABRT); },
+        DeathCase{"Sigabrt", "signal", false, Nothing, [](Child& c) { c.Signal(SIGABRT); },
                   [](int s) { DiedOf(SIGABRT, s); }},
-        DeathCase{"Sigquit", "signal", [](Child& c) { c.Signal(SIGQUIT); },
+        DeathCase{"Sigquit", "signal", false, Nothing, [](Child& c) { c.Signal(SIGQUIT); },
                   [](int s) { DiedOf(SIGQUIT, s); }},
         // Graceful: the base stops at once, the program ends 0.5 s later with 128 + 15.
-        DeathCase{"SigtermGraceful", "sigterm", [](Child& c) { c.Signal(SIGTERM); },
+        DeathCase{"SigtermGraceful", "sigterm", false, Nothing,
+                  [](Child& c) { c.Signal(SIGTERM); },
                   [](int s) {
                     ASSERT_TRUE(WIFEXITED(s)) << "status " << s;
                     EXPECT_EQ(WEXITSTATUS(s), 143);
-                  }}),
+                  }},
+        // The base leaves signals to StopSignal, whose first SIGINT only sets the flag
+        // (nobody acts on it: a long retraining) and must not stop the motors; the second
+        // must, and the process dies of SIGINT.
+        DeathCase{"SecondSigint", "second-sigint", false,
+                  [](Child& c, Er1Emulator& e) {
+                    c.Signal(SIGINT);
+                    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+                    EXPECT_FALSE(e.motors_stopped()) << "the first SIGINT stopped the motors";
+                  },
+                  [](Child& c) { c.Signal(SIGINT); }, [](int s) { DiedOf(SIGINT, s); }},
+        // SIGKILL cannot be caught and the RCM has no command timeout: only the
+        // StopGuardian child (Er1Options::stop_guardian, on by default) can stop the motors.
+        DeathCase{"SigkillGuardian", "signal", true, Nothing, [](Child& c) { c.Signal(SIGKILL); },
+                  [](int s) { DiedOf(SIGKILL, s); }}),
     [](const ::testing::TestParamInfo<DeathCase>& p) { return p.param.name; });
-
-// A second SIGINT: the base leaves signals to StopSignal, whose first SIGINT only sets the
-// flag (nobody acts on it here: a long retraining); the first must not stop the motors, the
-// second must, within 100 ms, and the process dies of SIGINT.
-TEST(Er1FatalStop, SecondSigintAloneStopsTheMotors) {
-  Er1Emulator emulator;
-  Child child(emulator.port_path(), "second-sigint");
-  ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 10.0));
-  child.Signal(SIGINT);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_FALSE(emulator.motors_stopped()) << "the first SIGINT stopped the motors";
-  const auto second = steady_clock::now();
-  child.Signal(SIGINT);
-  ASSERT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 3.0));
-  const double latency_s = std::chrono::duration<double>(*emulator.stopped_at() - second).count();
-  std::cout << "[ latency ] second SIGINT: motors stopped " << latency_s * 1e3 << " ms after it\n";
-  EXPECT_LT(latency_s, kStopDeadlineS);
-  const int status = child.Wait(10.0);
-  ASSERT_NE(status, -1);
-  DiedOf(SIGINT, status);
-}
-
-// SIGKILL cannot be caught and the RCM has no command timeout: only the StopGuardian child
-// (Er1Options::stop_guardian, on by default) can stop the motors, and it does.
-TEST(Er1FatalStop, SigkillIsStoppedByTheGuardianProcess) {
-  Er1Emulator emulator;
-  Child child(emulator.port_path(), "signal", /*guardian=*/true);
-  ASSERT_TRUE(WaitFor([&] { return !emulator.motors_stopped(); }, 10.0));
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  const auto killed = steady_clock::now();
-  child.Signal(SIGKILL);
-  ASSERT_TRUE(WaitFor([&] { return emulator.motors_stopped(); }, 3.0))
-      << "SIGKILL left the motors running";
-  const double latency_s = std::chrono::duration<double>(*emulator.stopped_at() - killed).count();
-  std::cout << "[ latency ] SIGKILL (guardian): motors stopped " << latency_s * 1e3
-            << " ms after kill()\n";
-  EXPECT_LT(latency_s, kStopDeadlineS);
-  const int status = child.Wait(10.0);
-  ASSERT_NE(status, -1);
-  DiedOf(SIGKILL, status);
-}
 
 // Without the guardian nothing stops a killed process's motors (why it exists; and the
 // emulator, like the RCM, has no command timeout that would hide a missing stop above).
