@@ -1,7 +1,6 @@
 #include "nbv/hw/er1_base.h"
 
 #include "nbv/core/action_space.h"
-#include "nbv/core/emergency_stop.h"
 
 #include <csignal>
 #include <cmath>
@@ -70,9 +69,8 @@ Er1Base::Er1Base(const Er1BaseOptions& options, const Clock* clock)
   odometry_.ring_angle_rad = options_.initial_ring_angle_rad;
   odometry_.stamp_s = clock_->Now();
   last_ticks_ = driver_.ReadTicks();
-  // Before our own SIGINT/SIGTERM handlers, so that a fatal-stop handler installed where
-  // they had the default action becomes the "previous" one re-raised after our stop.
-  InstallFatalStopHandlers();
+  // The driver installed the fatal stop handlers first: where SIGINT/SIGTERM had the
+  // default action, that handler is the "previous" one re-raised after our stop.
   if (options_.handle_stop_signals && !g_signals_owned.exchange(true)) {
     g_stop_signal.store(0);
     struct sigaction action {};

@@ -33,6 +33,7 @@ void Er1Options::Validate() const {
 
 Er1Driver::Er1Driver(const Er1Options& options) : options_(options) {
   options_.Validate();
+  InstallFatalStopHandlers();
   port_ = std::make_unique<SerialPort>(options_.serial);
   emergency_fd_.store(port_->fd());
   if (options_.stop_guardian) guardian_ = std::make_unique<StopGuardian>(port_->fd(), emergency_bytes_);

@@ -50,8 +50,8 @@ struct Er1FaultRecord {
 /// SIGINT, a stalled control loop or destruction commands the motors to stop at once;
 /// a fault is sticky: later Execute() calls throw its message. After a hang-up the
 /// watchdog keeps reopening the port and re-sending the stop until it goes through.
-/// Constructing one installs the process's fatal stop handlers (InstallFatalStopHandlers,
-/// nbv/core/emergency_stop.h) and its driver registers the emergency stop, so a failed
+/// Its driver installs the process's fatal stop handlers (InstallFatalStopHandlers,
+/// nbv/core/emergency_stop.h) and registers the emergency stop, so a failed
 /// NBV_DEMAND, std::terminate or a fatal signal (SIGABRT, SIGHUP, SIGSEGV, ...) commands
 /// the motors to stop before the process dies. SIGKILL cannot be caught, and the RCM's
 /// protocol has no command timeout to set (shared/reference/hardware.md): a killed process

@@ -82,8 +82,9 @@ struct Er1Ticks {
 /// never shifts later replies.
 ///
 /// While a driver lives it is registered with the process-wide emergency stop
-/// (nbv/core/emergency_stop.h): when the process dies (failed NBV_DEMAND, std::terminate,
-/// a fatal signal once InstallFatalStopHandlers ran) the action latches InhibitMotion and
+/// (nbv/core/emergency_stop.h; its constructor calls InstallFatalStopHandlers): when the
+/// process dies (failed NBV_DEMAND, std::terminate, a fatal signal) the action latches
+/// InhibitMotion and
 /// writes the pre-encoded SETVEL 0 + UPDATE of both axes to the port with one write(2),
 /// without the driver's lock and without waiting for replies. With
 /// Er1Options::stop_guardian a StopGuardian child writes the same bytes if the process is
