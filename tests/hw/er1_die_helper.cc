@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   nbv::hw::Er1BaseOptions options;
   options.er1.serial.path = argv[1];
   options.er1.reply_timeout_s = 0.6;
+  options.er1.reply_timeout_floor_s = 0.6;  // fixed: no false fault before the trigger
   options.er1.stop_guardian = argc == 4;
   options.follower.ring_radius_m = 1.0;
   options.handle_stop_signals = mode != "second-sigint";
