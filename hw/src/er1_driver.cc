@@ -105,18 +105,39 @@ void Er1Driver::RecordRoundTripLocked(double seconds) {
 Er1Reply Er1Driver::TransactLocked(const Er1Command& command, double timeout_s) {
   const bool measured = timeout_s < 0;  // hurried stop commands are not round-trip samples
   if (timeout_s < 0) timeout_s = ReplyTimeoutLocked();
+  // An adaptive deadline before the bound: when it passes, the motors are stopped at once
+  // and the reply still has until the bound (a late reply is not yet a fault).
+  const bool early_deadline = measured && timeout_s < options_.reply_timeout_s;
   const std::vector<std::uint8_t> packet = EncodeEr1Command(command);
   const std::string where = "ER-1 on '" + options_.serial.path + "', " + command.ToString();
   try {
     port_->DiscardInput();
     const auto sent = std::chrono::steady_clock::now();
     port_->Write(packet);
-    const int expected = Er1ReplyBytes(command.opcode);
-    const std::vector<std::uint8_t> reply =
-        port_->Read(static_cast<std::size_t>(expected), timeout_s);
+    const auto expected = static_cast<std::size_t>(Er1ReplyBytes(command.opcode));
+    std::vector<std::uint8_t> reply = port_->Read(expected, timeout_s);
+    if (reply.size() < expected && early_deadline) {
+      // The RCM answers in order: this command's reply, then one 2-byte reply per stop
+      // packet. Only all of them, by the bound, make it a late reply.
+      port_->Write(emergency_bytes_);
+      stopped_ = true;
+      const std::size_t before = reply.size();
+      const double left_s =
+          options_.reply_timeout_s -
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+      const std::vector<std::uint8_t> rest =
+          port_->Read(expected - before + kStopReplyBytes, std::max(left_s, 0.0));
+      if (before + rest.size() == expected + kStopReplyBytes) {
+        reply.insert(reply.end(), rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(expected - before));
+        ++late_replies_;
+        return DecodeEr1Reply(command.opcode, reply);
+      }
+      timeout_s = options_.reply_timeout_s;  // a fault: report it on what came before the stop
+    }
     if (reply.empty()) {
       std::ostringstream os;
       os << where << ": no reply within " << timeout_s * 1e3 << " ms";
+      if (early_deadline) os << " (motors stopped after " << ReplyTimeoutLocked() * 1e3 << " ms)";
       throw Er1Error(Er1Fault::kTimeout, os.str());
     }
     Er1Reply decoded = DecodeEr1Reply(command.opcode, reply);
@@ -129,6 +150,11 @@ Er1Reply Er1Driver::TransactLocked(const Er1Command& command, double timeout_s) 
     if (std::string(e.what()).rfind("ER-1 on", 0) == 0) throw;
     throw Er1Error(e.fault(), where + ": " + e.what());
   }
+}
+
+int Er1Driver::late_replies() const {
+  std::lock_guard lock(mutex_);
+  return late_replies_;
 }
 
 std::int32_t Er1Driver::Initialize() {
@@ -178,21 +204,26 @@ void Er1Driver::SetWheelSpeeds(double left_mps, double right_mps) {
     int sign;
   } wheels[2] = {{kEr1LeftAxis, left_mps, options_.left_sign},
                  {kEr1RightAxis, right_mps, options_.right_sign}};
-  for (const auto& w : wheels) {
-    TransactLocked({w.axis, Er1Opcode::kGetEventStatus, 0});
-    if (stopped_) {
-      TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0300});
-      TransactLocked({w.axis, Er1Opcode::kSetMotorCmd, options_.motor_command});
-      TransactLocked({w.axis, Er1Opcode::kSetProfileMode, 1});
-    } else {
-      TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0700});
+  // A late reply mid-sequence stopped both axes (one may stay latched at zero): send the
+  // whole sequence once more.
+  const int late_before = late_replies_;
+  for (int pass = 0; pass < 2 && (pass == 0 || late_replies_ != late_before); ++pass) {
+    for (const auto& w : wheels) {
+      TransactLocked({w.axis, Er1Opcode::kGetEventStatus, 0});
+      if (stopped_) {
+        TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0300});
+        TransactLocked({w.axis, Er1Opcode::kSetMotorCmd, options_.motor_command});
+        TransactLocked({w.axis, Er1Opcode::kSetProfileMode, 1});
+      } else {
+        TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0700});
+      }
+      TransactLocked({w.axis, Er1Opcode::kSetVel, VelocityUnits(w.speed, w.sign)});
+      TransactLocked({w.axis, Er1Opcode::kSetAccel, options_.acceleration});
     }
-    TransactLocked({w.axis, Er1Opcode::kSetVel, VelocityUnits(w.speed, w.sign)});
-    TransactLocked({w.axis, Er1Opcode::kSetAccel, options_.acceleration});
+    TransactLocked({kEr1LeftAxis, Er1Opcode::kUpdate, 0});
+    TransactLocked({kEr1RightAxis, Er1Opcode::kUpdate, 0});
+    stopped_ = false;
   }
-  TransactLocked({kEr1LeftAxis, Er1Opcode::kUpdate, 0});
-  TransactLocked({kEr1RightAxis, Er1Opcode::kUpdate, 0});
-  stopped_ = false;
 }
 
 void Er1Driver::Stop() {

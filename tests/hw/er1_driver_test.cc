@@ -299,14 +299,42 @@ TEST(Er1DriverReplyTimeout, AdaptsToTheMeasuredRoundTripWithinFloorAndBound) {
   EXPECT_LE(now, std::max(options.reply_timeout_floor_s, 4 * p99) + 1e-9);
   EXPECT_LT(now, options.reply_timeout_s);
 
-  // A lost command byte: the RCM never replies; noticed after the adaptive timeout.
+  // A lost command byte: the RCM never replies. At the adaptive deadline the stop packets
+  // go out (the motors stop); the fault itself is reported at the bound.
   emulator.DropCommandBytes(1);
+  const std::size_t logged = emulator.log().size();
   const auto t0 = steady_clock::now();
   EXPECT_THROW(driver.Transact({0, Er1Opcode::kGetCmdPos, 0}), Er1Error);
-  const double detect_s = std::chrono::duration<double>(steady_clock::now() - t0).count();
-  std::cout << "[ timeout ] lost command byte noticed after " << detect_s * 1e3 << " ms\n";
-  EXPECT_LT(detect_s, 0.1);
-  EXPECT_GE(detect_s, now - 0.002);
+  const auto log = emulator.log();
+  ASSERT_GT(log.size(), logged);
+  EXPECT_EQ(log[logged].command, (Er1Command{kEr1LeftAxis, Er1Opcode::kSetVel, 0}));
+  const double stop_s = std::chrono::duration<double>(log[logged].received - t0).count();
+  std::cout << "[ timeout ] lost command byte: stop received after " << stop_s * 1e3 << " ms\n";
+  EXPECT_LT(stop_s, 0.1);
+  EXPECT_GE(stop_s, now - 0.002);
+  EXPECT_EQ(driver.late_replies(), 0);
+}
+
+// A reply later than the adaptive deadline but within the bound (the RCM's thread starved
+// for 150 ms): the motors are stopped at the deadline, the exchange still succeeds, and the
+// next SetWheelSpeeds drives again.
+TEST(Er1DriverReplyTimeout, ALateReplyStopsTheMotorsButIsNotAFault) {
+  Er1Emulator emulator;
+  Er1Driver driver(TestOptions(emulator));
+  driver.Initialize();
+  for (int i = 0; i < 40; ++i) driver.Transact({0, Er1Opcode::kGetCmdPos, 0});
+  ASSERT_LT(driver.reply_timeout_now_s(), 0.15);
+  driver.SetWheelSpeeds(0.1, 0.1);
+  ASSERT_FALSE(emulator.motors_stopped());
+  emulator.Stall(0.15);
+  EXPECT_NO_THROW(driver.ReadTicks());
+  EXPECT_EQ(driver.late_replies(), 1);
+  EXPECT_TRUE(emulator.motors_stopped());
+  driver.SetWheelSpeeds(0.1, 0.1);
+  EXPECT_FALSE(emulator.motors_stopped());
+  EXPECT_EQ(emulator.axis(0).active_velocity, driver.VelocityUnits(0.1, -1));
+  EXPECT_EQ(emulator.axis(1).active_velocity, driver.VelocityUnits(0.1, 1));
+  driver.Stop();
 }
 
 TEST(Er1DriverReplyTimeout, ASlowLinkRaisesTheTimeoutInsteadOfFaulting) {

@@ -129,6 +129,12 @@ class Er1Driver {
   /// The reply timeout the next exchange will use (s): reply_timeout_s until 32 round
   /// trips were measured, then the adaptive one (Er1Options::reply_timeout_floor_s).
   double reply_timeout_now_s() const;
+  /// Replies that missed the adaptive deadline but arrived by reply_timeout_s. At the
+  /// deadline the driver writes the emergency stop packets at once (motors stopped, as for
+  /// a fault); if this command's reply and the four stop replies then all arrive by the
+  /// bound, the exchange succeeds (a scheduling hiccup, not a fault) and the next
+  /// SetWheelSpeeds restarts the motors; otherwise it is the fault it looked like.
+  int late_replies() const;
   /// The bytes the emergency stop writes: SETVEL 0, UPDATE on the left axis, then on the
   /// right (4 packets, 24 bytes).
   static std::array<std::uint8_t, 24> EmergencyStopBytes();
@@ -150,6 +156,8 @@ class Er1Driver {
   std::array<double, kRoundTrips> round_trips_s_{};
   std::size_t round_trip_count_ = 0;  // total measured (the window holds the last 256)
   double adaptive_timeout_s_ = 0.0;   // recomputed after each measured round trip
+  int late_replies_ = 0;
+  static constexpr std::size_t kStopReplyBytes = 8;  // 4 stop packets, 2-byte replies
   const std::array<std::uint8_t, 24> emergency_bytes_ = EmergencyStopBytes();
   std::atomic<int> emergency_fd_{-1};  // the port's fd, -1 while it is being reopened
   std::unique_ptr<StopGuardian> guardian_;  // for the current fd
