@@ -41,11 +41,6 @@ struct EmulatedRig {
     options.base.follower.ring_radius_m = radius_m;
     options.base.initial_ring_angle_rad = ring_angle_rad;
     options.base.er1.reply_timeout_s = 0.6;
-    // Fixed, not adaptive: the emulator's thread shares this process with OSMesa's render
-    // threads, and on a loaded machine its replies were seen 240 ms late after a p99 of
-    // 60 ms (a false fault that ends the run). These end-to-end tests are about the run, not
-    // fault timing (er1_base_test / er1_driver_test test the adaptive timeout).
-    options.base.er1.reply_timeout_floor_s = options.base.er1.reply_timeout_s;
     options.base.handle_stop_signals = false;
     options.camera.calibration_path = Calibration320Path();
     hw::Er1EmulatorOptions emulated;
