@@ -1,5 +1,10 @@
 #include "nbv/hw/er1_driver.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -28,7 +33,42 @@ void Er1Options::Validate() const {
 
 Er1Driver::Er1Driver(const Er1Options& options) : options_(options) {
   options_.Validate();
+  InstallFatalStopHandlers();
   port_ = std::make_unique<SerialPort>(options_.serial);
+  emergency_fd_.store(port_->fd());
+  if (options_.stop_guardian) guardian_ = std::make_unique<StopGuardian>(port_->fd(), emergency_bytes_);
+}
+
+std::array<std::uint8_t, 24> Er1Driver::EmergencyStopBytes() {
+  std::array<std::uint8_t, 24> bytes{};
+  std::size_t n = 0;
+  for (std::uint8_t axis : {kEr1LeftAxis, kEr1RightAxis}) {
+    for (const Er1Command& c : {Er1Command{axis, Er1Opcode::kSetVel, 0},
+                                Er1Command{axis, Er1Opcode::kUpdate, 0}}) {
+      for (std::uint8_t b : EncodeEr1Command(c)) bytes.at(n++) = b;
+    }
+  }
+  if (n != bytes.size()) throw std::logic_error("ER-1 emergency stop: packet size changed");
+  return bytes;
+}
+
+// Runs inside signal handlers: lock-free atomics and write(2) only.
+void Er1Driver::EmergencyStopAction(void* driver) noexcept {
+  auto* self = static_cast<Er1Driver*>(driver);
+  self->inhibited_.store(true);
+  const int fd = self->emergency_fd_.load();
+  if (fd < 0) return;
+  const std::uint8_t* data = self->emergency_bytes_.data();
+  std::size_t left = self->emergency_bytes_.size();
+  for (int attempt = 0; left > 0 && attempt < 1000; ++attempt) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n > 0) {
+      data += n;
+      left -= static_cast<std::size_t>(n);
+    } else if (n < 0 && errno != EAGAIN && errno != EINTR) {
+      return;  // hung up: nothing can carry the stop
+    }
+  }
 }
 
 int Er1Driver::dtr_failures() const {
@@ -41,26 +81,80 @@ Er1Reply Er1Driver::Transact(const Er1Command& command) {
   return TransactLocked(command);
 }
 
+double Er1Driver::reply_timeout_now_s() const {
+  std::lock_guard lock(mutex_);
+  return ReplyTimeoutLocked();
+}
+
+double Er1Driver::ReplyTimeoutLocked() const {
+  return round_trip_count_ < kMinRoundTrips ? options_.reply_timeout_s : adaptive_timeout_s_;
+}
+
+void Er1Driver::RecordRoundTripLocked(double seconds) {
+  round_trips_s_[round_trip_count_ % kRoundTrips] = seconds;
+  ++round_trip_count_;
+  const std::size_t n = std::min(round_trip_count_, kRoundTrips);
+  std::array<double, kRoundTrips> sorted = round_trips_s_;
+  const auto q = sorted.begin() + static_cast<std::ptrdiff_t>((n - 1) * 99 / 100);
+  std::nth_element(sorted.begin(), q, sorted.begin() + static_cast<std::ptrdiff_t>(n));
+  adaptive_timeout_s_ =
+      std::min(options_.reply_timeout_s,
+               std::max(options_.reply_timeout_floor_s, options_.reply_timeout_rtt_factor * *q));
+}
+
 Er1Reply Er1Driver::TransactLocked(const Er1Command& command, double timeout_s) {
-  if (timeout_s < 0) timeout_s = options_.reply_timeout_s;
+  const bool measured = timeout_s < 0;  // hurried stop commands are not round-trip samples
+  if (timeout_s < 0) timeout_s = ReplyTimeoutLocked();
+  // An adaptive deadline before the bound: when it passes, the motors are stopped at once
+  // and the reply still has until the bound (a late reply is not yet a fault).
+  const bool early_deadline = measured && timeout_s < options_.reply_timeout_s;
   const std::vector<std::uint8_t> packet = EncodeEr1Command(command);
   const std::string where = "ER-1 on '" + options_.serial.path + "', " + command.ToString();
   try {
     port_->DiscardInput();
+    const auto sent = std::chrono::steady_clock::now();
     port_->Write(packet);
-    const int expected = Er1ReplyBytes(command.opcode);
-    const std::vector<std::uint8_t> reply =
-        port_->Read(static_cast<std::size_t>(expected), timeout_s);
+    const auto expected = static_cast<std::size_t>(Er1ReplyBytes(command.opcode));
+    std::vector<std::uint8_t> reply = port_->Read(expected, timeout_s);
+    if (reply.size() < expected && early_deadline) {
+      // The RCM answers in order: this command's reply, then one 2-byte reply per stop
+      // packet. Only all of them, by the bound, make it a late reply.
+      port_->Write(emergency_bytes_);
+      stopped_ = true;
+      const std::size_t before = reply.size();
+      const double left_s =
+          options_.reply_timeout_s -
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+      const std::vector<std::uint8_t> rest =
+          port_->Read(expected - before + kStopReplyBytes, std::max(left_s, 0.0));
+      if (before + rest.size() == expected + kStopReplyBytes) {
+        reply.insert(reply.end(), rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(expected - before));
+        ++late_replies_;
+        return DecodeEr1Reply(command.opcode, reply);
+      }
+      timeout_s = options_.reply_timeout_s;  // a fault: report it on what came before the stop
+    }
     if (reply.empty()) {
       std::ostringstream os;
       os << where << ": no reply within " << timeout_s * 1e3 << " ms";
+      if (early_deadline) os << " (motors stopped after " << ReplyTimeoutLocked() * 1e3 << " ms)";
       throw Er1Error(Er1Fault::kTimeout, os.str());
     }
-    return DecodeEr1Reply(command.opcode, reply);
+    Er1Reply decoded = DecodeEr1Reply(command.opcode, reply);
+    if (measured) {
+      RecordRoundTripLocked(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count());
+    }
+    return decoded;
   } catch (const Er1Error& e) {
     if (std::string(e.what()).rfind("ER-1 on", 0) == 0) throw;
     throw Er1Error(e.fault(), where + ": " + e.what());
   }
+}
+
+int Er1Driver::late_replies() const {
+  std::lock_guard lock(mutex_);
+  return late_replies_;
 }
 
 std::int32_t Er1Driver::Initialize() {
@@ -110,21 +204,26 @@ void Er1Driver::SetWheelSpeeds(double left_mps, double right_mps) {
     int sign;
   } wheels[2] = {{kEr1LeftAxis, left_mps, options_.left_sign},
                  {kEr1RightAxis, right_mps, options_.right_sign}};
-  for (const auto& w : wheels) {
-    TransactLocked({w.axis, Er1Opcode::kGetEventStatus, 0});
-    if (stopped_) {
-      TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0300});
-      TransactLocked({w.axis, Er1Opcode::kSetMotorCmd, options_.motor_command});
-      TransactLocked({w.axis, Er1Opcode::kSetProfileMode, 1});
-    } else {
-      TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0700});
+  // A late reply mid-sequence stopped both axes (one may stay latched at zero): send the
+  // whole sequence once more.
+  const int late_before = late_replies_;
+  for (int pass = 0; pass < 2 && (pass == 0 || late_replies_ != late_before); ++pass) {
+    for (const auto& w : wheels) {
+      TransactLocked({w.axis, Er1Opcode::kGetEventStatus, 0});
+      if (stopped_) {
+        TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0300});
+        TransactLocked({w.axis, Er1Opcode::kSetMotorCmd, options_.motor_command});
+        TransactLocked({w.axis, Er1Opcode::kSetProfileMode, 1});
+      } else {
+        TransactLocked({w.axis, Er1Opcode::kResetEventStatus, 0x0700});
+      }
+      TransactLocked({w.axis, Er1Opcode::kSetVel, VelocityUnits(w.speed, w.sign)});
+      TransactLocked({w.axis, Er1Opcode::kSetAccel, options_.acceleration});
     }
-    TransactLocked({w.axis, Er1Opcode::kSetVel, VelocityUnits(w.speed, w.sign)});
-    TransactLocked({w.axis, Er1Opcode::kSetAccel, options_.acceleration});
+    TransactLocked({kEr1LeftAxis, Er1Opcode::kUpdate, 0});
+    TransactLocked({kEr1RightAxis, Er1Opcode::kUpdate, 0});
+    stopped_ = false;
   }
-  TransactLocked({kEr1LeftAxis, Er1Opcode::kUpdate, 0});
-  TransactLocked({kEr1RightAxis, Er1Opcode::kUpdate, 0});
-  stopped_ = false;
 }
 
 void Er1Driver::Stop() {
@@ -185,7 +284,11 @@ Er1Ticks Er1Driver::ReadTicks() {
 
 void Er1Driver::Reconnect() {
   std::lock_guard lock(mutex_);
+  emergency_fd_.store(-1);  // never write the stop to whatever reuses the old number
+  guardian_.reset();
   port_->Reopen();
+  emergency_fd_.store(port_->fd());
+  if (options_.stop_guardian) guardian_ = std::make_unique<StopGuardian>(port_->fd(), emergency_bytes_);
 }
 
 }  // namespace nbv::hw
