@@ -11,6 +11,18 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(NBV_WERROR "Treat compiler warnings in project targets as errors" OFF)
+# The libFuzzer targets of tests/fuzz/ (`make fuzz`): a clang build tree of its own with
+# every library under -fsanitize=fuzzer-no-link,address,undefined and no other tests.
+option(NBV_FUZZ "Build only the libFuzzer targets (tests/fuzz/README.md); needs clang" OFF)
+if(NBV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "NBV_FUZZ=ON needs clang (-DCMAKE_CXX_COMPILER=clang++), not "
+                        "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(NbvTargets)
@@ -43,6 +55,10 @@ add_subdirectory(sim)
 add_subdirectory(hw)
 add_subdirectory(experiments)
 
+if(NBV_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest 1.12 REQUIRED)

@@ -2,7 +2,8 @@
 
 # nbv_target_warnings(<target>): the project's warning set; errors when NBV_WERROR is ON (CI).
 function(nbv_target_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
+                         $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
                          -Wno-unused-parameter)
   if(NBV_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
