@@ -19,8 +19,10 @@ if(NBV_FUZZ)
     message(FATAL_ERROR "NBV_FUZZ=ON needs clang (-DCMAKE_CXX_COMPILER=clang++), not "
                         "${CMAKE_CXX_COMPILER_ID}")
   endif()
+  # -O1 and line tables only: the usual fuzzing build, and quick to compile (CI builds it).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
-                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      -O1 -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -2,14 +2,18 @@
 #   make demo   install missing Debian packages, build Release, run the default experiment
 #   make test   the same set-up, then every ctest label (unit, render, integration, hw, browser)
 #   make bench  build and run the Google Benchmarks; JSON goes to build/bench/
+#   make fuzz   build the libFuzzer targets (clang, build-fuzz/) and run each FUZZ_SECONDS
 
 BUILD      ?= build
 JOBS       ?= $(shell nproc)
 NBV_WERROR ?= OFF
 PACKAGES   := $(shell sed -e 's/\#.*//' .ci/debian-packages.txt)
 NBV        := $(BUILD)/experiments/nbv
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 60
 
 .PHONY: all deps configure build demo test bench clean
+.PHONY: fuzz
 
 all: build
 
@@ -53,6 +57,14 @@ bench: build
 	  $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
 	      --benchmark_out=$(BUILD)/bench/$$n.json --benchmark_out_format=json; \
 	done; echo "bench: results in $(BUILD)/bench/"
+
+# Every fuzz target (tests/fuzz/README.md) for FUZZ_SECONDS after replaying its corpus, in a
+# clang tree of its own (libFuzzer, AddressSanitizer, UBSan); prints execs and crashes.
+fuzz: deps
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Release -DNBV_WERROR=$(NBV_WERROR) \
+	  -DNBV_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target nbv_fuzz_all
+	tests/fuzz/run_fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD)

@@ -38,8 +38,7 @@ void PoseFilterOptions::Validate() const { ThrowUnlessInBounds(*this, "PoseFilte
 
 PoseFilter::PoseFilter(const ModelEntry& model, const PoseFilterOptions& options,
                        const MeasurementModelOptions& measurement_options, std::uint64_t seed)
-    : model_(&model),
-      options_(options),
+    : options_(options),
       measurement_model_(model, measurement_options),
       rng_(seed) {
   options_.Validate();

@@ -170,7 +170,6 @@ class PoseFilter {
                                 const std::vector<FeatureMatch>& matches,
                                 const PreparedMeasurement& prepared,
                                 const Eigen::Isometry3d& X_WC);
-  const ModelEntry* model_;
   PoseFilterOptions options_;
   MeasurementModel measurement_model_;
   std::mt19937_64 rng_;
