@@ -22,6 +22,9 @@ namespace {
 YAML::Node ParseWithOverrides(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = internal::LoadYamlFile(path);
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  // A file that is not a map of keys fails here, naming the file, before a --set would
+  // index into it (found by fuzzing: yaml-cpp's raw "operator[] call on a scalar").
+  (void)ConfigReader(path, root);
   for (const std::string& o : overrides) internal::ApplyOverride(root, o);
   return root;
 }

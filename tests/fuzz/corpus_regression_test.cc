@@ -17,6 +17,7 @@
 namespace nbv::fuzz {
 namespace {
 namespace fs = std::filesystem;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 const fs::path kCorpus = fs::path(NBV_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
@@ -81,6 +82,42 @@ TEST(FuzzCorpus, DatabasePayloadModeWrapsAValidChecksum) {
   EXPECT_EQ(LoadDatabase(payload), "");
   payload.back() ^= 0x40;  // still a valid checksum, now a corrupt payload
   EXPECT_NE(LoadDatabase(payload), "");
+}
+
+// Findings of the fuzz targets, each kept as its corpus file and stated here.
+
+std::string Replay(const std::string& target, const std::string& file) {
+  const std::vector<std::uint8_t> bytes = ReadBytes(kCorpus / target / file);
+  EXPECT_FALSE(bytes.empty()) << target << "/" << file << " is missing or empty";
+  return TargetNamed(target)(bytes);
+}
+
+TEST(FuzzFinding, SetOnAConfigThatIsNotAMapNamesTheFile) {
+  // Was yaml-cpp's raw "operator[] call on a scalar (key: "planner")": the file parses as
+  // one scalar and --set planner.particles=50 indexed into it.
+  EXPECT_THAT(Replay("config", "set_into_a_file_that_is_a_scalar"),
+              AllOf(HasSubstr("fuzz.yaml:2"), HasSubstr("must be a map of keys")));
+}
+
+TEST(FuzzFinding, DatabaseFeatureCountBeyondThePayloadFailsBeforeAllocating) {
+  // Was an out-of-memory: a model announcing millions of features of a 100000-float
+  // descriptor allocated terabytes before reading any.
+  EXPECT_THAT(Replay("database", "feature_count_beyond_the_payload"),
+              AllOf(HasSubstr("database.nbvdb"), HasSubstr("truncated"),
+                    HasSubstr("announces"), HasSubstr("features of")));
+}
+
+TEST(FuzzFinding, CalibrationWhoseTopLevelIsNotAMapNamesTheFile) {
+  // Was OpenCV's raw "Assertion failed: isMap() in function 'operator[]'".
+  EXPECT_THAT(Replay("calibration", "top_level_not_a_map"),
+              AllOf(HasSubstr("calibration.yaml"), HasSubstr("must be a map of keys")));
+}
+
+TEST(FuzzFinding, CalibrationMatrixSizeIsCheckedBeforeOpenCvAllocatesIt) {
+  // Was an out-of-memory: P2's "cols:(4" became 2147483647 columns, 51 GB, in OpenCV.
+  EXPECT_THAT(Replay("calibration", "matrix_cols_not_a_number"),
+              AllOf(HasSubstr("calibration.yaml"), HasSubstr("key 'P2' must be a 3x4"),
+                    HasSubstr("cols the text '(4'")));
 }
 
 }  // namespace

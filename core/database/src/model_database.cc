@@ -361,6 +361,16 @@ ModelDatabase ModelDatabase::Load(const std::string& path) {
     }
     const auto n = ReadPod<std::uint64_t>(payload, what);
     if (n > 10000000) throw std::runtime_error(what + ": corrupt (feature count)");
+    // Before n features are allocated (found by fuzzing: a corrupt count asked for
+    // terabytes): each needs its point, label, identity and descriptor in the payload.
+    const std::uint64_t feature_bytes = 3 * sizeof(double) + 2 * sizeof(std::int32_t) +
+                                        sizeof(float) * static_cast<std::uint64_t>(db.descriptor_size_);
+    if (n > internal::RemainingBytes(payload) / feature_bytes) {
+      throw std::runtime_error(what + ": truncated (model '" + m.name + "' announces " +
+                               std::to_string(n) + " features of " +
+                               std::to_string(feature_bytes) + " bytes, the payload has " +
+                               std::to_string(internal::RemainingBytes(payload)) + " left)");
+    }
     m.points_O.resize(n);
     m.labels.resize(n);
     m.descriptors = cv::Mat(static_cast<int>(n), db.descriptor_size_, CV_32F);
@@ -375,11 +385,8 @@ ModelDatabase ModelDatabase::Load(const std::string& path) {
     }
     if (n == 0) m.descriptors = cv::Mat();
     const auto has_table = ReadPod<std::uint8_t>(payload, what);
-    if (has_table) m.view_table = ViewTable::Read(payload, what + ": model '" + m.name + "'");
-    if (!m.view_table.empty() && m.view_table.num_features() != m.num_features()) {
-      throw std::runtime_error(what + ": model '" + m.name + "' view table has " +
-                               std::to_string(m.view_table.num_features()) + " features, model " +
-                               std::to_string(m.num_features()));
+    if (has_table) {
+      m.view_table = ViewTable::Read(payload, what + ": model '" + m.name + "'", m.num_features());
     }
     db.models_.push_back(std::move(m));
   }

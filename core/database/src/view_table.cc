@@ -189,7 +189,7 @@ void ViewTable::Write(std::ostream& out) const {
   }
 }
 
-ViewTable ViewTable::Read(std::istream& in, const std::string& what) {
+ViewTable ViewTable::Read(std::istream& in, const std::string& what, int num_features) {
   using internal::ReadPod;
   ViewTable t;
   t.grid_.num_azimuth = ReadPod<std::int32_t>(in, what);
@@ -213,6 +213,17 @@ ViewTable ViewTable::Read(std::istream& in, const std::string& what) {
                              std::to_string(num_bins) + " for a grid of " +
                              std::to_string(t.grid_.num_bins()) + " bins, " +
                              std::to_string(t.num_features_) + " features)");
+  }
+  // Before the bins * features table is allocated (found by fuzzing: a corrupt count
+  // asked for terabytes): the model's feature count, and 4 bytes per bin at least.
+  if (t.num_features_ != num_features) {
+    throw std::runtime_error(what + " view table has " + std::to_string(t.num_features_) +
+                             " features, model " + std::to_string(num_features));
+  }
+  if (num_bins > internal::RemainingBytes(in) / sizeof(std::uint32_t)) {
+    throw std::runtime_error(what + ": truncated view table (" + std::to_string(num_bins) +
+                             " bins, " + std::to_string(internal::RemainingBytes(in)) +
+                             " bytes left)");
   }
   t.bins_.resize(num_bins);
   t.dense_probability_.assign(num_bins * static_cast<size_t>(t.num_features_), 0.0f);

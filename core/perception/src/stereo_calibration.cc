@@ -33,6 +33,15 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const cha
                    int rows, int cols) {
   const cv::FileNode node = fs[key];
   if (node.empty()) return cv::Mat();
+  // OpenCV allocates rows x cols before it reads the data: check them first (a text
+  // "cols: (4" was read as 2147483647 and asked for 51 GB).
+  if (node.isMap() && !(node["rows"].isInt() && static_cast<int>(node["rows"]) == rows &&
+                        node["cols"].isInt() && static_cast<int>(node["cols"]) == cols)) {
+    Fail(path, std::string("key '") + key + "' must be a " + std::to_string(rows) + "x" +
+                   std::to_string(cols) + " !!opencv-matrix (rows: " + std::to_string(rows) +
+                   ", cols: " + std::to_string(cols) + "), got rows " +
+                   Describe(node["rows"]) + ", cols " + Describe(node["cols"]));
+  }
   cv::Mat m;
   try {
     node >> m;
@@ -131,6 +140,11 @@ StereoCalibration LoadStereoCalibration(const std::string& path) {
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ)) Fail(path, "cannot open file");
+    // Each key lookup asserts (a raw cv::Exception) unless the top level is a map.
+    if (!fs.root().isMap()) {
+      Fail(path, "the file must be a map of keys (image_width, image_height, ...), got " +
+                     Describe(fs.root()));
+    }
   } catch (const cv::Exception& e) {
     Fail(path, std::string("not a readable OpenCV YAML file: ") + e.err);
   }

@@ -106,9 +106,11 @@ class ViewTable {
 
   /// Binary (de)serialisation used by ModelDatabase; throws std::runtime_error on a short
   /// or inconsistent stream (`what` names the source), naming the bin, feature and value
-  /// of an entry whose P is outside (0, 1] or whose noise is outside (0, kMaxSigmaM].
+  /// of an entry whose P is outside (0, 1] or whose noise is outside (0, kMaxSigmaM]. A
+  /// table of a feature count other than `num_features` (its model's), or of more bins
+  /// than the stream has bytes for, fails before anything is allocated.
   void Write(std::ostream& out) const;
-  static ViewTable Read(std::istream& in, const std::string& what);
+  static ViewTable Read(std::istream& in, const std::string& what, int num_features);
   /// The largest per-axis noise sigma_C (m) Read accepts; it must also be > 0.
   static constexpr float kMaxSigmaM = 10.0f;
 

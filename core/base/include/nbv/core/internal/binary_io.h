@@ -43,6 +43,17 @@ inline std::string ReadString(std::istream& in, const std::string& what,
   return s;
 }
 
+/// The bytes left in a seekable stream (a count read from it must fit in them before it
+/// is allocated); the largest value when the stream cannot tell.
+inline std::uint64_t RemainingBytes(std::istream& in) {
+  const std::streamoff here = in.tellg();
+  if (here < 0) return UINT64_MAX;
+  in.seekg(0, std::ios::end);
+  const std::streamoff end = in.tellg();
+  in.seekg(here);
+  return end < here ? 0 : static_cast<std::uint64_t>(end - here);
+}
+
 /// FNV-1a 64-bit over a byte range.
 inline std::uint64_t Fnv1a64(const char* data, size_t n) {
   std::uint64_t h = 1469598103934665603ull;
