@@ -17,7 +17,6 @@
 namespace nbv::fuzz {
 namespace {
 namespace fs = std::filesystem;
-using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 const fs::path kCorpus = fs::path(NBV_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
@@ -84,40 +83,44 @@ TEST(FuzzCorpus, DatabasePayloadModeWrapsAValidChecksum) {
   EXPECT_NE(LoadDatabase(payload), "");
 }
 
-// Findings of the fuzz targets, each kept as its corpus file and stated here.
+// Findings of the fuzz targets: each kept as its corpus file, with what was wrong and
+// the words its error must now have.
+struct FindingCase {
+  const char* target;
+  const char* file;
+  const char* was;
+  std::vector<std::string> error_mentions;
+};
 
-std::string Replay(const std::string& target, const std::string& file) {
-  const std::vector<std::uint8_t> bytes = ReadBytes(kCorpus / target / file);
-  EXPECT_FALSE(bytes.empty()) << target << "/" << file << " is missing or empty";
-  return TargetNamed(target)(bytes);
-}
+const FindingCase kFindings[] = {
+    {"config", "set_into_a_file_that_is_a_scalar",
+     "yaml-cpp's raw \"operator[] call on a scalar (key: planner)\": the file parses as one "
+     "scalar and --set planner.particles=50 indexed into it",
+     {"fuzz.yaml:2", "must be a map of keys"}},
+    {"database", "feature_count_beyond_the_payload",
+     "out of memory: a model announcing millions of features of a 100000-float descriptor "
+     "allocated terabytes before reading any",
+     {"database.nbvdb", "truncated", "announces", "features of"}},
+    {"calibration", "top_level_not_a_map",
+     "OpenCV's raw \"Assertion failed: isMap() in function 'operator[]'\"",
+     {"calibration.yaml", "must be a map of keys"}},
+    {"calibration", "matrix_cols_not_a_number",
+     "out of memory: P2's \"cols:(4\" became 2147483647 columns, 51 GB, in OpenCV",
+     {"calibration.yaml", "key 'P2' must be a 3x4", "cols the text '(4'"}},
+    {"calibration", "several_documents_one_not_a_map",
+     "OpenCV's raw isMap() assertion again: a key is looked up in every document",
+     {"calibration.yaml", "must be one map of keys"}},
+};
 
-TEST(FuzzFinding, SetOnAConfigThatIsNotAMapNamesTheFile) {
-  // Was yaml-cpp's raw "operator[] call on a scalar (key: "planner")": the file parses as
-  // one scalar and --set planner.particles=50 indexed into it.
-  EXPECT_THAT(Replay("config", "set_into_a_file_that_is_a_scalar"),
-              AllOf(HasSubstr("fuzz.yaml:2"), HasSubstr("must be a map of keys")));
-}
-
-TEST(FuzzFinding, DatabaseFeatureCountBeyondThePayloadFailsBeforeAllocating) {
-  // Was an out-of-memory: a model announcing millions of features of a 100000-float
-  // descriptor allocated terabytes before reading any.
-  EXPECT_THAT(Replay("database", "feature_count_beyond_the_payload"),
-              AllOf(HasSubstr("database.nbvdb"), HasSubstr("truncated"),
-                    HasSubstr("announces"), HasSubstr("features of")));
-}
-
-TEST(FuzzFinding, CalibrationWhoseTopLevelIsNotAMapNamesTheFile) {
-  // Was OpenCV's raw "Assertion failed: isMap() in function 'operator[]'".
-  EXPECT_THAT(Replay("calibration", "top_level_not_a_map"),
-              AllOf(HasSubstr("calibration.yaml"), HasSubstr("must be a map of keys")));
-}
-
-TEST(FuzzFinding, CalibrationMatrixSizeIsCheckedBeforeOpenCvAllocatesIt) {
-  // Was an out-of-memory: P2's "cols:(4" became 2147483647 columns, 51 GB, in OpenCV.
-  EXPECT_THAT(Replay("calibration", "matrix_cols_not_a_number"),
-              AllOf(HasSubstr("calibration.yaml"), HasSubstr("key 'P2' must be a 3x4"),
-                    HasSubstr("cols the text '(4'")));
+TEST(FuzzFinding, EachFindingNowGetsAClearError) {
+  for (const FindingCase& f : kFindings) {
+    SCOPED_TRACE(std::string(f.target) + "/" + f.file + " (was " + f.was + ")");
+    const std::vector<std::uint8_t> bytes = ReadBytes(kCorpus / f.target / f.file);
+    ASSERT_FALSE(bytes.empty());
+    std::string error;
+    ASSERT_NO_THROW(error = TargetNamed(f.target)(bytes));
+    for (const std::string& words : f.error_mentions) EXPECT_THAT(error, HasSubstr(words));
+  }
 }
 
 }  // namespace

@@ -129,6 +129,9 @@ std::pair<std::string, std::string> FindProblem(const StereoCalibration& c) {
   return {"", ""};
 }
 
+// The keys of an opened file (LoadStereoCalibration).
+StereoCalibration ReadKeys(const cv::FileStorage& fs, const std::string& path);
+
 }  // namespace
 
 void StereoCalibration::Validate() const {
@@ -148,6 +151,18 @@ StereoCalibration LoadStereoCalibration(const std::string& path) {
   } catch (const cv::Exception& e) {
     Fail(path, std::string("not a readable OpenCV YAML file: ") + e.err);
   }
+  try {
+    return ReadKeys(fs, path);
+  } catch (const cv::Exception& e) {
+    // A key lookup in a file of several documents, one of them not a map, asserts.
+    Fail(path, "the file must be one map of keys (image_width, image_height, ...); OpenCV: " +
+                   e.err);
+  }
+}
+
+namespace {
+
+StereoCalibration ReadKeys(const cv::FileStorage& fs, const std::string& path) {
   StereoCalibration c;
   const int width = ReadImageSide(fs, path, "image_width");
   const int height = ReadImageSide(fs, path, "image_height");
@@ -187,6 +202,8 @@ StereoCalibration LoadStereoCalibration(const std::string& path) {
   }
   return c;
 }
+
+}  // namespace
 
 void SaveStereoCalibration(const StereoCalibration& calibration, const std::string& path) {
   calibration.Validate();
