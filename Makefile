@@ -11,6 +11,7 @@ PACKAGES   := $(shell sed -e 's/\#.*//' .ci/debian-packages.txt)
 NBV        := $(BUILD)/experiments/nbv
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= config models database calibration replay er1
 
 .PHONY: all deps configure build demo test bench clean
 .PHONY: fuzz
@@ -58,13 +59,13 @@ bench: build
 	      --benchmark_out=$(BUILD)/bench/$$n.json --benchmark_out_format=json; \
 	done; echo "bench: results in $(BUILD)/bench/"
 
-# Every fuzz target (tests/fuzz/README.md) for FUZZ_SECONDS after replaying its corpus, in a
+# Every fuzz target (or FUZZ_TARGETS; tests/fuzz/README.md) for FUZZ_SECONDS after replaying its corpus, in a
 # clang tree of its own (libFuzzer, AddressSanitizer, UBSan); prints execs and crashes.
 fuzz: deps
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Release -DNBV_WERROR=$(NBV_WERROR) \
 	  -DNBV_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target nbv_fuzz_all
-	tests/fuzz/run_fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+	tests/fuzz/run_fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 clean:
 	rm -rf $(BUILD)
