@@ -15,7 +15,7 @@ targets=("$@")
 # Findings: any sanitizer report; leaks too. Limits: 2 GiB of memory, 10 s per input.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-limits=(-rss_limit_mb=2048 -timeout=10 -max_len=8192 -jobs=1 -workers=1)
+limits=(-rss_limit_mb=2048 -timeout=10 -max_len=8192)
 failed=0
 summary=""
 for t in "${targets[@]}"; do
