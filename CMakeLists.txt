@@ -13,6 +13,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(NBV_WERROR "Treat compiler warnings in project targets as errors" OFF)
 option(NBV_PCH "Tests reuse one precompiled header (GoogleTest, Eigen, OpenCV core)" OFF)
 option(NBV_BUILD_BENCHMARKS "Build the Google Benchmarks under tests/bench (make bench)" ON)
+# The libFuzzer targets of tests/fuzz/ (`make fuzz`): a clang build tree of its own with
+# every library under -fsanitize=fuzzer-no-link,address,undefined and no other tests.
+option(NBV_FUZZ "Build only the libFuzzer targets (tests/fuzz/README.md); needs clang" OFF)
+if(NBV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "NBV_FUZZ=ON needs clang (-DCMAKE_CXX_COMPILER=clang++), not "
+                        "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # -O1 and line tables only: the usual fuzzing build, and quick to compile (CI builds it).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      -O1 -gline-tables-only)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(NbvTargets)
@@ -46,6 +60,10 @@ add_subdirectory(sim)
 add_subdirectory(hw)
 add_subdirectory(experiments)
 
+if(NBV_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest 1.12 REQUIRED)

@@ -13,3 +13,4 @@ add_subdirectory(experiments)
 if(NBV_BUILD_BENCHMARKS)  # OFF in the sanitizer tree: benchmarks are not tests
   add_subdirectory(bench)
 endif()
+add_subdirectory(fuzz)

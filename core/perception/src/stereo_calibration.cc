@@ -33,6 +33,15 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const cha
                    int rows, int cols) {
   const cv::FileNode node = fs[key];
   if (node.empty()) return cv::Mat();
+  // OpenCV allocates rows x cols before it reads the data: check them first (a text
+  // "cols: (4" was read as 2147483647 and asked for 51 GB).
+  if (node.isMap() && !(node["rows"].isInt() && static_cast<int>(node["rows"]) == rows &&
+                        node["cols"].isInt() && static_cast<int>(node["cols"]) == cols)) {
+    Fail(path, std::string("key '") + key + "' must be a " + std::to_string(rows) + "x" +
+                   std::to_string(cols) + " !!opencv-matrix (rows: " + std::to_string(rows) +
+                   ", cols: " + std::to_string(cols) + "), got rows " +
+                   Describe(node["rows"]) + ", cols " + Describe(node["cols"]));
+  }
   cv::Mat m;
   try {
     node >> m;
@@ -120,6 +129,9 @@ std::pair<std::string, std::string> FindProblem(const StereoCalibration& c) {
   return {"", ""};
 }
 
+// The keys of an opened file (LoadStereoCalibration).
+StereoCalibration ReadKeys(const cv::FileStorage& fs, const std::string& path);
+
 }  // namespace
 
 void StereoCalibration::Validate() const {
@@ -131,9 +143,26 @@ StereoCalibration LoadStereoCalibration(const std::string& path) {
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ)) Fail(path, "cannot open file");
+    // Each key lookup asserts (a raw cv::Exception) unless the top level is a map.
+    if (!fs.root().isMap()) {
+      Fail(path, "the file must be a map of keys (image_width, image_height, ...), got " +
+                     Describe(fs.root()));
+    }
   } catch (const cv::Exception& e) {
     Fail(path, std::string("not a readable OpenCV YAML file: ") + e.err);
   }
+  try {
+    return ReadKeys(fs, path);
+  } catch (const cv::Exception& e) {
+    // A key lookup in a file of several documents, one of them not a map, asserts.
+    Fail(path, "the file must be one map of keys (image_width, image_height, ...); OpenCV: " +
+                   e.err);
+  }
+}
+
+namespace {
+
+StereoCalibration ReadKeys(const cv::FileStorage& fs, const std::string& path) {
   StereoCalibration c;
   const int width = ReadImageSide(fs, path, "image_width");
   const int height = ReadImageSide(fs, path, "image_height");
@@ -173,6 +202,8 @@ StereoCalibration LoadStereoCalibration(const std::string& path) {
   }
   return c;
 }
+
+}  // namespace
 
 void SaveStereoCalibration(const StereoCalibration& calibration, const std::string& path) {
   calibration.Validate();
