@@ -96,11 +96,15 @@ struct SiftPair {
   cv::Mat desc_left, desc_right;
 };
 
+// OpenCV SIFT with the options' parameters (both detectors).
+cv::Ptr<cv::SIFT> MakeSift(const StereoFeatureOptions& o) {
+  return cv::SIFT::create(o.sift_max_features, o.sift_octave_layers, o.sift_contrast_threshold,
+                          o.sift_edge_threshold, o.sift_sigma);
+}
+
 SiftPair DetectSift(const cv::Mat& grey_left, const cv::Mat& grey_right,
                     const StereoFeatureOptions& o) {
-  const cv::Ptr<cv::SIFT> sift = cv::SIFT::create(o.sift_max_features, o.sift_octave_layers,
-                                                  o.sift_contrast_threshold,
-                                                  o.sift_edge_threshold, o.sift_sigma);
+  const cv::Ptr<cv::SIFT> sift = MakeSift(o);
   SiftPair s;
   // Left and right as two parallel tasks when OpenCV has threads (each then runs SIFT
   // serially inside: nested parallel_for_ is serial); the results do not depend on it.
@@ -222,13 +226,6 @@ double RefineDisparity(const cv::Mat& grey_left_f, const cv::Mat& grey_right_f,
   return disparity;
 }
 
-// kFast's partner search: the disparity of left keypoint `uv` by normalised
-// cross-correlation along its row of the right image over [d_lo, d_hi] (whole pixels),
-// with the checks StereoDetector::kFast lists; nullopt when one fails.
-struct RowCorrelation {
-  double disparity = 0.0;  // sub-pixel
-};
-
 // NCC of `patch` ((2h+1)^2, CV_32F) against every window of the row strip of `image_f`
 // centred at x = u - d, d = d_hi, d_hi - 1, ..., d_lo, on row v: result[k] is for
 // d = d_hi - k (-1 where the window is flat). The strip is sampled at u's sub-pixel
@@ -283,7 +280,10 @@ int ArgMax(const cv::Mat& row) {
   return static_cast<int>(std::max_element(p, p + row.cols) - p);
 }
 
-std::optional<RowCorrelation> SearchRow(const cv::Mat& left_f, const cv::Mat& right_f,
+// kFast's partner search: the sub-pixel disparity of left keypoint `uv` by normalised
+// cross-correlation along its row of the right image, with the checks StereoDetector::kFast
+// lists; nullopt when one fails.
+std::optional<double> SearchRow(const cv::Mat& left_f, const cv::Mat& right_f,
                                         const cv::Point2f& uv, const StereoFeatureOptions& o) {
   const int h = o.search_half_window_px;
   const double margin = h + 1.0;
@@ -322,8 +322,7 @@ std::optional<RowCorrelation> SearchRow(const cv::Mat& left_f, const cv::Mat& ri
   // Every half of the window (left, right, top, bottom) matches on its own: near a depth
   // edge the half across it does not (the window's other half holds the peak).
   {
-    cv::Mat window;
-    cv::getRectSubPix(right_f, patch_size, cv::Point2f(uv.x - static_cast<float>(d), uv.y), window);
+    const cv::Mat& window = back_patch;  // the right window at the disparity found
     const cv::Rect halves[4] = {cv::Rect(0, 0, h + 1, 2 * h + 1), cv::Rect(h, 0, h + 1, 2 * h + 1),
                                 cv::Rect(0, 0, 2 * h + 1, h + 1), cv::Rect(0, h, 2 * h + 1, h + 1)};
     for (const cv::Rect& r : halves) {
@@ -334,7 +333,7 @@ std::optional<RowCorrelation> SearchRow(const cv::Mat& left_f, const cv::Mat& ri
   const double denom = cm - 2.0 * c0 + cp;
   // Along k the disparity falls: d(k) = d_hi - k.
   const double offset = denom < 0 ? 0.5 * (cm - cp) / denom : 0.0;
-  return RowCorrelation{d - offset};
+  return d - offset;
 }
 
 // StereoDetector::kFast: SIFT on the left image, correlation along the rows of the right.
@@ -344,10 +343,7 @@ StereoMatches MatchByCorrelation(const cv::Mat& grey_left, const cv::Mat& grey_r
   cv::Mat desc;
   {
     const ScopedStageTimer detection(times, "perception/detection");
-    const cv::Ptr<cv::SIFT> sift = cv::SIFT::create(o.sift_max_features, o.sift_octave_layers,
-                                                    o.sift_contrast_threshold,
-                                                    o.sift_edge_threshold, o.sift_sigma);
-    sift->detectAndCompute(grey_left, cv::noArray(), kp, desc);
+    MakeSift(o)->detectAndCompute(grey_left, cv::noArray(), kp, desc);
   }
   const ScopedStageTimer matching(times, "perception/stereo_matching");
   StereoMatches out;
@@ -358,14 +354,14 @@ StereoMatches MatchByCorrelation(const cv::Mat& grey_left, const cv::Mat& grey_r
   cv::Mat left_f, right_f;
   grey_left.convertTo(left_f, CV_32F);
   grey_right.convertTo(right_f, CV_32F);
-  std::vector<std::optional<RowCorrelation>> found(kp.size());
+  std::vector<std::optional<double>> found(kp.size());
   cv::parallel_for_(cv::Range(0, static_cast<int>(kp.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) found[i] = SearchRow(left_f, right_f, kp[i].pt, o);
   });
   std::vector<int> kept_rows;
   for (int i = 0; i < static_cast<int>(kp.size()); ++i) {
     if (!found[i]) continue;
-    const double disparity = found[i]->disparity;
+    const double disparity = *found[i];
     if (disparity < o.min_disparity_px || disparity > o.max_disparity_px) continue;
     StereoMatch m;
     m.uv = Eigen::Vector2d(kp[i].pt.x, kp[i].pt.y);
