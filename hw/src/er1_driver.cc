@@ -35,6 +35,10 @@ Er1Driver::Er1Driver(const Er1Options& options) : options_(options) {
   options_.Validate();
   InstallFatalStopHandlers();
   port_ = std::make_unique<SerialPort>(options_.serial);
+  ArmEmergencyStop();
+}
+
+void Er1Driver::ArmEmergencyStop() {
   emergency_fd_.store(port_->fd());
   if (options_.stop_guardian) guardian_ = std::make_unique<StopGuardian>(port_->fd(), emergency_bytes_);
 }
@@ -287,8 +291,7 @@ void Er1Driver::Reconnect() {
   emergency_fd_.store(-1);  // never write the stop to whatever reuses the old number
   guardian_.reset();
   port_->Reopen();
-  emergency_fd_.store(port_->fd());
-  if (options_.stop_guardian) guardian_ = std::make_unique<StopGuardian>(port_->fd(), emergency_bytes_);
+  ArmEmergencyStop();
 }
 
 }  // namespace nbv::hw

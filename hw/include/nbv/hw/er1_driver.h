@@ -141,6 +141,8 @@ class Er1Driver {
 
  private:
   static void EmergencyStopAction(void* driver) noexcept;
+  // Points the emergency stop (and a new StopGuardian, if enabled) at the open port's fd.
+  void ArmEmergencyStop();
 
   Er1Reply TransactLocked(const Er1Command& command, double timeout_s = -1.0);
   double ReplyTimeoutLocked() const;
