@@ -13,6 +13,7 @@ nbv_add_test(NAME next_best_view_planner_test SOURCES next_best_view_planner_tes
 nbv_add_test(NAME synthetic_world_test SOURCES synthetic_world_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 nbv_add_test(NAME multi_model_tracker_test SOURCES multi_model_tracker_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 nbv_add_test(NAME ring_follower_test SOURCES ring_follower_test.cc LIBS nbv::core nbv::core_testing LABELS unit)
+nbv_add_test(NAME progressive_correction_test SOURCES progressive_correction_test.cc LIBS nbv::core LABELS unit)
 nbv_add_test(NAME evidence_weight_test SOURCES evidence_weight_test.cc LIBS nbv::core nbv::core_testing LABELS unit)
 nbv_add_test(NAME motion_noise_estimator_test SOURCES motion_noise_estimator_test.cc LIBS nbv::core nbv::core_testing LABELS unit)
 nbv_add_test(NAME filter_consistency_test SOURCES filter_consistency_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)

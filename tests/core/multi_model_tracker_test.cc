@@ -148,6 +148,59 @@ TEST(MultiModelTracker, PooledViewStatisticsKeepSeparatelyTrainedSharedFacesEqua
   }
 }
 
+// Progressive correction on the shared support (PoseFilterOptions::progressive_correction):
+// an object that moves by the very random walk the filter predicts with, 2 cm and 0.1 rad
+// per sqrt(s) (an operator turning it), seen from one view. The prediction is then far wider
+// than a frame's likelihood: in one step a handful of particles carry each update and the
+// covariance they report is far smaller than the error; in steps the sample keeps the
+// requested fraction and the NEES falls from ~1200 to ~40 (measured; what is left is a
+// tilt error the first frames leave, which a view that never changes corrects slowly).
+struct WalkResult {
+  double mean_ess = 0.0;
+  double max_steps = 0.0;
+  double mean_nees = 0.0;
+};
+
+WalkResult TrackAWalk(bool progressive) {
+  const World& w = GetWorld();
+  MultiModelTrackerOptions o = Options();
+  o.filter.num_particles = 300;
+  o.filter.progressive_correction = progressive;
+  o.adapt_motion_noise = false;
+  const Vector6d sigma = (Vector6d() << 0.02, 0.02, 0.0, 0.0, 0.0, 0.1).finished();
+  o.filter.motion_sigma_per_sqrt_s = sigma;
+  MultiModelTracker t(w.db, o);
+  const Eigen::Isometry3d X_WC = RingBasePose(M_PI / 4, 1.0) * DefaultRingCameraMount();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Pose6 truth{0.0, 0.0, 0.0, 0.0, 0.0, 0.2};
+  WalkResult r;
+  const int frames = 40, first = 10;
+  for (int k = 0; k < frames; ++k) {
+    truth.x += sigma[0] * std::sqrt(0.2) * n(rng);
+    truth.y += sigma[1] * std::sqrt(0.2) * n(rng);
+    truth.gamma += sigma[5] * std::sqrt(0.2) * n(rng);
+    t.Update(w.world.Observe(0, truth.ToIsometry(), X_WC, 0.2 * k, rng), X_WC);
+    if (k < first) continue;
+    const ModelEstimate e = t.Estimate(0);
+    const Vector6d err = PoseMinus(e.mean_X_WO, truth);
+    r.mean_ess += e.effective_sample_size / (frames - first);
+    r.mean_nees += err.dot(e.covariance.ldlt().solve(err)) / (frames - first);
+    r.max_steps = std::max(r.max_steps, static_cast<double>(t.last_correction_steps()));
+  }
+  return r;
+}
+
+TEST(MultiModelTracker, ProgressiveCorrectionKeepsTheSharedSampleOfAMovingObject) {
+  const WalkResult one_step = TrackAWalk(false);
+  const WalkResult corrected = TrackAWalk(true);
+  EXPECT_EQ(one_step.max_steps, 1);
+  EXPECT_GT(corrected.max_steps, 1);
+  EXPECT_GT(corrected.mean_ess, 3.0 * one_step.mean_ess);
+  EXPECT_GT(one_step.mean_nees, 300.0) << "one step: a covariance far smaller than the error";
+  EXPECT_LT(corrected.mean_nees, one_step.mean_nees / 10.0);
+}
+
 TEST(MultiModelTracker, MalformedInputThrows) {
   const World& w = GetWorld();
   MultiModelTracker t(w.db, Options());

@@ -306,6 +306,62 @@ TEST(PoseFilter, SameSeedSameParticles) {
   EXPECT_EQ(a.Mean().ToVector(), b.Mean().ToVector());
 }
 
+// Progressive correction (PoseFilterOptions::progressive_correction) against an independent
+// sample of the same posterior: the predicted set is a spread of 2 cm and 0.1 rad about the
+// truth, the likelihood (~100 points, tempered by `kExponent`) is far narrower, so one
+// step keeps a handful of 500 particles. The reference is one step of importance sampling
+// with 200000 particles of the same prior, whose sample of the posterior is large. The
+// corrected filter's standard deviations must match the reference's; the one-step filter's
+// fall far short (its covariance, estimated from a few particles, is overconfident).
+struct NarrowPosterior {
+  Vector6d sd;   // per-axis standard deviation of the posterior sample
+  double ess;    // its effective sample size
+  int steps;     // the steps the update took
+};
+
+NarrowPosterior UpdateOnce(int particles, bool progressive, std::uint64_t seed) {
+  constexpr double kExponent = 0.06;
+  const World& w = GetWorld();
+  std::mt19937_64 rng(11);
+  const Measurement m = w.world.Observe(0, Eigen::Isometry3d::Identity(), Camera(), 0, rng);
+  const auto matches = w.matcher.MatchModel(m, 0);
+  PoseFilterOptions o;
+  o.num_particles = particles;
+  o.reinitialize_when_lost = false;
+  o.resample_ess_fraction = 1e-9;  // keep the posterior's weights to read its sample size
+  o.progressive_correction = progressive;
+  o.correction_ess_fraction = 0.25;
+  PoseFilter f(w.db.model(0), o, MeasurementModelOptions{}, seed);
+  f.Initialize(Pose6{}, (Vector6d() << 0.01, 0.01, 0.01, 0.05, 0.05, 0.05).finished());
+  f.Update(m, matches, Camera(), kExponent, kExponent);
+  return {f.Covariance().diagonal().cwiseSqrt(), f.last_update_ess(), f.last_correction_steps()};
+}
+
+// Whether every axis' standard deviation is within [0.7, 1.4] of the reference's.
+bool SpreadMatches(const NarrowPosterior& p, const NarrowPosterior& reference) {
+  const Eigen::Array<double, 6, 1> ratio = p.sd.array() / reference.sd.array();
+  return ratio.minCoeff() > 0.7 && ratio.maxCoeff() < 1.4;
+}
+
+TEST(PoseFilter, ProgressiveCorrectionSamplesANarrowPosteriorLikeAFarLargerSet) {
+  const NarrowPosterior reference = UpdateOnce(200000, false, 3);
+  ASSERT_GT(reference.ess, 1000.0) << "the reference must sample the posterior well";
+  int one_step_matches = 0;
+  for (std::uint64_t seed : {3, 4, 5, 6}) {
+    const NarrowPosterior corrected = UpdateOnce(500, true, seed);
+    EXPECT_GT(corrected.steps, 1);
+    EXPECT_GE(corrected.ess, 0.25 * 500 * 0.99);
+    EXPECT_TRUE(SpreadMatches(corrected, reference))
+        << "seed " << seed << ": sd " << corrected.sd.transpose() << ", reference "
+        << reference.sd.transpose();
+    const NarrowPosterior one_step = UpdateOnce(500, false, seed);
+    EXPECT_EQ(one_step.steps, 1);
+    EXPECT_LT(one_step.ess, 20.0) << "the case needs a likelihood one step cannot take";
+    one_step_matches += SpreadMatches(one_step, reference);
+  }
+  EXPECT_EQ(one_step_matches, 0) << "without it the spread is misestimated";
+}
+
 TEST(PoseFilterOptions, InvalidValuesThrowNamingTheField) {
   PoseFilterOptions o;
   o.num_particles = 0;
@@ -320,6 +376,12 @@ TEST(PoseFilterOptions, InvalidValuesThrowNamingTheField) {
   }
   o = PoseFilterOptions{};
   o.resample_ess_fraction = 0.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o = PoseFilterOptions{};
+  o.correction_ess_fraction = 0.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+  o = PoseFilterOptions{};
+  o.max_correction_steps = 0;
   EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 

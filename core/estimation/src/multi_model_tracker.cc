@@ -2,6 +2,7 @@
 
 #include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
+#include "nbv/core/progressive_correction.h"
 
 #include <limits>
 
@@ -175,21 +176,6 @@ ModelEstimate MultiModelTracker::Estimate(int model) const {
   return e;
 }
 
-namespace {
-
-// log sum_p exp(log_w[p]) and the normalised weights exp(log_w[p]) / sum.
-double NormaliseLogWeights(const std::vector<double>& log_w, std::vector<double>* weights) {
-  double m = -std::numeric_limits<double>::infinity();
-  for (double v : log_w) m = std::max(m, v);
-  NBV_DEMAND(std::isfinite(m), "MultiModelTracker: all particle likelihoods vanished");
-  double sum = 0.0;
-  for (double v : log_w) sum += std::exp(v - m);
-  weights->resize(log_w.size());
-  for (size_t p = 0; p < log_w.size(); ++p) (*weights)[p] = std::exp(log_w[p] - m) / sum;
-  return m + std::log(sum);
-}
-
-}  // namespace
 
 std::vector<double> MultiModelTracker::SharedUpdate(
     const Measurement& measurement, const std::vector<std::vector<FeatureMatch>>& matches,
@@ -221,21 +207,23 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   // (every frame observes where the object is now); Eq. (10) with tau = kappa nu:
   // p(D_k | M_i) = sum_p w_i,p p(D_k | X_p, M_i)^tau (a view's evidence on which model it
   // is counts once, however many frames repeat it). See EvidenceWeightOptions.
+  std::vector<std::vector<double>> ll(n_models), log_prior(n_models);
+  auto evaluate = [&] {
+    for (int i = 0; i < n_models; ++i) ll[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+  };
   auto weigh = [&](bool uniform_prior) {
+    evaluate();
     for (int i = 0; i < n_models; ++i) {
-      const std::vector<double> ll = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
       const std::vector<double>& w = filters_[i].weights();
-      const double log_n = std::log(static_cast<double>(ll.size()));
-      std::vector<double> log_pose(ll.size()), log_evidence(ll.size());
-      for (size_t p = 0; p < ll.size(); ++p) {
-        const double log_prior = uniform_prior ? -log_n : std::log(w[p]);
-        log_pose[p] = kappa * ll[p] + log_prior;
-        log_evidence[p] = tau * ll[p] + log_prior;
+      const double log_n = std::log(static_cast<double>(w.size()));
+      log_prior[i].resize(w.size());
+      std::vector<double> log_evidence(w.size());
+      for (size_t p = 0; p < w.size(); ++p) {
+        log_prior[i][p] = uniform_prior ? -log_n : std::log(w[p]);
+        log_evidence[p] = tau * ll[i][p] + log_prior[i][p];
       }
-      std::vector<double> posterior;
-      NormaliseLogWeights(log_pose, &posterior);
       log_l[i] = LogSumExp(log_evidence);
-      filters_[i].SetParticles(filters_[i].particles(), std::move(posterior));
+      filters_[i].SetParticles(filters_[i].particles(), TemperedWeights(log_prior[i], ll[i], kappa));
     }
   };
   weigh(false);
@@ -246,6 +234,34 @@ std::vector<double> MultiModelTracker::SharedUpdate(
     // far stays (resetting it kept a filter that re-initialises often at the floor).
     motion_noise_.Restart();
     weigh(true);  // this frame's evidence under the new support
+  }
+  // Eq. (12) in steps (progressive_correction.h) when one step would leave the common
+  // support too few particles. The criterion and the resampling between steps are of the
+  // defensive mixture SharedResample draws from, with this frame's posterior model
+  // probabilities; the marginals above are of the predicted support and stay.
+  last_correction_steps_ = 1;
+  if (!options_.filter.progressive_correction) return log_l;
+  ModelBelief posterior = belief_;
+  posterior.Update(log_l);
+  const std::vector<double> c = MixtureCoefficients(posterior.Probabilities());
+  double remaining = kappa;
+  for (int step = 1;; ++step) {
+    const double phi = step == options_.filter.max_correction_steps
+                           ? remaining
+                           : ProgressiveCorrectionStep(log_prior, ll, c, remaining,
+                                                       options_.filter.correction_ess_fraction);
+    for (int i = 0; i < n_models; ++i) {
+      filters_[i].SetParticles(filters_[i].particles(), TemperedWeights(log_prior[i], ll[i], phi));
+    }
+    remaining = phi < remaining ? remaining - phi : 0.0;
+    last_correction_steps_ = step;
+    if (remaining == 0.0) break;
+    ResampleSupport(c);
+    for (int i = 0; i < n_models; ++i) {
+      const std::vector<double>& w = filters_[i].weights();
+      for (size_t p = 0; p < w.size(); ++p) log_prior[i][p] = std::log(w[p]);
+    }
+    evaluate();
   }
   return log_l;
 }
@@ -283,32 +299,41 @@ bool MultiModelTracker::SharedInitialize(const Measurement& measurement,
   return true;
 }
 
-void MultiModelTracker::SharedResample() {
+std::vector<double> MultiModelTracker::MixtureCoefficients(
+    const std::vector<double>& probability) const {
   // The defensive mixture q = 1/2 sum_i P_i bel_i + 1/2 mean_i bel_i: the common support
   // follows the probable models but keeps particles where every model's belief lives.
+  const double n_models = static_cast<double>(num_models());
+  std::vector<double> c(probability.size());
+  for (size_t i = 0; i < c.size(); ++i) c[i] = 0.5 * probability[i] + 0.5 / n_models;
+  return c;
+}
+
+void MultiModelTracker::SharedResample() {
+  const std::vector<double> c = MixtureCoefficients(belief_.Probabilities());
+  std::vector<std::vector<double>> w(num_models());
+  for (int i = 0; i < num_models(); ++i) w[i] = filters_[i].weights();
+  const double ess = EffectiveSampleSize(MixtureWeights(w, c));
+  if (ess >= options_.filter.resample_ess_fraction * static_cast<double>(w[0].size())) return;
+  ResampleSupport(c);
+}
+
+void MultiModelTracker::ResampleSupport(const std::vector<double>& c) {
   const int n_models = num_models();
-  const std::vector<double> probability = belief_.Probabilities();
-  const size_t n = filters_[0].particles().size();
-  std::vector<double> q(n, 0.0);
-  for (int i = 0; i < n_models; ++i) {
-    const std::vector<double>& w = filters_[i].weights();
-    const double c = 0.5 * probability[i] + 0.5 / n_models;
-    for (size_t p = 0; p < n; ++p) q[p] += c * w[p];
-  }
-  double sum_sq = 0.0;
-  for (double v : q) sum_sq += v * v;
-  if (1.0 / sum_sq >= options_.filter.resample_ess_fraction * static_cast<double>(n)) return;
+  std::vector<std::vector<double>> w(n_models);
+  for (int i = 0; i < n_models; ++i) w[i] = filters_[i].weights();
+  const std::vector<double> q = MixtureWeights(w, c);
+  const size_t n = q.size();
   // Systematic resampling from q; each model's weights become bel_i / q at the draws.
   const std::vector<int> index = PoseFilter::SystematicResample(q, static_cast<int>(n), shared_rng_);
   std::vector<Pose6> support(n);
   for (size_t k = 0; k < n; ++k) support[k] = filters_[0].particles()[index[k]];
   PoseFilter::Regularize(filters_[0].particles(), q, filters_[0].options(), &support, shared_rng_);
   for (int i = 0; i < n_models; ++i) {
-    const std::vector<double>& w = filters_[i].weights();
     std::vector<double> resampled(n);
     double total = 0.0;
     for (size_t k = 0; k < n; ++k) {
-      resampled[k] = w[index[k]] / q[index[k]];
+      resampled[k] = w[i][index[k]] / q[index[k]];
       total += resampled[k];
     }
     if (!(total > 0.0)) resampled.assign(n, 1.0);

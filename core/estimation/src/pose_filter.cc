@@ -8,6 +8,8 @@
 
 #include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
+#include "nbv/core/model_belief.h"
+#include "nbv/core/progressive_correction.h"
 #include "rigid_alignment.h"
 
 namespace nbv {
@@ -145,41 +147,45 @@ double PoseFilter::Update(const Measurement& measurement,
     }
     Initialize(Pose6::FromIsometry(hyp->X_WO), options_.init_spread);
   }
-  const Eigen::Isometry3d X_CW = X_WC.inverse();
   const int n = static_cast<int>(particles_.size());
   // Eq. (12) with exponent kappa for the weights, Eq. (10) with tau for the marginal:
   // p(D_k | D_1:k-1, M_i) = sum_p w_p p(D_k | X_p)^tau with normalised prior weights.
-  std::vector<double> ll(n), log_prior(n);
-  for (int i = 0; i < n; ++i) {
-    ll[i] = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
-    log_prior[i] = std::log(weights_[i]);
-  }
-  auto weigh = [&](double exponent, bool set_weights) {
-    double m = -std::numeric_limits<double>::infinity();
+  std::vector<double> ll = ParticleLogLikelihoods(prepared, X_WC);
+  std::vector<double> log_prior(n);
+  for (int i = 0; i < n; ++i) log_prior[i] = std::log(weights_[i]);
+  auto log_sum = [&](double exponent) {
     std::vector<double> log_w(n);
-    for (int i = 0; i < n; ++i) {
-      log_w[i] = log_prior[i] + exponent * ll[i];
-      m = std::max(m, log_w[i]);
-    }
-    NBV_DEMAND(std::isfinite(m), "PoseFilter::Update: all particle likelihoods vanished");
-    double sum = 0.0;
-    for (int i = 0; i < n; ++i) sum += std::exp(log_w[i] - m);
-    if (set_weights) {
-      for (int i = 0; i < n; ++i) weights_[i] = std::exp(log_w[i] - m) / sum;
-    }
-    return m + std::log(sum);
+    for (int i = 0; i < n; ++i) log_w[i] = log_prior[i] + exponent * ll[i];
+    return LogSumExp(log_w);
   };
-  double log_marginal = weigh(tau, false);
-  weigh(kappa, true);
+  double log_marginal = log_sum(tau);
+  weights_ = TemperedWeights(log_prior, ll, kappa);
   if (options_.reinitialize_when_lost &&
       CheckLostAndReinitialize(measurement, matches, prepared, X_WC)) {
     // Re-initialised: the evidence of this frame under the new (uniform) particle set.
-    for (int i = 0; i < n; ++i) {
-      ll[i] = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
-      log_prior[i] = -std::log(static_cast<double>(n));
+    ll = ParticleLogLikelihoods(prepared, X_WC);
+    log_prior.assign(n, -std::log(static_cast<double>(n)));
+    log_marginal = log_sum(tau);
+    weights_ = TemperedWeights(log_prior, ll, kappa);
+  }
+  // Eq. (12) in steps (progressive_correction.h) when one step leaves too few particles;
+  // the marginal above is of the predicted set and stays.
+  last_correction_steps_ = 1;
+  if (options_.progressive_correction) {
+    double remaining = kappa;
+    for (int step = 1;; ++step) {
+      const double phi = step == options_.max_correction_steps
+                             ? remaining
+                             : ProgressiveCorrectionStep({log_prior}, {ll}, {1.0}, remaining,
+                                                         options_.correction_ess_fraction);
+      weights_ = TemperedWeights(log_prior, ll, phi);
+      remaining = phi < remaining ? remaining - phi : 0.0;
+      last_correction_steps_ = step;
+      if (remaining == 0.0) break;
+      Resample();
+      log_prior.assign(n, -std::log(static_cast<double>(n)));
+      ll = ParticleLogLikelihoods(prepared, X_WC);
     }
-    log_marginal = weigh(tau, false);
-    weigh(kappa, true);
   }
   last_update_ess_ = EffectiveSampleSize();
   if (last_update_ess_ < options_.resample_ess_fraction * n) Resample();

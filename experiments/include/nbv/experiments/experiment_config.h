@@ -72,6 +72,9 @@ struct PlannerConfig {
     VisitWithRangeOf(a, "init_spread", f, f.init_spread);
     a->Visit(MakeNameValue("reinitialize_when_lost", &f.reinitialize_when_lost));
     a->Visit(MakeNameValue("regularize_resampling", &f.regularize));
+    a->Visit(MakeNameValue("progressive_correction", &f.progressive_correction));
+    VisitWithRangeOf(a, "correction_ess_fraction", f, f.correction_ess_fraction);
+    VisitWithRangeOf(a, "max_correction_steps", f, f.max_correction_steps);
     // How much independent evidence a frame carries (EvidenceWeightOptions) and the
     // random-walk intensity estimated from the tracked motion (MotionNoiseEstimator).
     EvidenceWeightOptions& ev = tracker.evidence;

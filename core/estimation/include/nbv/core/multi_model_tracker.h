@@ -132,6 +132,11 @@ class MultiModelTracker {
     return filters_[0].options().motion_sigma_per_sqrt_s;
   }
   int num_updates() const { return num_updates_; }
+  /// The steps the last update applied its likelihood in (PoseFilterOptions::
+  /// progressive_correction; 1 when it was not needed or is off).
+  int last_correction_steps() const {
+    return options_.shared_support ? last_correction_steps_ : filters_[0].last_correction_steps();
+  }
 
  private:
   const ModelDatabase* database_;
@@ -167,7 +172,14 @@ class MultiModelTracker {
   bool SharedInitialize(const Measurement& measurement,
                         const std::vector<std::vector<FeatureMatch>>& matches,
                         const Eigen::Isometry3d& X_WC, bool only_if_lost);
+  // The defensive mixture's coefficients for model probabilities `probability`.
+  std::vector<double> MixtureCoefficients(const std::vector<double>& probability) const;
+  // Resamples the support from the defensive mixture when its ESS is low (end of a frame).
   void SharedResample();
+  // Resamples the support from the mixture with coefficients c and regularises it; each
+  // model's weights become bel_i / q at the draws.
+  void ResampleSupport(const std::vector<double>& c);
+  int last_correction_steps_ = 1;
   std::mt19937_64 shared_rng_;
   bool shared_initialized_ = false;
   int num_shared_reinitializations_ = 0;

@@ -39,6 +39,14 @@ struct PoseFilterOptions {
   /// Regularised resampling (PoseFilter::Regularize). false: plain systematic resampling,
   /// whose duplicates leave a set that collapsed onto one particle at zero spread.
   bool regularize = true;
+  /// Progressive correction of Eq. (12) (progressive_correction.h): when the likelihood
+  /// would leave less than correction_ess_fraction of the effective sample, apply it in up
+  /// to max_correction_steps steps, each keeping that fraction, resampling and regularising
+  /// between steps. false: one step, Eq. (12) as written (a set an operator turns then
+  /// keeps a few particles and reports a covariance far smaller than its error).
+  bool progressive_correction = true;
+  double correction_ess_fraction = 0.1;  ///< in (0, 1]
+  int max_correction_steps = 6;  ///< >= 1; the last step takes what is left of the exponent
   /// Re-initialise from the measurement when the filter has lost the object: the weighted
   /// mean pose explains fewer than lost_inlier_fraction of the matches while a RANSAC
   /// hypothesis explains at least min_hypothesis_inliers and twice as many.
@@ -58,6 +66,9 @@ struct PoseFilterOptions {
     a->Visit(NBV_NVP(init_spread), Bounds{0.0, 10.0});
     a->Visit(NBV_NVP(resample_ess_fraction), Bounds{kAboveZero, 1.0});
     a->Visit(NBV_NVP(regularize));
+    a->Visit(NBV_NVP(progressive_correction));
+    a->Visit(NBV_NVP(correction_ess_fraction), Bounds{kAboveZero, 1.0});
+    a->Visit(NBV_NVP(max_correction_steps), Bounds{1, 100});
     a->Visit(NBV_NVP(reinitialize_when_lost));
     a->Visit(NBV_NVP(lost_inlier_fraction), Bounds{0.0, 1.0});
     a->Visit(NBV_NVP(min_hypothesis_inliers), Bounds{3, kMaxInt});
@@ -135,6 +146,9 @@ class PoseFilter {
   double EffectiveSampleSize() const;
   /// The effective sample size of the last Update's posterior, before it resampled.
   double last_update_ess() const { return last_update_ess_; }
+  /// The steps the last Update applied its likelihood in (PoseFilterOptions::
+  /// progressive_correction; 1 when it was not needed or is off).
+  int last_correction_steps() const { return last_correction_steps_; }
 
   const std::vector<Pose6>& particles() const { return particles_; }
   /// Normalised weights (sum 1).
@@ -185,6 +199,7 @@ class PoseFilter {
   bool initialized_ = false;
   int num_reinitializations_ = 0;
   double last_update_ess_ = 0.0;
+  int last_correction_steps_ = 1;
   std::vector<Pose6> particles_;
   std::vector<double> weights_;
   // StoreMoments()'s MeanAndCovariance() of (particles_, weights_); empty after any

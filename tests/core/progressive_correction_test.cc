@@ -1,0 +1,87 @@
+// The pieces of progressive correction (progressive_correction.h), each against a direct
+// computation: tempered weights by plain exponentials, the step by evaluating the
+// effective sample size on both sides of it, the mixture by hand.
+#include "nbv/core/progressive_correction.h"
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace nbv {
+namespace {
+
+TEST(ProgressiveCorrection, TemperedWeightsAreTheNormalisedTemperedProducts) {
+  const std::vector<double> prior{0.5, 0.3, 0.2}, ll{-1.0, -3.0, -2.0};
+  const std::vector<double> log_prior{std::log(0.5), std::log(0.3), std::log(0.2)};
+  const double phi = 0.5;
+  const std::vector<double> w = TemperedWeights(log_prior, ll, phi);
+  double sum = 0.0;
+  for (int p = 0; p < 3; ++p) sum += prior[p] * std::exp(phi * ll[p]);
+  ASSERT_EQ(w.size(), 3u);
+  for (int p = 0; p < 3; ++p) EXPECT_NEAR(w[p], prior[p] * std::exp(phi * ll[p]) / sum, 1e-15);
+  // Log-likelihoods of -1e4 (a few hundred points) do not underflow to nothing.
+  const std::vector<double> far = TemperedWeights(log_prior, {-1e4, -1e4 - 1.0, -2e4}, 1.0);
+  EXPECT_NEAR(far[0] + far[1], 1.0, 1e-12);
+  EXPECT_NEAR(far[0] / far[1], 0.5 / 0.3 * std::exp(1.0), 1e-9);
+}
+
+TEST(ProgressiveCorrection, EffectiveSampleSizeAndMixtureByHand) {
+  EXPECT_NEAR(EffectiveSampleSize({0.25, 0.25, 0.25, 0.25}), 4.0, 1e-12);
+  EXPECT_NEAR(EffectiveSampleSize({0.5, 0.5, 0.0}), 2.0, 1e-12);
+  EXPECT_EQ(EffectiveSampleSize({}), 0.0);
+  const std::vector<double> q = MixtureWeights({{1.0, 0.0}, {0.2, 0.8}}, {0.75, 0.25});
+  EXPECT_NEAR(q[0], 0.75 + 0.05, 1e-15);
+  EXPECT_NEAR(q[1], 0.2, 1e-15);
+}
+
+// 2000 particles of a N(0, 1) prior and the likelihood of one observation 0.3 with
+// standard deviation 0.01: one step keeps ~40 of the 2000.
+struct NarrowLikelihood {
+  std::vector<double> log_prior, ll;
+  NarrowLikelihood() {
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (int p = 0; p < 2000; ++p) {
+      const double x = n(rng);
+      log_prior.push_back(-std::log(2000.0));
+      ll.push_back(-0.5 * std::pow((x - 0.3) / 0.01, 2));
+    }
+  }
+  double Ess(double phi) const { return EffectiveSampleSize(TemperedWeights(log_prior, ll, phi)); }
+};
+
+TEST(ProgressiveCorrection, StepIsTheLargestThatKeepsTheFraction) {
+  const NarrowLikelihood s;
+  ASSERT_LT(s.Ess(1.0), 0.1 * 2000) << "the case needs a likelihood one step cannot take";
+  const double phi = ProgressiveCorrectionStep({s.log_prior}, {s.ll}, {1.0}, 1.0, 0.1);
+  EXPECT_GT(phi, 0.0);
+  EXPECT_LT(phi, 1.0);
+  EXPECT_GE(s.Ess(phi), 0.1 * 2000);                // keeps the fraction
+  EXPECT_LT(s.Ess(phi * (1.0 + 1e-4)), 0.1 * 2000);  // and no larger step would
+}
+
+TEST(ProgressiveCorrection, StepIsTheWholeRemainderWhenTheSampleSurvivesIt) {
+  const NarrowLikelihood s;
+  // A tiny remainder of the exponent barely changes the weights.
+  EXPECT_EQ(ProgressiveCorrectionStep({s.log_prior}, {s.ll}, {1.0}, 1e-6, 0.1), 1e-6);
+}
+
+TEST(ProgressiveCorrection, StepOfSeveralModelsKeepsTheMixtureSample) {
+  // Model 0's likelihood is narrow, model 1's flat: with c = (1/2, 1/2) the flat half of
+  // the mixture lets model 0's own sample fall to about a tenth before the mixture's falls
+  // to 0.3, so the step is larger than model 0 alone would take.
+  const NarrowLikelihood s;
+  const std::vector<double> flat(s.ll.size(), 0.0);
+  const double alone = ProgressiveCorrectionStep({s.log_prior}, {s.ll}, {1.0}, 1.0, 0.3);
+  const double mixed =
+      ProgressiveCorrectionStep({s.log_prior, s.log_prior}, {s.ll, flat}, {0.5, 0.5}, 1.0, 0.3);
+  EXPECT_GT(mixed, alone);
+  const std::vector<double> w0 = TemperedWeights(s.log_prior, s.ll, mixed);
+  const std::vector<double> w1 = TemperedWeights(s.log_prior, flat, mixed);
+  EXPECT_GE(EffectiveSampleSize(MixtureWeights({w0, w1}, {0.5, 0.5})), 0.3 * 2000 - 1e-9);
+}
+
+}  // namespace
+}  // namespace nbv
