@@ -109,7 +109,10 @@ class PoseFilter {
   /// likelihood log p(D_k | D_1:k-1, M_i) of Eq. (10), the weighted mean of the particle
   /// likelihoods (from the unnormalised weights). An uninitialised filter first tries
   /// InitializeFromMeasurement; if that fails it returns ClutterOnlyLogLikelihood (no pose,
-  /// every feature clutter) and stays uninitialised. Resamples when the ESS is low.
+  /// every feature clutter) and stays uninitialised. With progressive_correction the
+  /// weights take the likelihood in tempered steps when one step would leave too few
+  /// particles (progressive_correction.h; the marginal is still of the predicted set).
+  /// Resamples when the ESS is low.
   /// Exponents in (0, 1] (EvidenceWeightOptions; 1 is Eq. 10 and 12 as written): the
   /// particle weights take p(D_k | X)^pose_exponent, the returned marginal likelihood is
   /// that of p(D_k | X)^evidence_exponent.
