@@ -228,6 +228,87 @@ TEST(StereoFeatureExtractorFast, SearchesOnlyTheRowAndTheDisparityRange) {
             all / 10);
 }
 
+// A region's matches against the full frame's inside it: `same` of the full frame's
+// matches in the left rectangle are in the region's output with the same position and
+// disparity (1e-3 px), `extra` region matches are not among the full frame's.
+struct RegionAgreement {
+  int full_inside = 0, same = 0, extra = 0;
+};
+RegionAgreement CompareRegion(const StereoMatches& full, const StereoMatches& region, const cv::Rect& rect) {
+  RegionAgreement a;
+  const auto same = [](const StereoMatch& x, const StereoMatch& y) {
+    return (x.uv - y.uv).norm() < 1e-3 && std::abs(x.disparity_px - y.disparity_px) < 1e-3;
+  };
+  for (const StereoMatch& f : full.matches) {
+    if (!rect.contains(cv::Point(static_cast<int>(std::lround(f.uv.x())), static_cast<int>(std::lround(f.uv.y()))))) continue;
+    ++a.full_inside;
+    a.same += std::any_of(region.matches.begin(), region.matches.end(), [&](const StereoMatch& r) { return same(f, r); });
+  }
+  for (const StereoMatch& r : region.matches) {
+    a.extra += std::none_of(full.matches.begin(), full.matches.end(), [&](const StereoMatch& f) { return same(f, r); });
+  }
+  return a;
+}
+
+// StereoRegion: SIFT on a padded crop finds, inside the rectangle, the features of the
+// whole image. Measured on this plane (2 grey levels of noise) over four 120x100
+// rectangles: of the full frame's matches inside them, the default region (16 px pad,
+// 4 px alignment) found 268 of 284 (94%, reference) and 300 of 305 (98%, fast)
+// identically, with 12 of 280 (4.3%) and 7 of 307 (2.3%) of the region's matches new
+// (coarse-octave blobs that reach past the pad; 8 px pad: 80% and 90% the same, 32 px:
+// 96% and 99%); a pad beyond the image (OpenCV's masked detection) agrees exactly.
+TEST(StereoFeatureExtractor, RegionFindsTheFullFramesFeaturesInsideIt) {
+  const StereoCalibration calib = Bumblebee320();
+  StereoFrame frame = RenderPlanePair(
+      TexturedPlane::Make(MakeTexture(800, 5), Eigen::Vector3d(0.02, 0, 1.1), 1.8, 0.25), calib);
+  test::AddPixelNoise(frame, 2.0, 3);
+  const cv::Rect rects[] = {{100, 70, 120, 100}, {10, 10, 120, 100}, {190, 130, 120, 100}, {60, 120, 120, 100}};
+  for (const StereoDetector detector : {StereoDetector::kReference, StereoDetector::kFast}) {
+    StereoFeatureOptions o;
+    o.detector = detector;
+    const StereoFeatureExtractor extractor(o);
+    const StereoMatches full = extractor.Match(frame.left, frame.right);
+    for (const int pad : {8, StereoRegion::kDefaultPadPx, 32, 10000}) {
+      RegionAgreement sum;
+      int region_matches = 0;
+      for (const cv::Rect& rect : rects) {
+        StereoRegion region;
+        region.pad_px = pad;
+        region.left = rect;
+        // Every right partner of a left keypoint in the rectangle (disparities up to 80 px).
+        region.right = cv::Rect(rect.x - 81, rect.y - 1, rect.width + 81, rect.height + 2);
+        const StereoMatches in_region = extractor.Match(frame.left, frame.right, nullptr, region);
+        const RegionAgreement a = CompareRegion(full, in_region, rect);
+        sum.full_inside += a.full_inside;
+        sum.same += a.same;
+        sum.extra += a.extra;
+        region_matches += static_cast<int>(in_region.matches.size());
+        for (const StereoMatch& m : in_region.matches) {
+          EXPECT_TRUE(rect.contains(cv::Point(static_cast<int>(std::lround(m.uv.x())),
+                                              static_cast<int>(std::lround(m.uv.y())))))
+              << "a match outside the region " << rect << " at " << m.uv.transpose();
+        }
+      }
+      SCOPED_TRACE("detector " + std::to_string(static_cast<int>(detector)) + ", pad " +
+                   std::to_string(pad) + ": " + std::to_string(sum.same) + " of " +
+                   std::to_string(sum.full_inside) + " the same, " + std::to_string(sum.extra) +
+                   " new of " + std::to_string(region_matches));
+      ASSERT_GT(sum.full_inside, 150) << "too few features in the rectangles to compare";
+      if (pad >= 10000) {
+        EXPECT_EQ(sum.same, sum.full_inside);
+        EXPECT_EQ(sum.extra, 0);
+      } else if (pad >= StereoRegion::kDefaultPadPx) {
+        EXPECT_GE(sum.same, 0.92 * sum.full_inside);
+        EXPECT_LE(sum.extra, 0.06 * region_matches);
+      }
+      ::testing::Test::RecordProperty(
+          "detector" + std::to_string(static_cast<int>(detector)) + "_pad" + std::to_string(pad),
+          std::to_string(sum.same) + "/" + std::to_string(sum.full_inside) + " same, " +
+              std::to_string(sum.extra) + "/" + std::to_string(region_matches) + " new");
+    }
+  }
+}
+
 TEST(StereoFeatureExtractor, AcceptsBgrImages) {
   const StereoCalibration calib = Bumblebee320();
   const StereoFrame grey = RenderPlanePair(FrontoParallelAt1m(), calib);

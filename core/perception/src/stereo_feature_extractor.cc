@@ -102,8 +102,38 @@ cv::Ptr<cv::SIFT> MakeSift(const StereoFeatureOptions& o) {
                           o.sift_edge_threshold, o.sift_sigma);
 }
 
+// SIFT keypoints and descriptors of `grey`, or of the part inside `rect` (StereoRegion:
+// SIFT on the padded, aligned crop with a mask of `rect`, keypoints moved back into image
+// coordinates).
+void DetectAndCompute(cv::SIFT& sift, const cv::Mat& grey, const std::optional<cv::Rect>& rect,
+                      int pad, int align, std::vector<cv::KeyPoint>* keypoints,
+                      cv::Mat* descriptors) {
+  if (!rect) {
+    sift.detectAndCompute(grey, cv::noArray(), *keypoints, *descriptors);
+    return;
+  }
+  const cv::Rect image(0, 0, grey.cols, grey.rows);
+  const cv::Rect inside = *rect & image;
+  keypoints->clear();
+  *descriptors = cv::Mat(0, 128, CV_32F);
+  if (inside.empty()) return;
+  NBV_DEMAND(pad >= 0 && align >= 1, "StereoRegion needs pad_px >= 0 and align_px >= 1");
+  pad = std::min(pad, grey.cols + grey.rows);
+  const int x0 = std::max(0, (inside.x - pad) / align * align);
+  const int y0 = std::max(0, (inside.y - pad) / align * align);
+  const cv::Rect crop =
+      cv::Rect(cv::Point(x0, y0), cv::Point(inside.br().x + pad, inside.br().y + pad)) & image;
+  cv::Mat mask = cv::Mat::zeros(crop.size(), CV_8U);
+  mask(inside - crop.tl()).setTo(255);
+  sift.detectAndCompute(grey(crop), mask, *keypoints, *descriptors);
+  for (cv::KeyPoint& k : *keypoints) {
+    k.pt.x += static_cast<float>(crop.x);
+    k.pt.y += static_cast<float>(crop.y);
+  }
+}
+
 SiftPair DetectSift(const cv::Mat& grey_left, const cv::Mat& grey_right,
-                    const StereoFeatureOptions& o) {
+                    const StereoFeatureOptions& o, const std::optional<StereoRegion>& region) {
   const cv::Ptr<cv::SIFT> sift = MakeSift(o);
   SiftPair s;
   // Left and right as two parallel tasks when OpenCV has threads (each then runs SIFT
@@ -111,9 +141,13 @@ SiftPair DetectSift(const cv::Mat& grey_left, const cv::Mat& grey_right,
   cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& range) {
     for (int side = range.start; side < range.end; ++side) {
       if (side == 0) {
-        sift->detectAndCompute(grey_left, cv::noArray(), s.kp_left, s.desc_left);
+        DetectAndCompute(*sift, grey_left, region ? std::optional(region->left) : std::nullopt,
+                         region ? region->pad_px : 0, region ? region->align_px : 1,
+                         &s.kp_left, &s.desc_left);
       } else {
-        sift->detectAndCompute(grey_right, cv::noArray(), s.kp_right, s.desc_right);
+        DetectAndCompute(*sift, grey_right, region ? std::optional(region->right) : std::nullopt,
+                         region ? region->pad_px : 0, region ? region->align_px : 1,
+                         &s.kp_right, &s.desc_right);
       }
     }
   });
@@ -338,12 +372,15 @@ std::optional<double> SearchRow(const cv::Mat& left_f, const cv::Mat& right_f,
 
 // StereoDetector::kFast: SIFT on the left image, correlation along the rows of the right.
 StereoMatches MatchByCorrelation(const cv::Mat& grey_left, const cv::Mat& grey_right,
-                                 const StereoFeatureOptions& o, StageTimes* times) {
+                                 const StereoFeatureOptions& o, StageTimes* times,
+                                 const std::optional<StereoRegion>& region) {
   std::vector<cv::KeyPoint> kp;
   cv::Mat desc;
   {
     const ScopedStageTimer detection(times, "perception/detection");
-    MakeSift(o)->detectAndCompute(grey_left, cv::noArray(), kp, desc);
+    DetectAndCompute(*MakeSift(o), grey_left, region ? std::optional(region->left) : std::nullopt,
+                     region ? region->pad_px : 0, region ? region->align_px : 1,
+                         &kp, &desc);
   }
   const ScopedStageTimer matching(times, "perception/stereo_matching");
   StereoMatches out;
@@ -381,10 +418,11 @@ StereoMatches MatchByCorrelation(const cv::Mat& grey_left, const cv::Mat& grey_r
 }  // namespace
 
 StereoMatches StereoFeatureExtractor::Match(const cv::Mat& left, const cv::Mat& right,
-                                            StageTimes* times) const {
+                                            StageTimes* times,
+                                            const std::optional<StereoRegion>& region) const {
   CheckStereoPair(left, right);
   if (options_.detector == StereoDetector::kFast) {
-    return MatchByCorrelation(ToGrey(left), ToGrey(right), options_, times);
+    return MatchByCorrelation(ToGrey(left), ToGrey(right), options_, times, region);
   }
   cv::Mat grey_left, grey_right;
   SiftPair sift;
@@ -392,7 +430,7 @@ StereoMatches StereoFeatureExtractor::Match(const cv::Mat& left, const cv::Mat& 
     const ScopedStageTimer detection(times, "perception/detection");
     grey_left = ToGrey(left);
     grey_right = ToGrey(right);
-    sift = DetectSift(grey_left, grey_right, options_);
+    sift = DetectSift(grey_left, grey_right, options_, region);
   }
   const ScopedStageTimer matching(times, "perception/stereo_matching");
   StereoMatches out;
@@ -459,7 +497,8 @@ StereoFeature StereoFeatureExtractor::Triangulate(const Eigen::Vector2d& uv, dou
 
 Measurement StereoFeatureExtractor::Extract(const StereoFrame& frame,
                                             const StereoCalibration& calibration,
-                                            StageTimes* times) const {
+                                            StageTimes* times,
+                                            const std::optional<StereoRegion>& region) const {
   if (frame.left.size() != calibration.size || frame.right.size() != calibration.size) {
     std::ostringstream os;
     os << "stereo frame: left image " << frame.left.cols << "x" << frame.left.rows
@@ -468,7 +507,7 @@ Measurement StereoFeatureExtractor::Extract(const StereoFrame& frame,
        << calibration.size.height;
     throw std::invalid_argument(os.str());
   }
-  const StereoMatches matches = Match(frame.left, frame.right, times);
+  const StereoMatches matches = Match(frame.left, frame.right, times, region);
   Measurement m;
   m.stamp_s = frame.stamp_s;
   m.features.reserve(matches.matches.size());

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -139,6 +140,30 @@ struct StereoMatches {
   int right_keypoints = 0;  ///< ... and in the right (0 for StereoDetector::kFast)
 };
 
+/// Where SIFT looks in each image of a pair (px, image coordinates; clipped to the image).
+/// `right` is used by StereoDetector::kReference only (kFast searches the right image's
+/// rows around each left keypoint, wherever it is).
+///
+/// SIFT runs on the rectangle grown by pad_px (its blur and its 5 px border exclusion see
+/// real image there), the crop's origin rounded down to a multiple of align_px (octave o
+/// then samples the whole image's pixels when 2^o divides it), masked to the rectangle, so
+/// it keeps the keypoints inside it: those of the whole image up to SIFT's coarse octaves,
+/// whose blobs reach past the pad. Measured (stereo_feature_extractor_test, four 120x100
+/// rectangles on a textured plane): with the defaults 94% (reference) and 98% (fast) of the
+/// whole image's matches inside are found identically, 4% and 2% of the region's are new;
+/// alignment to 32 px instead of 4 gains 1 point and costs 12% of the time
+/// (nbv_bench_perception_frame). A pad beyond the image is OpenCV's masked detection on the
+/// whole image: the same keypoints exactly, 5% less time. With sift_max_features > 0 the N
+/// strongest are those of the rectangle.
+struct StereoRegion {
+  cv::Rect left;
+  cv::Rect right;
+  int pad_px = kDefaultPadPx;      ///< >= 0
+  int align_px = kDefaultAlignPx;  ///< >= 1
+  static constexpr int kDefaultPadPx = 16;
+  static constexpr int kDefaultAlignPx = 4;
+};
+
 /// The sparse stereo front end: SIFT on both rectified images, matching along epipolar
 /// lines (row tolerance, disparity range, ratio test, size check, left-right consistency),
 /// sub-pixel disparity, and triangulation to p_C in the left camera's optical frame with a
@@ -157,14 +182,16 @@ class StereoFeatureExtractor {
   /// size, are empty, or are not 8-bit with 1 or 3 channels. When `times` is given, adds
   /// the time of SIFT ("perception/detection") and of the epipolar matching with sub-pixel
   /// refinement ("perception/stereo_matching") to it; the result is the same.
-  StereoMatches Match(const cv::Mat& left, const cv::Mat& right,
-                      StageTimes* times = nullptr) const;
+  /// With `region`, SIFT detects only inside it (StereoRegion); matching is unchanged.
+  StereoMatches Match(const cv::Mat& left, const cv::Mat& right, StageTimes* times = nullptr,
+                      const std::optional<StereoRegion>& region = std::nullopt) const;
 
   /// The full pipeline on a frame whose images obey `calibration` (size checked; throws
   /// std::invalid_argument naming both sizes otherwise). Measurement::stamp_s = frame.stamp_s.
-  /// `times`: as for Match.
+  /// `times` and `region`: as for Match.
   Measurement Extract(const StereoFrame& frame, const StereoCalibration& calibration,
-                      StageTimes* times = nullptr) const;
+                      StageTimes* times = nullptr,
+                      const std::optional<StereoRegion>& region = std::nullopt) const;
 
   /// Triangulates one match: Z = fx b / d, X = (u - cx) Z / fx, Y = (v - cy) Z / fy, and
   /// cov = J diag(s_u^2, s_v^2, s_d^2) J^T with J = d(X,Y,Z)/d(u,v,d).
