@@ -38,7 +38,7 @@ nbv_core_layer(database PUBLIC nbv::perception opencv_core
 nbv_core_layer(estimation PUBLIC nbv::database PRIVATE Threads::Threads)
 nbv_core_layer(robot PUBLIC nbv::perception)
 nbv_core_layer(planning PUBLIC nbv::estimation nbv::robot PRIVATE Threads::Threads)
-nbv_core_layer(agent PUBLIC nbv::planning)
+nbv_core_layer(agent PUBLIC nbv::planning PRIVATE opencv_calib3d)
 nbv_core_layer(training PUBLIC nbv::database nbv::robot)
 add_subdirectory(recording)
 nbv_core_layer(testing PUBLIC nbv::database)

@@ -329,6 +329,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   }
   agent_options.settle_frames = config.planner.settle_frames;
   agent_options.stage_times = times;
+  agent_options.roi = config.planner.roi;
   Agent agent(*backend, extractor, database, config.planner.tracker, *planner, agent_options);
   StopRule stop_rule(config.stop, config.planner.identify_threshold);
   RunRecorder recorder(dir, config, options.progress, stop_rule, times);

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "../perception/rendered_scene.h"
+#include "nbv/core/detection_region.h"
 #include "nbv/core/model_matcher.h"
 #include "nbv/core/stereo_feature_extractor.h"
 #include "nbv/core/training.h"
@@ -67,6 +68,45 @@ void BM_ExtractStereoFrame(benchmark::State& state) {
   state.counters["features"] = static_cast<double>(n);
 }
 BENCHMARK(BM_ExtractStereoFrame)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The frame detected only where box1 is (StereoRegion from PredictStereoRegion at its
+// true pose, no covariance, the default 16 px margin). Args: detector (0 kReference,
+// 1 kFast), then the region's pad_px: -1 the whole frame (no region), 10000 OpenCV's mask on
+// the whole image (no crop). One OpenCV thread.
+void BM_ExtractStereoFrameInRegion(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const StereoCalibration calib = test::Bumblebee320();
+  const StereoFrame& f = BenchScene().frame;
+  const StereoFeatureExtractor extractor(DetectorOptions(state.range(0)));
+  const Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-0.15, -0.15, 0.0), Eigen::Vector3d(0.15, 0.15, 0.4));
+  std::optional<StereoRegion> region =
+      PredictStereoRegion({{box, X_WO, Matrix6d::Zero()}}, test::CameraAround(X_WO, 0.6, 1.15),
+                          calib, DetectionRegionOptions{});
+  if (!region) {
+    state.SkipWithError("the box is not in view");
+    return;
+  }
+  if (state.range(1) < 0) {
+    region.reset();
+  } else {
+    region->pad_px = static_cast<int>(state.range(1));
+  }
+  size_t n = 0;
+  for (auto _ : state) {
+    const Measurement m = extractor.Extract(f, calib, nullptr, region);
+    n = m.features.size();
+    benchmark::DoNotOptimize(m.features.data());
+  }
+  state.counters["features"] = static_cast<double>(n);
+  if (region) {
+    state.counters["left_area"] = region->left.area() / static_cast<double>(calib.size.area());
+    state.counters["right_area"] = region->right.area() / static_cast<double>(calib.size.area());
+  }
+}
+BENCHMARK(BM_ExtractStereoFrameInRegion)
+    ->ArgsProduct({{0, 1}, {-1, 8, 16, 32, 10000}})
+    ->Unit(benchmark::kMillisecond);
 
 // The box4 database with the default training; trained once and kept in the temp directory
 // (retrained when the model set changes).

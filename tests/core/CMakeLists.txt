@@ -2,7 +2,8 @@ nbv_add_test(NAME stereo_calibration_test SOURCES stereo_calibration_test.cc
              LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 nbv_add_test(NAME paper_scenario_test SOURCES paper_scenario_test.cc
              LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
-foreach(name pose6 pose_algebra model_belief view_table model_database name_value stage_times)
+foreach(name pose6 pose_algebra model_belief view_table model_database name_value stage_times
+             detection_region)
   nbv_add_test(NAME ${name}_test SOURCES ${name}_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 endforeach()
 nbv_add_test(NAME model_matcher_test SOURCES model_matcher_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)

@@ -71,3 +71,8 @@ nbv_add_test(NAME bad_input_test SOURCES bad_input_test.cc LIBS nbv::experiments
 nbv_add_test(NAME cli_bad_input_test SOURCES cli_bad_input_test.cc LIBS nbv_test_common
              nbv::core LABELS integration)
 add_dependencies(cli_bad_input_test nbv)
+# The agent's detection region (planner.roi) on paper_box4: the region holds the true
+# object's projection; a kidnapped object is found again.
+nbv_add_test(NAME detection_region_run_test SOURCES detection_region_run_test.cc
+             LIBS nbv::experiments nbv::sim LABELS integration TIMEOUT 900)
+set_tests_properties(detection_region_run_test PROPERTIES FIXTURES_REQUIRED box4_database)

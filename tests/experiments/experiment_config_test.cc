@@ -79,6 +79,20 @@ TEST_F(ExperimentConfigTest, OverridesApplyBeforeValidation) {
             std::string::npos);
 }
 
+TEST_F(ExperimentConfigTest, DetectionRegionKeysReachThePlannerConfig) {
+  const ExperimentConfig off = LoadExperimentConfig(Write("true_model: a\n"));
+  EXPECT_FALSE(off.planner.roi.enabled) << "off by default";
+  const ExperimentConfig c = LoadExperimentConfig(
+      Write("true_model: a\nplanner: {roi: {enabled: true, full_frame_every: 5}}\n"),
+      {"planner.roi.margin_px=8"});
+  EXPECT_TRUE(c.planner.roi.enabled);
+  EXPECT_EQ(c.planner.roi.full_frame_every, 5);
+  EXPECT_DOUBLE_EQ(c.planner.roi.margin_px, 8.0);
+  const std::string e = Error("true_model: a\n", {"planner.roi.full_frame_every=0"});
+  EXPECT_NE(e.find("planner.roi.full_frame_every"), std::string::npos) << e;
+  EXPECT_NE(e.find("[1, 1000000]"), std::string::npos) << e;
+}
+
 TEST_F(ExperimentConfigTest, UnknownKeyNamesFileLineAndKey) {
   const std::string e = Error("true_model: a\nplanner:\n  particels: 10\n");
   EXPECT_NE(e.find("exp.yaml:4"), std::string::npos) << e;

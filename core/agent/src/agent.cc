@@ -33,6 +33,7 @@ void AgentOptions::Validate() const {
     throw std::invalid_argument("AgentOptions.settle_frames = " +
                                 std::to_string(settle_frames) + " must be >= 0");
   }
+  roi.Validate();
 }
 
 Agent::Agent(Backend& backend, const StereoFeatureExtractor& extractor,
@@ -42,8 +43,19 @@ Agent::Agent(Backend& backend, const StereoFeatureExtractor& extractor,
       extractor_(extractor),
       tracker_(database, tracker_options),
       planner_(planner),
-      options_(options) {
+      options_(options),
+      boxes_O_(FeatureBoundingBoxes(database)) {
   options_.Validate();
+}
+
+std::optional<StereoRegion> Agent::PredictRegion(const Eigen::Isometry3d& X_WC) const {
+  std::vector<PredictedObject> objects;
+  for (int i = 0; i < tracker_.num_models(); ++i) {
+    const ModelEstimate e = tracker_.Estimate(i);
+    if (!e.initialized || e.probability < options_.roi.min_probability) continue;
+    objects.push_back({boxes_O_[i], e.mean_X_WO.ToIsometry(), e.covariance});
+  }
+  return PredictStereoRegion(objects, X_WC, backend_.camera().calibration(), options_.roi);
 }
 
 FrameRecord Agent::MakeFrameRecord(const Measurement& measurement,
@@ -100,16 +112,41 @@ bool Agent::Step(AgentObserver* observer) {
     return backend_.camera().Grab();
   }();
   if (frame.stamp_s > options_.duration_s) return false;
+  const Odometry odometry = base.GetOdometry();
+  const Eigen::Isometry3d X_WC = odometry.X_WB * backend_.X_BC();
   Measurement measurement;
   std::vector<std::vector<FeatureMatch>> matches;
   {
     const ScopedStageTimer timer(times, "perception");
-    measurement = extractor_.Extract(frame, backend_.camera().calibration(), times);
-    const ScopedStageTimer matching(times, "perception/database_matching");
-    matches = tracker_.matcher().Match(measurement);
+    const StereoCalibration& calibration = backend_.camera().calibration();
+    const auto extract = [&](const std::optional<StereoRegion>& region) {
+      measurement = extractor_.Extract(frame, calibration, times, region);
+      const ScopedStageTimer matching(times, "perception/database_matching");
+      matches = tracker_.matcher().Match(measurement);
+    };
+    last_region_.reset();
+    if (options_.roi.enabled && frames_ > 0 &&
+        frames_since_full_frame_ + 1 < options_.roi.full_frame_every) {
+      last_region_ = PredictRegion(X_WC);
+    }
+    extract(last_region_);
+    if (last_region_) {
+      size_t most = 0;
+      for (const auto& m : matches) most = std::max(most, m.size());
+      if (most < static_cast<size_t>(options_.roi.min_matches)) {
+        const ScopedStageTimer retry(times, "perception/full_frame_retry");
+        last_region_.reset();
+        ++full_frame_retries_;
+        extract(std::nullopt);
+      }
+    }
+    if (last_region_) {
+      ++frames_since_full_frame_;
+      ++region_frames_;
+    } else {
+      frames_since_full_frame_ = 0;
+    }
   }
-  const Odometry odometry = base.GetOdometry();
-  const Eigen::Isometry3d X_WC = odometry.X_WB * backend_.X_BC();
   {
     const ScopedStageTimer timer(times, "f1");
     tracker_.Update(measurement, matches, X_WC);  // F1 (calcCurrentEntropy)

@@ -8,6 +8,7 @@
 #include "nbv/core/action_space.h"
 #include "nbv/core/backend.h"
 #include "nbv/core/bounds_check.h"
+#include "nbv/core/detection_region.h"
 #include "nbv/core/model_set.h"
 #include "nbv/core/multi_model_tracker.h"
 #include "nbv/core/name_value.h"
@@ -44,6 +45,9 @@ struct PlannerConfig {
   }();
   NextBestViewPlannerOptions nbv;    ///< Monte Carlo samples, reference/fast mode, seed
   MultiModelTrackerOptions tracker;  ///< particles, noise, matcher, probability floor
+  /// planner.roi: detect features only where the belief predicts the object (the agent's
+  /// DetectionRegionOptions; off by default).
+  DetectionRegionOptions roi;
 
   /// The `planner:` keys (name_value.h) and what a config may ask for.
   template <typename Archive>
@@ -88,6 +92,7 @@ struct PlannerConfig {
     a->Visit(MakeNameValue("matcher", &mm.method), ModelMatcherOptions::MethodNames());
     VisitWithRangeOf(a, "matcher_checks", mm, mm.max_checks);
     VisitWithRangeOf(a, "probability_floor", tracker, tracker.probability_floor);
+    a->Visit(NBV_NVP(roi));
   }
 };
 

@@ -2,10 +2,13 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
+#include <vector>
 
 #include "nbv/core/action_planner.h"
 #include "nbv/core/agent_records.h"
 #include "nbv/core/backend.h"
+#include "nbv/core/detection_region.h"
 #include "nbv/core/model_database.h"
 #include "nbv/core/multi_model_tracker.h"
 #include "nbv/core/stage_times.h"
@@ -27,6 +30,10 @@ struct AgentOptions {
   /// (the record's estimates) and "decisions" (the planner). Results are the same with or
   /// without it; the observer's own time is the observer's to measure.
   StageTimes* stage_times = nullptr;
+  /// Detect only where the belief predicts the object (DetectionRegionOptions). A repeated
+  /// full-frame pass is timed as "perception/full_frame_retry" (its detection and matching
+  /// also count in "perception/detection" and "perception/stereo_matching").
+  DetectionRegionOptions roi;
 
   /// Throws std::invalid_argument naming the field and value.
   void Validate() const;
@@ -86,6 +93,17 @@ class Agent {
   const MultiModelTracker& tracker() const { return tracker_; }
   int frames() const { return frames_; }
   int decisions() const { return decisions_; }
+  /// Frames whose features came from a region pass (options.roi) without a full-frame
+  /// retry, and the region of the last frame (nullopt: full-frame).
+  int region_frames() const { return region_frames_; }
+  const std::optional<StereoRegion>& last_region() const { return last_region_; }
+  /// Region passes repeated full-frame (too few matches: options.roi.min_matches).
+  int full_frame_retries() const { return full_frame_retries_; }
+
+  /// The region options.roi gives for a camera at X_WC with the tracker's belief now:
+  /// the models at least roi.min_probability probable and with a pose estimate, as
+  /// PredictStereoRegion. nullopt when none is (or when it gives none).
+  std::optional<StereoRegion> PredictRegion(const Eigen::Isometry3d& X_WC) const;
 
  private:
   FrameRecord MakeFrameRecord(const Measurement& measurement, const Odometry& odometry) const;
@@ -99,6 +117,11 @@ class Agent {
   int decisions_ = 0;
   int idle_frames_ = 0;
   bool acting_ = false;
+  std::vector<Eigen::AlignedBox3d> boxes_O_;  // FeatureBoundingBoxes of the database
+  int frames_since_full_frame_ = 0;
+  int region_frames_ = 0;
+  int full_frame_retries_ = 0;
+  std::optional<StereoRegion> last_region_;
 };
 
 }  // namespace nbv
