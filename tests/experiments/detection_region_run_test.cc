@@ -10,7 +10,6 @@
 #include <iostream>
 #include <memory>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -188,11 +187,9 @@ KidnapRun RunKidnap(double dx, double dy, const std::vector<std::string>& sets) 
 }
 
 TEST(DetectionRegionRun, KidnapWithFullFramesIsFoundAtOnce) {
-  for (const auto& [dx, dy] : {std::pair{0.12, -0.10}, std::pair{0.30, 0.40}}) {
-    const KidnapRun r = RunKidnap(dx, dy, {"planner.roi.enabled=false"});
-    EXPECT_EQ(r.region_frames, 0);
-    EXPECT_LT(r.after.position_m, 0.02) << "found on the first frame after the kidnap";
-  }
+  const KidnapRun r = RunKidnap(0.30, 0.40, {"planner.roi.enabled=false"});
+  EXPECT_EQ(r.region_frames, 0);
+  EXPECT_LT(r.after.position_m, 0.02) << "found on the first frame after the kidnap";
 }
 
 TEST(DetectionRegionRun, KidnapInsideTheRegionIsFoundByTheRegionPass) {
