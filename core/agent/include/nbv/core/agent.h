@@ -100,8 +100,9 @@ class Agent {
   /// Region passes repeated full-frame (too few matches: options.roi.min_matches).
   int full_frame_retries() const { return full_frame_retries_; }
 
-  /// The region options.roi gives for a camera at X_WC with the tracker's belief now:
-  /// the models at least roi.min_probability probable and with a pose estimate, as
+  /// The region options.roi gives for a camera at X_WC with the tracker's belief now (in
+  /// Step: after the last frame; the object's motion since is margin_px's to cover): the
+  /// models at least roi.min_probability probable and with a pose estimate, as
   /// PredictStereoRegion. nullopt when none is (or when it gives none).
   std::optional<StereoRegion> PredictRegion(const Eigen::Isometry3d& X_WC) const;
 
