@@ -4,12 +4,13 @@
 // error (EvidenceWeightOptions::frame_position_sigma_m) on top of their own stereo noise.
 //
 // What holds today (measured, 48 NEES samples each): the mean NEES is below the upper end
-// of its chi-square band (never overconfident) but also below its lower end: 2.0 for the
+// of its chi-square band (never overconfident) but also below its lower end: 2.04 for the
 // static object (the random-walk floor of Eq. 11 keeps predicting motion it does not
-// have) and 4.2 for the moving one (1.9 and 3.8 when the random walk and the errors were
-// taken in Euler angles) (the filter re-initialises every few frames here, as the
-// lost check does not know the common error, and the motion estimate reads low), so
-// the tests bound it from below by a third of the band's lower end. Without the weighting
+// have) and 2.33 for the moving one (4.2 before the progressive correction of Eq. 12,
+// whose collapsed particle sets under-reported the spread; 1.9 and 3.8 when the random
+// walk and the errors were taken in Euler angles) (the filter re-initialises every few
+// frames here, as the lost check does not know the common error), so the tests bound it
+// from below by a third of the band's lower end. Without the weighting
 // (the paper's independent points) the static run's NEES is ~100, overconfident.
 #include <cmath>
 #include <random>
