@@ -191,16 +191,37 @@ std::vector<std::uint8_t> MakeBumblebee2Raw16(const cv::Mat& left_bgr, const cv:
 
 StereoRectifier::StereoRectifier(const std::string& path)
     : path_(path), calibration_(LoadStereoCalibration(path)) {
-  cv::FileStorage fs(path, cv::FileStorage::READ);
-  cv::Mat M1, D1, M2, D2, R1, R2, P1, P2;
-  fs["M1"] >> M1;
-  fs["D1"] >> D1;
-  fs["M2"] >> M2;
-  fs["D2"] >> D2;
-  fs["R1"] >> R1;
-  fs["R2"] >> R2;
-  fs["P1"] >> P1;
-  fs["P2"] >> P2;
+  // The same checked open as LoadStereoCalibration's (its text check keeps OpenCV's
+  // parser from hanging), not a second unchecked cv::FileStorage of the user's file.
+  const cv::FileStorage fs = OpenStereoCalibrationFile(path);
+  const auto read = [&](const char* key) {
+    cv::Mat m;
+    const cv::FileNode node = fs[key];
+    if (node.empty()) return m;
+    // OpenCV allocates rows x cols before it reads the data ("cols: (4" asked for 51 GB in
+    // LoadStereoCalibration): the raw matrices are 3x3 or 3x4, a distortion vector has at
+    // most 14 coefficients.
+    constexpr int kMaxSide = 14;
+    const auto side = [&](const char* name) {
+      const cv::FileNode n = node.isMap() ? node[name] : cv::FileNode();
+      return n.isInt() ? static_cast<int>(n) : 0;
+    };
+    if (side("rows") < 1 || side("rows") > kMaxSide || side("cols") < 1 ||
+        side("cols") > kMaxSide) {
+      throw std::runtime_error("stereo calibration '" + path + "': key '" + key +
+                               "' must be an !!opencv-matrix with integer rows and cols in [1, " +
+                               std::to_string(kMaxSide) + "]");
+    }
+    try {
+      node >> m;
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error("stereo calibration '" + path + "': key '" + key +
+                               "' is not a readable !!opencv-matrix (" + e.err + ")");
+    }
+    return m;
+  };
+  const cv::Mat M1 = read("M1"), D1 = read("D1"), M2 = read("M2"), D2 = read("D2");
+  const cv::Mat R1 = read("R1"), R2 = read("R2"), P1 = read("P1"), P2 = read("P2");
   const bool any = !M1.empty() || !R1.empty() || !P1.empty();
   const bool all = !M1.empty() && !D1.empty() && !M2.empty() && !D2.empty() && !R1.empty() &&
                    !R2.empty() && !P1.empty() && !P2.empty();

@@ -1,3 +1,5 @@
+nbv_add_test(NAME opencv_yaml_text_test SOURCES opencv_yaml_text_test.cc
+             LIBS nbv::core nbv_test_common LABELS unit)
 nbv_add_test(NAME stereo_calibration_test SOURCES stereo_calibration_test.cc
              LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 nbv_add_test(NAME paper_scenario_test SOURCES paper_scenario_test.cc

@@ -147,6 +147,19 @@ TEST(StereoCalibration, KeysOfTheWrongTypeAreNamedWithWhatTheyHold) {
   ExpectLoadError(real, {real, "key 'image_width' must be an integer", "320.5"});
 }
 
+TEST(StereoCalibration, TextOpenCvCannotParseSafelyIsRejectedBeforeOpenCvReadsIt) {
+  // A second document after '...' starting with '-': OpenCV 4.6's parser never returns.
+  const std::string hang = TempPath("hang.yaml");
+  std::ofstream(hang) << "%YAML:1.0\n---\nimage_width: 320\n...\n-x\n";
+  ExpectLoadError(hang, {hang, "line 4: '...' ends the YAML document"});
+  // An empty key inside a flow map passes the line check; OpenCV 4.6 throws
+  // std::length_error on it, which becomes an error naming the file.
+  const std::string empty_key = TempPath("empty_key.yaml");
+  std::ofstream(empty_key) << "%YAML:1.0\n---\nimage_width: 320\nP1: {a: 1, : 2}\n";
+  ExpectLoadError(empty_key, {empty_key, "not a readable OpenCV YAML file",
+                              "OpenCV's parser failed with 'basic_string::_M_create'"});
+}
+
 TEST(StereoCalibration, ValidateChecksTheSameRanges) {
   StereoCalibration c = Bumblebee320();
   EXPECT_NO_THROW(c.Validate());

@@ -102,14 +102,29 @@ const FindingCase kFindings[] = {
      "allocated terabytes before reading any",
      {"database.nbvdb", "truncated", "announces", "features of"}},
     {"calibration", "top_level_not_a_map",
-     "OpenCV's raw \"Assertion failed: isMap() in function 'operator[]'\"",
-     {"calibration.yaml", "must be a map of keys"}},
+     "OpenCV's raw \"Assertion failed: isMap() in function 'operator[]'\"; since the text "
+     "check, its second '---' is named first",
+     {"calibration.yaml", "line 4: a second YAML document ('---')"}},
     {"calibration", "matrix_cols_not_a_number",
      "out of memory: P2's \"cols:(4\" became 2147483647 columns, 51 GB, in OpenCV",
      {"calibration.yaml", "key 'P2' must be a 3x4", "cols the text '(4'"}},
     {"calibration", "several_documents_one_not_a_map",
-     "OpenCV's raw isMap() assertion again: a key is looked up in every document",
-     {"calibration.yaml", "must be one map of keys"}},
+     "OpenCV's raw isMap() assertion again: a key is looked up in every document; since the "
+     "text check, the root after '---' on line 2 is named first",
+     {"calibration.yaml", "line 2: text after '---' on its line"}},
+    {"calibration", "opencv_parser_hang",
+     "cv::FileStorage::open busy for ever: the root map after '---' on line 2 ends at the "
+     "dedented '---' of line 3, and OpenCV's loop over the next document's directives never "
+     "advances on line 5, '-- buML:1.0'",
+     {"calibration.yaml", "line 2: text after '---' on its line ('%YAML:1.0')"}},
+    {"calibration", "opencv_parser_hang_2",
+     "the same hang, found in a second fuzzing run: the map ends at line 3, ']---', of "
+     "which OpenCV skips three bytes and stops on the last '-'",
+     {"calibration.yaml", "line 2: text after '---' on its line ('%YAML:1.0')"}},
+    {"calibration", "empty_key_length_error",
+     "a raw std::length_error (basic_string::_M_create) out of cv::FileStorage::open: OpenCV "
+     "4.6 measures the empty key of line 8, '   :', backwards past its start",
+     {"calibration.yaml", "line 8: an empty key"}},
 };
 
 TEST(FuzzFinding, EachFindingNowGetsAClearError) {

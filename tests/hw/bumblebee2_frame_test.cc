@@ -2,6 +2,7 @@
 #include "nbv/hw/bumblebee2_frame.h"
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -153,6 +154,27 @@ TEST(StereoRectifier, IncompleteRawCalibrationIsAClearError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("D1"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST(StereoRectifier, RawMatrixOfAbsurdSizeIsAClearErrorBeforeOpenCvAllocatesIt) {
+  // "cols:(4" reads as 2147483647 columns: OpenCV would ask for gigabytes.
+  const std::string path = testing::TempDir() + "/absurd_raw_calib.yaml";
+  std::ofstream(path) << "%YAML:1.0\n---\nimage_width: 320\nimage_height: 240\n"
+                      << "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                      << "   data: [ 250., 0., 160., 0., 250., 120., 0., 0., 1. ]\n"
+                      << "baseline: 0.12\n"
+                      << "M1: !!opencv-matrix\n   rows: 3\n   cols:(4\n   dt: d\n"
+                      << "   data: [ 1., 2., 3. ]\n";
+  try {
+    StereoRectifier rectifier(path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("key 'M1' must be an !!opencv-matrix with integer rows "
+                                         "and cols in [1, 14]"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -1,6 +1,10 @@
 #include "nbv/core/stereo_calibration.h"
 
+#include "nbv/core/opencv_yaml_text.h"
+
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -139,18 +143,39 @@ void StereoCalibration::Validate() const {
   if (!field.empty()) throw std::invalid_argument(message);
 }
 
-StereoCalibration LoadStereoCalibration(const std::string& path) {
+cv::FileStorage OpenStereoCalibrationFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot open file");
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  // Before OpenCV sees it: some texts keep cv::FileStorage::open busy for ever.
+  if (const std::string problem = FindOpenCvYamlTextProblem(text); !problem.empty()) {
+    Fail(path, problem);
+  }
   cv::FileStorage fs;
+  bool opened = false;
+  bool map = false;
   try {
-    if (!fs.open(path, cv::FileStorage::READ)) Fail(path, "cannot open file");
-    // Each key lookup asserts (a raw cv::Exception) unless the top level is a map.
-    if (!fs.root().isMap()) {
-      Fail(path, "the file must be a map of keys (image_width, image_height, ...), got " +
-                     Describe(fs.root()));
-    }
+    opened = fs.open(path, cv::FileStorage::READ);
+    map = opened && fs.root().isMap();
   } catch (const cv::Exception& e) {
     Fail(path, std::string("not a readable OpenCV YAML file: ") + e.err);
+  } catch (const std::exception& e) {
+    // OpenCV 4.6's parser also throws standard exceptions: an empty key in a flow map
+    // ("{a: 1, : 2}") a std::length_error.
+    Fail(path, std::string("not a readable OpenCV YAML file: OpenCV's parser failed with '") +
+                   e.what() + "'");
   }
+  if (!opened) Fail(path, "cannot open file");
+  // Each key lookup asserts (a raw cv::Exception) unless the top level is a map.
+  if (!map) {
+    Fail(path, "the file must be a map of keys (image_width, image_height, ...), got " +
+                   Describe(fs.root()));
+  }
+  return fs;
+}
+
+StereoCalibration LoadStereoCalibration(const std::string& path) {
+  const cv::FileStorage fs = OpenStereoCalibrationFile(path);
   try {
     return ReadKeys(fs, path);
   } catch (const cv::Exception& e) {

@@ -41,8 +41,15 @@ struct StereoCalibration {
 /// P1, P2, Q); when `camera_matrix` is absent, K is taken from P1 and the baseline from P2.
 /// Throws std::runtime_error naming the file and the missing or bad key: a key of the
 /// wrong type (an image side that is not an integer, a baseline that is not a number, a
-/// matrix that is not an !!opencv-matrix of its size) or a value Validate rejects.
+/// matrix that is not an !!opencv-matrix of its size) or a value Validate rejects, and
+/// naming the line of a text OpenCV's parser cannot read safely (OpenStereoCalibrationFile).
 StereoCalibration LoadStereoCalibration(const std::string& path);
+
+/// Opens a calibration file for reading as LoadStereoCalibration does, for readers of
+/// further keys (hw's StereoRectifier reads the raw M1, D1, ...): first checks its text
+/// (FindOpenCvYamlTextProblem: OpenCV 4.6's parser hangs on some texts), then opens it
+/// and demands a top-level map. Throws std::runtime_error naming the file and the problem.
+cv::FileStorage OpenStereoCalibrationFile(const std::string& path);
 
 /// Writes the keys LoadStereoCalibration reads. Throws std::runtime_error naming the file.
 void SaveStereoCalibration(const StereoCalibration& calibration, const std::string& path);
