@@ -107,21 +107,47 @@ void Er1Driver::RecordRoundTripLocked(double seconds) {
 }
 
 Er1Reply Er1Driver::TransactLocked(const Er1Command& command, double timeout_s) {
+  return TransactLocked(std::span<const Er1Command>(&command, 1), timeout_s).front();
+}
+
+std::vector<Er1Reply> Er1Driver::TransactLocked(std::span<const Er1Command> commands,
+                                                double timeout_s) {
   const bool measured = timeout_s < 0;  // hurried stop commands are not round-trip samples
   if (timeout_s < 0) timeout_s = ReplyTimeoutLocked();
   // An adaptive deadline before the bound: when it passes, the motors are stopped at once
   // and the reply still has until the bound (a late reply is not yet a fault).
   const bool early_deadline = measured && timeout_s < options_.reply_timeout_s;
-  const std::vector<std::uint8_t> packet = EncodeEr1Command(command);
-  const std::string where = "ER-1 on '" + options_.serial.path + "', " + command.ToString();
+  // Several commands go out in one write and take effect together (the RCM answers them
+  // in order, as it does the emergency stop's packets).
+  std::vector<std::uint8_t> packet;
+  std::size_t expected = 0;
+  std::string where = "ER-1 on '" + options_.serial.path + "', ";
+  for (const Er1Command& command : commands) {
+    const std::vector<std::uint8_t> bytes = EncodeEr1Command(command);
+    packet.insert(packet.end(), bytes.begin(), bytes.end());
+    expected += static_cast<std::size_t>(Er1ReplyBytes(command.opcode));
+    where += (&command == commands.data() ? "" : " + ") + command.ToString();
+  }
+  const auto decode = [&](const std::vector<std::uint8_t>& bytes) {
+    std::vector<Er1Reply> replies;
+    std::size_t at = 0;
+    for (const Er1Command& command : commands) {
+      const auto n = static_cast<std::size_t>(Er1ReplyBytes(command.opcode));
+      const std::size_t from = std::min(at, bytes.size());
+      replies.push_back(DecodeEr1Reply(
+          command.opcode,
+          std::span<const std::uint8_t>(bytes).subspan(from, std::min(n, bytes.size() - from))));
+      at += n;
+    }
+    return replies;
+  };
   try {
     port_->DiscardInput();
     const auto sent = std::chrono::steady_clock::now();
     port_->Write(packet);
-    const auto expected = static_cast<std::size_t>(Er1ReplyBytes(command.opcode));
     std::vector<std::uint8_t> reply = port_->Read(expected, timeout_s);
     if (reply.size() < expected && early_deadline) {
-      // The RCM answers in order: this command's reply, then one 2-byte reply per stop
+      // The RCM answers in order: these commands' replies, then one 2-byte reply per stop
       // packet. Only all of them, by the bound, make it a late reply.
       port_->Write(emergency_bytes_);
       stopped_ = true;
@@ -134,17 +160,30 @@ Er1Reply Er1Driver::TransactLocked(const Er1Command& command, double timeout_s) 
       if (before + rest.size() == expected + kStopReplyBytes) {
         reply.insert(reply.end(), rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(expected - before));
         ++late_replies_;
-        return DecodeEr1Reply(command.opcode, reply);
+        return decode(reply);
       }
       timeout_s = options_.reply_timeout_s;  // a fault: report it on what came before the stop
     }
-    if (reply.empty()) {
+    // A whole reply missing is a command the RCM never answered (lost or mangled on the
+    // way): a timeout. Fewer bytes otherwise are a short reply (DecodeEr1Reply names them).
+    const std::size_t missing = expected - std::min(expected, reply.size());
+    const auto is_missing = [&](const Er1Command& c) {
+      return static_cast<std::size_t>(Er1ReplyBytes(c.opcode)) == missing;
+    };
+    if (reply.empty() ||
+        (commands.size() > 1 && std::any_of(commands.begin(), commands.end(), is_missing))) {
       std::ostringstream os;
       os << where << ": no reply within " << timeout_s * 1e3 << " ms";
+      if (!reply.empty()) os << " to one of them (" << reply.size() << " of " << expected << " bytes)";
       if (early_deadline) os << " (motors stopped after " << ReplyTimeoutLocked() * 1e3 << " ms)";
       throw Er1Error(Er1Fault::kTimeout, os.str());
     }
-    Er1Reply decoded = DecodeEr1Reply(command.opcode, reply);
+    if (missing > 0 && commands.size() > 1) {
+      std::ostringstream os;
+      os << where << ": the replies have " << reply.size() << " bytes, expected " << expected;
+      throw Er1Error(Er1Fault::kShortReply, os.str());
+    }
+    std::vector<Er1Reply> decoded = decode(reply);
     if (measured) {
       RecordRoundTripLocked(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count());
@@ -208,10 +247,12 @@ void Er1Driver::SetWheelSpeeds(double left_mps, double right_mps) {
     int sign;
   } wheels[2] = {{kEr1LeftAxis, left_mps, options_.left_sign},
                  {kEr1RightAxis, right_mps, options_.right_sign}};
-  // A late reply mid-sequence stopped both axes (one may stay latched at zero): send the
-  // whole sequence once more.
-  const int late_before = late_replies_;
-  for (int pass = 0; pass < 2 && (pass == 0 || late_replies_ != late_before); ++pass) {
+  // A late reply stops both axes and sets both pending velocities to zero. Mid-sequence,
+  // the UPDATEs would then latch only the velocities sent after it: one wheel driving
+  // alone, a pivot odometry cannot tell from an arc. So after a late reply the sequence
+  // starts over without its UPDATEs; both wheels stay stopped until an UPDATE of both.
+  for (int pass = 0; pass < 2; ++pass) {
+    const int late_before = late_replies_;
     for (const auto& w : wheels) {
       TransactLocked({w.axis, Er1Opcode::kGetEventStatus, 0});
       if (stopped_) {
@@ -224,9 +265,15 @@ void Er1Driver::SetWheelSpeeds(double left_mps, double right_mps) {
       TransactLocked({w.axis, Er1Opcode::kSetVel, VelocityUnits(w.speed, w.sign)});
       TransactLocked({w.axis, Er1Opcode::kSetAccel, options_.acceleration});
     }
-    TransactLocked({kEr1LeftAxis, Er1Opcode::kUpdate, 0});
-    TransactLocked({kEr1RightAxis, Er1Opcode::kUpdate, 0});
+    if (late_replies_ != late_before) continue;
+    // Both UPDATEs in one write: the wheels change speed together, not a round trip apart
+    // (the first wheel alone for that long is a pivot too).
+    const Er1Command updates[2] = {{kEr1LeftAxis, Er1Opcode::kUpdate, 0},
+                                   {kEr1RightAxis, Er1Opcode::kUpdate, 0}};
+    TransactLocked(updates);
+    if (late_replies_ != late_before) continue;  // stopped again after the UPDATEs
     stopped_ = false;
+    return;
   }
 }
 
@@ -277,12 +324,18 @@ std::string Er1Driver::StopNoThrow() noexcept {
 Er1Ticks Er1Driver::ReadTicks() {
   std::lock_guard lock(mutex_);
   const Er1Opcode op = options_.use_actual_position ? Er1Opcode::kGetActualPos : Er1Opcode::kGetCmdPos;
+  // Both axes in one write: the RCM reads the positions back to back, so they are of one
+  // instant. Read one exchange apart, a moving robot's second wheel would be read later
+  // by a round trip plus however long this thread waits for the CPU in between: a heading
+  // error of wheel speed x that delay / axle, which odometry integrates into sideways drift
+  // (8-10 mm over 2.4 m at 0.4 m/s with 5 ms replies; over 5 mm in one ring-training drive
+  // under load).
+  const Er1Command reads[2] = {{kEr1LeftAxis, op, 0}, {kEr1RightAxis, op, 0}};
+  if (options_.read_position_twice) TransactLocked(reads);  // Player discards the first replies
+  const std::vector<Er1Reply> replies = TransactLocked(reads);
   Er1Ticks ticks;
-  const int reads = options_.read_position_twice ? 2 : 1;
-  for (int i = 0; i < reads; ++i) {
-    ticks.left = options_.left_sign * TransactLocked({kEr1LeftAxis, op, 0}).Value();
-    ticks.right = options_.right_sign * TransactLocked({kEr1RightAxis, op, 0}).Value();
-  }
+  ticks.left = options_.left_sign * replies[0].Value();
+  ticks.right = options_.right_sign * replies[1].Value();
   return ticks;
 }
 

@@ -40,13 +40,9 @@ struct EmulatedRig {
               const std::function<void(sim::StereoRenderer&)>& populate) {
     options.base.follower.ring_radius_m = radius_m;
     options.base.initial_ring_angle_rad = ring_angle_rad;
+    // The bound, generous (test machines are loaded); the adaptive timeout below it, as users
+    // get it.
     options.base.er1.reply_timeout_s = 0.6;
-    // Fixed, not adaptive: the emulator's thread shares this process with OSMesa's render
-    // threads; under heavy load (load average 12 on 2 cores) ring_training_test once missed
-    // its feature-offset bounds (median 5-11 mm instead of about 1 mm) with the adaptive
-    // timeout's late-reply pauses, not investigated yet. These end-to-end tests are about the
-    // run, not fault timing (er1_base_test / er1_driver_test test the adaptive timeout).
-    options.base.er1.reply_timeout_floor_s = options.base.er1.reply_timeout_s;
     options.base.handle_stop_signals = false;
     options.camera.calibration_path = Calibration320Path();
     hw::Er1EmulatorOptions emulated;

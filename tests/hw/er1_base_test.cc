@@ -90,6 +90,40 @@ TEST(Er1Base, ExecutesARingActionToItsTargetWithEncoderOdometry) {
   EXPECT_NEAR(odom.right_wheel_m / odom.left_wheel_m, (1.0 + 0.19) / (1.0 - 0.19), 0.15);
 }
 
+// Odometry over a slow link (5 ms replies) with the controller's thread starved for 80 ms
+// every 0.3 s, each a late reply of the adaptive timeout (motors stopped, then restarted):
+// after three 0.4 m drives at 0.4 m/s, within a fraction of a millimetre of the truth.
+// Reading the wheels one exchange apart it was 8 mm off; restarting one wheel before the
+// other after a late reply, or a round trip before the other, left it millimetres off too.
+TEST(Er1Base, OdometryStaysWithTheTruthOverASlowLinkWithLateReplies) {
+  Er1EmulatorOptions emulated;
+  emulated.initial_X_WB = RingBasePose(0.0, 1.0);
+  emulated.reply_delay_s = 0.005;
+  Er1Emulator emulator(emulated);
+  Er1Base base(TestOptions(emulator));
+  double angle = 0.0;
+  for (int drive = 0; drive < 3; ++drive) {
+    base.Execute(MakeRingAction(angle, angle + 0.4, 0.4, 1.0));
+    angle += 0.4;
+    auto stalled = steady_clock::now();
+    while (!base.IsIdle()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (steady_clock::now() - stalled > std::chrono::milliseconds(300)) {
+        emulator.Stall(0.08);
+        stalled = steady_clock::now();
+      }
+    }
+    ASSERT_FALSE(base.fault().has_value()) << base.fault()->message;
+  }
+  const Eigen::Isometry3d truth = emulator.true_X_WB();
+  const Odometry odom = base.GetOdometry();
+  const double error_m = (odom.X_WB.translation() - truth.translation()).norm();
+  std::cout << "[ odometry ] after 1.2 m with late replies: " << error_m * 1e3 << " mm off\n";
+  EXPECT_LT(error_m, 0.001);
+  EXPECT_LT(Eigen::AngleAxisd(odom.X_WB.linear().transpose() * truth.linear()).angle(), 0.001);
+  EXPECT_NEAR(odom.ring_angle_rad, 1.2, 0.02);
+}
+
 TEST(Er1Base, StayActionAndStopLeaveTheMotorsStopped) {
   Er1Emulator emulator;
   Er1Base base(TestOptions(emulator));

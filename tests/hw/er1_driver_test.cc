@@ -183,6 +183,35 @@ TEST(Er1Driver, DriveLatchesSignedVelocitiesAndOdometryMatchesTheEmulatorsTicks)
   EXPECT_EQ(tail[7], (Er1Command{1, Er1Opcode::kReset, 0}));
 }
 
+// Odometry pairs the two wheels' positions and the follower changes both speeds at once:
+// each pair must be of one instant, not a round trip apart (a 20 ms link here). Read one
+// exchange apart, a wheel at 0.4 m/s moved 8 mm in between, and the ring-training views
+// were registered 2-6 mm off under load.
+TEST(Er1Driver, BothAxesAreReadAndUpdatedAtOneInstantOverASlowLink) {
+  Er1EmulatorOptions slow;
+  slow.reply_delay_s = 0.02;
+  Er1Emulator emulator(slow);
+  Er1Driver driver(TestOptions(emulator));
+  driver.Initialize();
+  const auto gap_s = [&](Er1Opcode opcode) {
+    const std::vector<Er1Emulator::LoggedCommand> log = emulator.log();
+    for (std::size_t i = log.size() - 1; i > 0; --i) {
+      if (log[i].command.opcode == opcode && log[i].command.address == kEr1RightAxis &&
+          log[i - 1].command == (Er1Command{kEr1LeftAxis, opcode, 0})) {
+        return std::chrono::duration<double>(log[i].received - log[i - 1].received).count();
+      }
+    }
+    ADD_FAILURE() << "no left-then-right pair of " << static_cast<int>(opcode) << " in the log";
+    return 1.0;
+  };
+  driver.SetWheelSpeeds(0.4, 0.3);
+  EXPECT_LT(gap_s(Er1Opcode::kUpdate), 0.005);
+  EXPECT_FALSE(emulator.motors_stopped());
+  driver.ReadTicks();
+  EXPECT_LT(gap_s(Er1Opcode::kGetCmdPos), 0.005);
+  driver.Stop();
+}
+
 TEST(Er1Driver, InhibitedMotionRefusesSpeedsButStillStops) {
   Er1Emulator emulator;
   Er1Driver driver(TestOptions(emulator));

@@ -216,11 +216,6 @@ std::vector<std::uint8_t> Er1Emulator::Handle(const Er1Command& command) {
 }
 
 void Er1Emulator::SendReply(std::vector<std::uint8_t> reply) {
-  if (options_.reply_delay_s > 0) {
-    mutex_.unlock();  // called with the lock held (Run); the delay must not block readers
-    std::this_thread::sleep_for(Seconds(options_.reply_delay_s));
-    mutex_.lock();
-  }
   if (corrupt_replies_ > 0) {
     reply[1] ^= 0x5A;
     --corrupt_replies_;
@@ -232,14 +227,25 @@ void Er1Emulator::SendReply(std::vector<std::uint8_t> reply) {
     drop_bytes_ -= n;
     fault_applied_at_ = Clock::now();
   }
-  std::size_t written = 0;
-  while (written < reply.size()) {
-    const ssize_t n = ::write(master_fd_, reply.data() + written, reply.size() - written);
-    if (n <= 0) {
-      if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
-      return;
+  // A latency, not a throughput limit: the next commands are parsed meanwhile, as a slow
+  // link delays the bytes in transit and not the controller.
+  outgoing_.push_back({Clock::now() + Seconds(options_.reply_delay_s), std::move(reply)});
+  WriteDueReplies(Clock::now());
+}
+
+void Er1Emulator::WriteDueReplies(Clock::time_point now) {
+  while (!outgoing_.empty() && outgoing_.front().first <= now) {
+    const std::vector<std::uint8_t>& reply = outgoing_.front().second;
+    std::size_t written = 0;
+    while (written < reply.size()) {
+      const ssize_t n = ::write(master_fd_, reply.data() + written, reply.size() - written);
+      if (n <= 0) {
+        if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+        break;
+      }
+      written += static_cast<std::size_t>(n);
     }
-    written += static_cast<std::size_t>(n);
+    outgoing_.pop_front();
   }
 }
 
@@ -259,6 +265,7 @@ void Er1Emulator::Run() {
         ClosePty();
         ::unlink(link_path_.c_str());
         buffer.clear();
+        outgoing_.clear();
         if (replug_after_s_ >= 0) {
           replug_pending = true;
           replug_at = now + Seconds(replug_after_s_);
@@ -279,8 +286,12 @@ void Er1Emulator::Run() {
       std::this_thread::sleep_for(std::chrono::microseconds(500));
       continue;
     }
+    {
+      std::lock_guard lock(mutex_);
+      WriteDueReplies(Clock::now());
+    }
     pollfd p{master_fd_, POLLIN, 0};
-    if (::poll(&p, 1, 2) > 0 && (p.revents & POLLIN)) {
+    if (::poll(&p, 1, outgoing_.empty() ? 2 : 1) > 0 && (p.revents & POLLIN)) {
       std::uint8_t chunk[256];
       const ssize_t n = ::read(master_fd_, chunk, sizeof(chunk));
       if (n > 0) {

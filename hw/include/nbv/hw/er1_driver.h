@@ -4,9 +4,11 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <limits>
+#include <mutex>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "nbv/core/emergency_stop.h"
 #include "nbv/core/name_value.h"
@@ -76,7 +78,8 @@ struct Er1Ticks {
 };
 
 /// The Robot Control Module protocol over a serial port: one command, one reply, its
-/// checksum verified. Every public method is thread-safe (one mutex per driver) and
+/// checksum verified; the two axes' position reads and UPDATEs go out as pairs in one
+/// write (answered in order), so that they are of one instant. Every public method is thread-safe (one mutex per driver) and
 /// throws Er1Error naming the port and command on a timeout, short reply, bad checksum
 /// or hang-up. Before each command stale input is discarded, so a late or partial reply
 /// never shifts later replies.
@@ -101,7 +104,9 @@ class Er1Driver {
   /// Commands wheel speeds (m/s, + forward), scaled together so neither exceeds
   /// max_wheel_speed_mps: per axis GETEVENTSTATUS, RESETEVENTSTATUS, (when starting from
   /// rest SETMOTORCMD and SETPROFILEMODE 1), SETVEL speed/metres_per_tick*sign, SETACCEL,
-  /// then UPDATE both (Player's SetVelocity).
+  /// then UPDATE both (Player's SetVelocity), the two UPDATEs in one write so that the
+  /// wheels change speed together. After a late reply (which stopped both) the sequence is
+  /// sent once more; the UPDATEs only when no late reply came in between.
   void SetWheelSpeeds(double left_mps, double right_mps);
   /// Latches a safety stop: from now on SetWheelSpeeds refuses non-zero speeds (throws
   /// Er1Error(kProtocol)). Checked under the driver's lock, so a watchdog that calls this
@@ -115,7 +120,8 @@ class Er1Driver {
   /// errors joined. After the first timeout the remaining commands are sent without
   /// waiting out the reply timeout, so a hung controller receives the whole stop at once.
   std::string StopNoThrow() noexcept;
-  /// Encoder positions (GETCMDPOS, or GETACTUALPOS), read twice as Player does.
+  /// Encoder positions (GETCMDPOS, or GETACTUALPOS), read twice as Player does; both
+  /// axes' commands in one write each time, so that the two positions are of one instant.
   Er1Ticks ReadTicks();
   /// One raw exchange.
   Er1Reply Transact(const Er1Command& command);
@@ -145,6 +151,9 @@ class Er1Driver {
   void ArmEmergencyStop();
 
   Er1Reply TransactLocked(const Er1Command& command, double timeout_s = -1.0);
+  // Writes `commands` at once and reads their replies in order: they take effect together.
+  std::vector<Er1Reply> TransactLocked(std::span<const Er1Command> commands,
+                                       double timeout_s = -1.0);
   double ReplyTimeoutLocked() const;
   void RecordRoundTripLocked(double seconds);
 

@@ -3,10 +3,12 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -24,7 +26,7 @@ struct Er1EmulatorOptions {
   /// A partial command older than this is discarded (the PMD chip's packet timeout), s.
   double inter_byte_timeout_s = 0.02;
   /// Each reply is sent this long after its command was parsed (a slow link or USB
-  /// adapter latency), s.
+  /// adapter latency), s; commands that follow are parsed meanwhile.
   double reply_delay_s = 0.0;
   /// RESET zeroes the positions (PMD power-up state), as a real Navigator does.
   bool reset_clears_position = true;
@@ -112,6 +114,7 @@ class Er1Emulator {
   void Integrate(std::chrono::steady_clock::time_point now) const;
   std::vector<std::uint8_t> Handle(const Er1Command& command);
   void SendReply(std::vector<std::uint8_t> reply);
+  void WriteDueReplies(std::chrono::steady_clock::time_point now);
 
   Er1EmulatorOptions options_;
   std::string dir_;
@@ -126,6 +129,9 @@ class Er1Emulator {
   std::optional<std::chrono::steady_clock::time_point> stopped_at_;
   std::optional<std::chrono::steady_clock::time_point> fault_applied_at_;
   std::vector<LoggedCommand> log_;
+  /// Replies waiting out reply_delay_s, in order: when each is due, and its bytes (Run's
+  /// thread only).
+  std::deque<std::pair<std::chrono::steady_clock::time_point, std::vector<std::uint8_t>>> outgoing_;
   int rejected_ = 0;
   int drop_bytes_ = 0;
   int drop_command_bytes_ = 0;
