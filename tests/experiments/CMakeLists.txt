@@ -4,11 +4,11 @@ nbv_add_test(NAME config_reader_test SOURCES config_reader_test.cc
              LIBS nbv::experiments yaml-cpp LABELS unit)
 target_include_directories(config_reader_test PRIVATE ${NBV_SOURCE_DIR}/experiments/src)
 nbv_add_test(NAME model_set_yaml_test SOURCES model_set_yaml_test.cc
-             LIBS nbv::experiments LABELS unit)
+             LIBS nbv::experiments nbv_test_common LABELS unit)
 nbv_add_test(NAME run_summary_test SOURCES run_summary_test.cc
              LIBS nbv::experiments nbv_test_common LABELS unit)
 nbv_add_test(NAME experiment_config_test SOURCES experiment_config_test.cc
-             LIBS nbv::experiments LABELS unit)
+             LIBS nbv::experiments nbv_test_common LABELS unit)
 nbv_add_test(NAME model_set_configs_test SOURCES model_set_configs_test.cc
              LIBS nbv::experiments yaml-cpp LABELS unit)
 nbv_add_test(NAME sweep_test SOURCES sweep_test.cc LIBS nbv::experiments LABELS unit)
@@ -49,7 +49,8 @@ set_tests_properties(run_viewer_browser_test PROPERTIES FIXTURES_REQUIRED box4_d
 # its own munged, slurmctld and slurmd (Debian's slurm-wlm and munge, installed by make
 # deps), config and ports under /tmp. Needs root (slurmd); skips otherwise. PROCESSORS 2:
 # the cluster's node has this machine's CPUs and the sweep uses them.
-nbv_add_test(NAME slurm_sweep_test SOURCES slurm_sweep_test.cc LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME slurm_sweep_test SOURCES slurm_sweep_test.cc LIBS nbv::experiments nbv_test_common
+             LABELS unit)
 add_dependencies(slurm_sweep_test nbv)
 add_test(NAME slurm_cluster_start
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/start_slurm.sh ${CMAKE_BINARY_DIR}/test_runs/slurm_cluster)
@@ -67,7 +68,8 @@ set_tests_properties(slurm_sweep_cluster_test PROPERTIES
                      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # Bad input that must fail at once with the file, line and key (config loader), and the
 # same through the `nbv` binary (signals, output paths, corrupt files, limits).
-nbv_add_test(NAME bad_input_test SOURCES bad_input_test.cc LIBS nbv::experiments LABELS unit)
+nbv_add_test(NAME bad_input_test SOURCES bad_input_test.cc LIBS nbv::experiments nbv_test_common
+             LABELS unit)
 nbv_add_test(NAME cli_bad_input_test SOURCES cli_bad_input_test.cc LIBS nbv_test_common
              nbv::core LABELS integration)
 add_dependencies(cli_bad_input_test nbv)

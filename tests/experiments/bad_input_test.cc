@@ -11,6 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.h"
 #include "nbv/experiments/experiment_config.h"
 #include "nbv/experiments/model_set_yaml.h"
 
@@ -38,12 +39,7 @@ class BadConfig : public ::testing::Test {
     return p.string();
   }
   std::string Error(const std::string& body, const std::vector<std::string>& overrides = {}) {
-    try {
-      LoadExperimentConfig(Write(body), overrides);
-    } catch (const std::runtime_error& e) {
-      return e.what();
-    }
-    return "no error";
+    return test::ErrorOf<std::runtime_error>([&] { LoadExperimentConfig(Write(body), overrides); });
   }
   fs::path dir_;
 };

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
 #include "nbv/core/training.h"
 
 namespace nbv::experiments {
@@ -35,12 +36,7 @@ class ExperimentConfigTest : public ::testing::Test {
     return p.string();
   }
   std::string Error(const std::string& body, const std::vector<std::string>& overrides = {}) {
-    try {
-      LoadExperimentConfig(Write(body), overrides);
-    } catch (const std::runtime_error& e) {
-      return e.what();
-    }
-    return "no error";
+    return test::ErrorOf<std::runtime_error>([&] { LoadExperimentConfig(Write(body), overrides); });
   }
   fs::path dir_;
 };

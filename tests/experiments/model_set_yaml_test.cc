@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 namespace nbv::experiments {
 namespace {
 namespace fs = std::filesystem;
@@ -26,12 +28,7 @@ class ModelSetYaml : public ::testing::Test {
     return p.string();
   }
   std::string Error(const std::string& text) {
-    try {
-      LoadModelSet(Write(text));
-    } catch (const std::runtime_error& e) {
-      return e.what();
-    }
-    return "no error";
+    return test::ErrorOf<std::runtime_error>([&] { LoadModelSet(Write(text)); });
   }
   fs::path dir_;
 };

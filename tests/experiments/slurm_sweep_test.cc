@@ -20,6 +20,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 namespace nbv::experiments {
 namespace {
 namespace fs = std::filesystem;
@@ -161,12 +163,8 @@ TEST_F(SlurmScript, CollectScriptDependsOnTheArrayAndRunsCollect) {
 
 TEST_F(SlurmScript, RejectsWhatAnSbatchLineCannotHold) {
   const auto expect_invalid = [&](SlurmSweepOptions o, const std::string& named) {
-    try {
-      SlurmArrayScript(o, "1");
-      ADD_FAILURE() << "accepted; expected an error naming " << named;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_THAT(e.what(), HasSubstr(named));
-    }
+    EXPECT_THAT(test::ErrorOf<std::invalid_argument>([&] { SlurmArrayScript(o, "1"); }),
+                HasSubstr(named));
   };
   SlurmSweepOptions o = Options(dir_);
   o.out_dir = "runs/sweep";
@@ -297,13 +295,10 @@ TEST_F(FakeSlurm, SubmitsOnlyTheUnfinishedShardsThenACollectJobAfterThem) {
 
   // While job 100 is queued, a resubmission would run the same trials twice: refused.
   std::ofstream(fake_ / "queued") << "100\n";
-  try {
-    SubmitSlurmSweep(options_, plan_, false);
-    ADD_FAILURE() << "resubmitted while job 100 is queued";
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("job 100 of this sweep is still in the queue"));
-    EXPECT_THAT(e.what(), HasSubstr("scancel 100"));
-  }
+  const std::string queued =
+      test::ErrorOf<std::runtime_error>([&] { SubmitSlurmSweep(options_, plan_, false); });
+  EXPECT_THAT(queued, HasSubstr("job 100 of this sweep is still in the queue"));
+  EXPECT_THAT(queued, HasSubstr("scancel 100"));
   fs::remove(fake_ / "queued");
   // Another plan in the same folder: refused.
   SlurmSweepOptions other = options_;
@@ -319,24 +314,18 @@ TEST_F(FakeSlurm, SubmitsOnlyTheUnfinishedShardsThenACollectJobAfterThem) {
 
 TEST_F(FakeSlurm, SbatchFailureNamesTheCommandAndItsError) {
   std::ofstream(fake_ / "fail") << "sbatch: error: invalid partition specified: nope\n";
-  try {
-    SubmitBatchScript("/x/array.sh");
-    ADD_FAILURE() << "no error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("`sbatch --parsable /x/array.sh` failed (exit 1)"));
-    EXPECT_THAT(e.what(), HasSubstr("invalid partition specified: nope"));
-  }
+  const std::string error =
+      test::ErrorOf<std::runtime_error>([] { SubmitBatchScript("/x/array.sh"); });
+  EXPECT_THAT(error, HasSubstr("`sbatch --parsable /x/array.sh` failed (exit 1)"));
+  EXPECT_THAT(error, HasSubstr("invalid partition specified: nope"));
 }
 
 TEST_F(FakeSlurm, MissingSbatchIsNamed) {
   setenv("PATH", (dir_ / "empty").string().c_str(), 1);
-  try {
-    SubmitBatchScript("/x/array.sh");
-    ADD_FAILURE() << "no error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("'sbatch' not found on PATH"));
-    EXPECT_THAT(e.what(), HasSubstr("slurm-client"));
-  }
+  const std::string error =
+      test::ErrorOf<std::runtime_error>([] { SubmitBatchScript("/x/array.sh"); });
+  EXPECT_THAT(error, HasSubstr("'sbatch' not found on PATH"));
+  EXPECT_THAT(error, HasSubstr("slurm-client"));
 }
 
 TEST_F(FakeSlurm, JobInQueueAsSqueueSaysAndAPurgedJobIsNotQueued) {
