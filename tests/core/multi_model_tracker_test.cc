@@ -153,8 +153,10 @@ TEST(MultiModelTracker, PooledViewStatisticsKeepSeparatelyTrainedSharedFacesEqua
 // per sqrt(s) (an operator turning it), seen from one view. The prediction is then far wider
 // than a frame's likelihood: in one step a handful of particles carry each update and the
 // covariance they report is far smaller than the error; in steps the sample keeps the
-// requested fraction and the NEES falls from ~1200 to ~40 (measured; what is left is a
-// tilt error the first frames leave, which a view that never changes corrects slowly).
+// requested fraction and the NEES falls from ~1200 to ~390 (measured). The filter loses and
+// re-initialises the object every few frames here, and a frame that (re-)initialises takes
+// Eq. (12) in one step (it keeps the RANSAC hypothesis; see SharedUpdate): with steps there
+// too the NEES was ~40, but a kidnapped box was then tracked 2 cm off for 10 s.
 struct WalkResult {
   double mean_ess = 0.0;
   double max_steps = 0.0;
@@ -198,7 +200,7 @@ TEST(MultiModelTracker, ProgressiveCorrectionKeepsTheSharedSampleOfAMovingObject
   EXPECT_GT(corrected.max_steps, 1);
   EXPECT_GT(corrected.mean_ess, 3.0 * one_step.mean_ess);
   EXPECT_GT(one_step.mean_nees, 300.0) << "one step: a covariance far smaller than the error";
-  EXPECT_LT(corrected.mean_nees, one_step.mean_nees / 10.0);
+  EXPECT_LT(corrected.mean_nees, one_step.mean_nees / 2.0);
 }
 
 TEST(MultiModelTracker, MalformedInputThrows) {

@@ -187,6 +187,11 @@ std::vector<double> MultiModelTracker::SharedUpdate(
     prepared.push_back(filters_[i].measurement_model().Prepare(measurement, matches[i]));
   }
   std::vector<double> log_l(n_models);
+  // A support (re-)initialised this frame is spread about a RANSAC hypothesis kept as one
+  // particle, which in 6-D is closer than any draw; correcting in steps would resample it
+  // away (a kidnapped box was then tracked 2 cm and 0.12 rad off for 10 s), so that frame
+  // takes Eq. (12) in one step.
+  bool initialized_now = !shared_initialized_;
   if (!shared_initialized_) {
     if (!SharedInitialize(measurement, matches, X_WC, /*only_if_lost=*/false)) {
       // No pose hypothesis yet: under every model every feature is clutter (Eq. 10 with
@@ -234,13 +239,14 @@ std::vector<double> MultiModelTracker::SharedUpdate(
     // far stays (resetting it kept a filter that re-initialises often at the floor).
     motion_noise_.Restart();
     weigh(true);  // this frame's evidence under the new support
+    initialized_now = true;
   }
   // Eq. (12) in steps (progressive_correction.h) when one step would leave the common
   // support too few particles. The criterion and the resampling between steps are of the
   // defensive mixture SharedResample draws from, with this frame's posterior model
   // probabilities; the marginals above are of the predicted support and stay.
   last_correction_steps_ = 1;
-  if (!options_.filter.progressive_correction) return log_l;
+  if (!options_.filter.progressive_correction || initialized_now) return log_l;
   ModelBelief posterior = belief_;
   posterior.Update(log_l);
   const std::vector<double> c = MixtureCoefficients(posterior.Probabilities());

@@ -138,6 +138,9 @@ double PoseFilter::Update(const Measurement& measurement,
   }
   const PreparedMeasurement prepared = measurement_model_.Prepare(measurement, matches);
   moments_.reset();
+  // A set (re-)initialised in this update takes Eq. (12) in one step: correcting in steps
+  // would resample away the hypothesis it keeps as one particle (see MultiModelTracker).
+  bool initialized_now = !initialized_;
   if (!initialized_) {
     const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
                                            options_.ransac_iterations, options_.inlier_chi2,
@@ -167,11 +170,12 @@ double PoseFilter::Update(const Measurement& measurement,
     log_prior.assign(n, -std::log(static_cast<double>(n)));
     log_marginal = log_sum(tau);
     weights_ = TemperedWeights(log_prior, ll, kappa);
+    initialized_now = true;
   }
   // Eq. (12) in steps (progressive_correction.h) when one step leaves too few particles;
   // the marginal above is of the predicted set and stays.
   last_correction_steps_ = 1;
-  if (options_.progressive_correction) {
+  if (options_.progressive_correction && !initialized_now) {
     double remaining = kappa;
     for (int step = 1;; ++step) {
       const double phi = step == options_.max_correction_steps
