@@ -256,11 +256,7 @@ void PoseFilter::Resample() {
   weights_.assign(n, 1.0 / n);
 }
 
-double PoseFilter::EffectiveSampleSize() const {
-  double s = 0.0;
-  for (double w : weights_) s += w * w;
-  return s > 0.0 ? 1.0 / s : 0.0;
-}
+double PoseFilter::EffectiveSampleSize() const { return nbv::EffectiveSampleSize(weights_); }
 
 Pose6 PoseFilter::Mean() const {
   NBV_DEMAND(initialized_, "PoseFilter::Mean on an uninitialised filter");
