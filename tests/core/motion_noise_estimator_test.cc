@@ -15,6 +15,7 @@ namespace {
 TEST(MotionNoiseEstimator, AConstantTurnGivesItsRateTimesTheSquareRootOfTheLag) {
   MotionNoiseEstimatorOptions o;
   o.lag_s = 1.0;
+  o.initial_weight_s = 0.0;  // no prior: the observed motion alone
   MotionNoiseEstimator e(o);
   EXPECT_FALSE(e.has_estimate());
   const double w = 0.15;
@@ -45,8 +46,44 @@ TEST(MotionNoiseEstimator, ARandomWalkIsRecovered) {
   EXPECT_NEAR(e.SigmaPerSqrtS()[0], sigma_x, 0.15 * sigma_x);
 }
 
+// The prior is the estimate until the first displacement over a full lag, then weighs
+// initial_weight_s against the observed frames' intervals, both decaying with age: by hand,
+// a static object observed every 0.2 s from t = 0 (first displacement at t = 1 s) has, at
+// t = 1 + 0.2 n, prior weight w0 f^n and data weight 0.2 (1 + f + ... + f^(n-1)) of zero
+// rate, f = exp(-0.2 / T), so sigma = sigma0 sqrt(w0 f^n / (w0 f^n + 0.2 (1 - f^n) / (1 - f))).
+TEST(MotionNoiseEstimator, ThePriorHoldsUntilMotionIsObservedAndIsThenForgotten) {
+  MotionNoiseEstimatorOptions o;
+  o.lag_s = 1.0;
+  o.averaging_time_s = 4.0;
+  o.initial_weight_s = 2.0;
+  MotionNoiseEstimator e(o);
+  EXPECT_FALSE(e.has_estimate());
+  for (int axis = 0; axis < 6; ++axis) {
+    EXPECT_EQ(e.SigmaPerSqrtS()[axis], o.initial_sigma_per_sqrt_s[axis]) << axis;
+  }
+  const double f = std::exp(-0.2 / o.averaging_time_s);
+  for (int k = 0; k <= 100; ++k) {
+    e.Observe(0.2 * k, Pose6{0.1, 0.0, 0.0, 0.0, 0.0, 0.3});
+    if (k < 5) {
+      EXPECT_FALSE(e.has_estimate()) << k;
+      EXPECT_EQ(e.SigmaPerSqrtS()[5], o.initial_sigma_per_sqrt_s[5]) << k;
+      continue;
+    }
+    ASSERT_TRUE(e.has_estimate()) << k;
+    const int n = k - 5;  // updates after the first
+    const double prior = o.initial_weight_s * std::pow(f, n + 1) / f;  // w0 f^n
+    const double data = 0.2 * (1.0 - std::pow(f, n + 1)) / (1.0 - f);
+    const double expected = o.initial_sigma_per_sqrt_s[5] * std::sqrt(prior / (prior + data));
+    EXPECT_NEAR(e.SigmaPerSqrtS()[5], expected, 1e-12 + 1e-9 * expected) << k;
+  }
+  // After 19 s the prior weighs 2 exp(-19 / 4) / ~4 s of data: under 1% of its variance.
+  EXPECT_LT(e.SigmaPerSqrtS()[5], 0.1 * o.initial_sigma_per_sqrt_s[5]);
+}
+
 TEST(MotionNoiseEstimator, ResetForgetsAndBadInputIsAnError) {
-  MotionNoiseEstimator e;
+  MotionNoiseEstimatorOptions no_prior;
+  no_prior.initial_weight_s = 0.0;
+  MotionNoiseEstimator e(no_prior);
   e.Observe(0.0, Pose6{});
   e.Observe(2.0, Pose6{1.0, 0, 0, 0, 0, 0});
   EXPECT_TRUE(e.has_estimate());
@@ -58,12 +95,20 @@ TEST(MotionNoiseEstimator, ResetForgetsAndBadInputIsAnError) {
   e.Reset();
   EXPECT_FALSE(e.has_estimate());
   EXPECT_EQ(e.SigmaPerSqrtS().norm(), 0.0);
+  MotionNoiseEstimator with_prior;  // Reset returns to the prior
+  with_prior.Observe(0.0, Pose6{});
+  with_prior.Observe(2.0, Pose6{1.0, 0, 0, 0, 0, 0});
+  with_prior.Reset();
+  EXPECT_EQ(with_prior.SigmaPerSqrtS(), MotionNoiseEstimatorOptions{}.initial_sigma_per_sqrt_s);
   e.Observe(5.0, Pose6{});
   EXPECT_THROW(e.Observe(4.0, Pose6{}), std::invalid_argument);
   EXPECT_THROW(e.Observe(6.0, Pose6{std::nan(""), 0, 0, 0, 0, 0}), std::invalid_argument);
   MotionNoiseEstimatorOptions bad;
   bad.lag_s = 0.0;
   EXPECT_THROW(MotionNoiseEstimator{bad}, std::invalid_argument);
+  MotionNoiseEstimatorOptions negative_prior;
+  negative_prior.initial_sigma_per_sqrt_s[2] = -0.1;
+  EXPECT_THROW(MotionNoiseEstimator{negative_prior}, std::invalid_argument);
 }
 
 }  // namespace

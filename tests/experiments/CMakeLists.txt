@@ -36,6 +36,11 @@ set_tests_properties(box4_database_test PROPERTIES FIXTURES_REQUIRED box4_databa
 nbv_add_test(NAME stop_rule_run_test SOURCES stop_rule_run_test.cc LIBS nbv::experiments
              LABELS integration TIMEOUT 900)
 set_tests_properties(stop_rule_run_test PROPERTIES FIXTURES_REQUIRED box4_database)
+# The random-walk operator's first seconds: the motion estimator's prior keeps the belief
+# from being over-confident before the motion is learned (six 12 s runs).
+nbv_add_test(NAME motion_prior_run_test SOURCES motion_prior_run_test.cc LIBS nbv::experiments
+             LABELS integration TIMEOUT 900)
+set_tests_properties(motion_prior_run_test PROPERTIES FIXTURES_REQUIRED box4_database)
 # The run viewer: its page writer (unit) and the page of a short real run opened in headless
 # Chromium (label browser; Debian's chromium, installed by make deps).
 nbv_add_test(NAME run_viewer_test SOURCES run_viewer_test.cc LIBS nbv::experiments LABELS unit)

@@ -1,5 +1,6 @@
 #include "nbv/core/motion_noise_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -16,12 +17,15 @@ void MotionNoiseEstimatorOptions::Validate() const {
 MotionNoiseEstimator::MotionNoiseEstimator(const MotionNoiseEstimatorOptions& options)
     : options_(options) {
   options_.Validate();
+  Reset();
 }
 
 void MotionNoiseEstimator::Reset() {
   history_.clear();
-  rate_sq_.setZero();
-  weight_ = 0.0;
+  weight_ = options_.initial_weight_s;
+  weighted_rate_sq_ = weight_ * options_.initial_sigma_per_sqrt_s.cwiseAbs2();
+  last_update_s_ = 0.0;
+  observed_ = false;
 }
 
 void MotionNoiseEstimator::Restart() { history_.clear(); }
@@ -48,21 +52,23 @@ void MotionNoiseEstimator::Observe(double stamp_s, const Pose6& X_WO) {
   }
   if (base < 0) return;
   const double lag = stamp_s - history_[base].first;
-  const Eigen::Matrix<double, 6, 1> d = PoseMinus(X_WO, history_[base].second);
-  const Eigen::Matrix<double, 6, 1> rate_sq = d.cwiseAbs2() / lag;
-  // Exponential average in time: an observation spaced dt after the last one has weight
-  // 1 - exp(-dt / T); the first one sets the value.
-  const double dt = weight_ > 0.0 ? stamp_s - last_update_s_ : options_.averaging_time_s;
-  const double a = 1.0 - std::exp(-dt / options_.averaging_time_s);
-  rate_sq_ = weight_ > 0.0 ? (1.0 - a) * rate_sq_ + a * rate_sq : rate_sq;
-  weight_ = 1.0;
+  const Vector6d d = PoseMinus(X_WO, history_[base].second);
+  // This frame's displacement rate weighs the time since the previous observation (at most
+  // a lag); what was averaged before decays over the time since the last update.
+  const double interval = std::min(stamp_s - history_[history_.size() - 2].first, lag);
+  const double decay =
+      observed_ ? std::exp(-(stamp_s - last_update_s_) / options_.averaging_time_s) : 1.0;
+  weighted_rate_sq_ = decay * weighted_rate_sq_ + interval * d.cwiseAbs2() / lag;
+  weight_ = decay * weight_ + interval;
+  observed_ = true;
   last_update_s_ = stamp_s;
   // Older than the base are no longer needed.
   while (base-- > 0) history_.pop_front();
 }
 
-Eigen::Matrix<double, 6, 1> MotionNoiseEstimator::SigmaPerSqrtS() const {
-  return rate_sq_.cwiseSqrt();
+Vector6d MotionNoiseEstimator::SigmaPerSqrtS() const {
+  if (!(weight_ > 0.0)) return Vector6d::Zero();  // no prior weight and nothing observed yet
+  return (weighted_rate_sq_ / weight_).cwiseSqrt();
 }
 
 }  // namespace nbv

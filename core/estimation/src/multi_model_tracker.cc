@@ -44,6 +44,8 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
   last_ess_.assign(database.num_models(), 0.0);
   shared_rng_.seed(options_.seed ^ 0x5eedc0ffee123457ull);
   if (options_.identity_matching) matcher_.UseIdentities();
+  // The filters predict with the estimator's prior until the tracked motion replaces it.
+  ApplyMotionNoise();
 }
 
 double MultiModelTracker::Update(const Measurement& measurement, const Eigen::Isometry3d& X_WC) {
@@ -143,6 +145,11 @@ void MultiModelTracker::RememberView(const Eigen::Isometry3d& X_WC) {
 void MultiModelTracker::AdaptMotionNoise(double stamp_s, const Pose6& X_WO) {
   if (!options_.adapt_motion_noise) return;
   motion_noise_.Observe(stamp_s, X_WO);
+  ApplyMotionNoise();
+}
+
+void MultiModelTracker::ApplyMotionNoise() {
+  if (!options_.adapt_motion_noise) return;
   const Vector6d sigma =
       options_.filter.motion_sigma_per_sqrt_s.cwiseMax(motion_noise_.SigmaPerSqrtS());
   for (PoseFilter& f : filters_) f.set_motion_sigma_per_sqrt_s(sigma);

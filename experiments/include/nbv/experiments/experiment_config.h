@@ -87,6 +87,9 @@ struct PlannerConfig {
     VisitWithRangeOf(a, "view_correlation_angle_rad", ev, ev.view_correlation_angle_rad);
     VisitWithRangeOf(a, "view_correlation_time_s", ev, ev.view_correlation_time_s);
     a->Visit(MakeNameValue("adapt_motion_noise", &tracker.adapt_motion_noise));
+    MotionNoiseEstimatorOptions& mn = tracker.motion_noise;
+    VisitWithRangeOf(a, "initial_motion_sigma_per_sqrt_s", mn, mn.initial_sigma_per_sqrt_s);
+    VisitWithRangeOf(a, "initial_motion_weight_s", mn, mn.initial_weight_s);
     MeasurementModelOptions& m = tracker.measurement;
     VisitWithRangeOf(a, "outlier_probability", m, m.outlier_probability);
     VisitWithRangeOf(a, "model_point_sigma_m", m, m.model_point_sigma_m);

@@ -156,6 +156,8 @@ class MultiModelTracker {
                           const Eigen::Isometry3d& X_WC);
   void RememberView(const Eigen::Isometry3d& X_WC);
   void AdaptMotionNoise(double stamp_s, const Pose6& X_WO);
+  // The filters' random-walk intensity: max(configured floor, the estimator's).
+  void ApplyMotionNoise();
   double last_kappa_ = 1.0;
   double last_nu_ = 1.0;
   // The most probable model's pose estimate after the last update and the camera pose
