@@ -83,5 +83,49 @@ TEST(ProgressiveCorrection, StepOfSeveralModelsKeepsTheMixtureSample) {
   EXPECT_GE(EffectiveSampleSize(MixtureWeights({w0, w1}, {0.5, 0.5})), 0.3 * 2000 - 1e-9);
 }
 
+// The driver on the narrow case with a "resample" that keeps the particles (so each step's
+// prior is the previous step's posterior, a known target): the steps it takes are the
+// ones ProgressiveCorrectionStep gives, they sum to kappa, it resamples between steps only,
+// and the last of max_steps takes what is left.
+TEST(ProgressiveCorrection, TheDriverTakesTheStepsUntilTheExponentIsSpent) {
+  NarrowLikelihood s;
+  std::vector<std::vector<double>> log_prior = {s.log_prior}, ll = {s.ll};
+  std::vector<double> phis;
+  int resamples = 0;
+  const int steps = RunProgressiveCorrection(
+      &log_prior, &ll, {1.0}, 1.0, 100, 0.1, [&](double phi) { phis.push_back(phi); },
+      [&] {
+        ++resamples;
+        // The tempered posterior becomes the next prior (no particles move).
+        const std::vector<double> w = TemperedWeights(log_prior[0], ll[0], phis.back());
+        for (size_t p = 0; p < w.size(); ++p) log_prior[0][p] = std::log(w[p]);
+      });
+  ASSERT_GE(steps, 2) << "the case needs more than one step";
+  EXPECT_EQ(static_cast<int>(phis.size()), steps);
+  EXPECT_EQ(resamples, steps - 1);
+  double sum = 0.0;
+  for (double phi : phis) sum += phi;
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  EXPECT_EQ(phis.front(), ProgressiveCorrectionStep({s.log_prior}, {s.ll}, {1.0}, 1.0, 0.1));
+
+  // At most 2 steps: the second takes the remainder, however narrow.
+  std::vector<std::vector<double>> log_prior2 = {s.log_prior}, ll2 = {s.ll};
+  std::vector<double> phis2;
+  EXPECT_EQ(RunProgressiveCorrection(&log_prior2, &ll2, {1.0}, 1.0, 2, 0.1,
+                                     [&](double phi) { phis2.push_back(phi); }, [] {}),
+            2);
+  ASSERT_EQ(phis2.size(), 2u);
+  EXPECT_NEAR(phis2[0] + phis2[1], 1.0, 1e-12);
+
+  // A likelihood one step can take: no step beyond the one already weighed, nothing set.
+  std::vector<std::vector<double>> flat_prior = {s.log_prior};
+  std::vector<std::vector<double>> flat_ll = {std::vector<double>(s.ll.size(), -1.0)};
+  int calls = 0;
+  EXPECT_EQ(RunProgressiveCorrection(&flat_prior, &flat_ll, {1.0}, 1.0, 6, 0.1,
+                                     [&](double) { ++calls; }, [&] { ++calls; }),
+            1);
+  EXPECT_EQ(calls, 0);
+}
+
 }  // namespace
 }  // namespace nbv

@@ -257,25 +257,22 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   ModelBelief posterior = belief_;
   posterior.Update(log_l);
   const std::vector<double> c = MixtureCoefficients(posterior.Probabilities());
-  double remaining = kappa;
-  for (int step = 1;; ++step) {
-    const double phi = step == options_.filter.max_correction_steps
-                           ? remaining
-                           : ProgressiveCorrectionStep(log_prior, ll, c, remaining,
-                                                       options_.filter.correction_ess_fraction);
-    for (int i = 0; i < n_models; ++i) {
-      filters_[i].SetParticles(filters_[i].particles(), TemperedWeights(log_prior[i], ll[i], phi));
-    }
-    remaining = phi < remaining ? remaining - phi : 0.0;
-    last_correction_steps_ = step;
-    if (remaining == 0.0) break;
-    ResampleSupport(c);
-    for (int i = 0; i < n_models; ++i) {
-      const std::vector<double>& w = filters_[i].weights();
-      for (size_t p = 0; p < w.size(); ++p) log_prior[i][p] = std::log(w[p]);
-    }
-    evaluate();
-  }
+  last_correction_steps_ = RunProgressiveCorrection(
+      &log_prior, &ll, c, kappa, options_.filter.max_correction_steps,
+      options_.filter.correction_ess_fraction,
+      [&](double phi) {
+        for (int i = 0; i < n_models; ++i) {
+          filters_[i].SetParticles(filters_[i].particles(), TemperedWeights(log_prior[i], ll[i], phi));
+        }
+      },
+      [&] {
+        ResampleSupport(c);
+        for (int i = 0; i < n_models; ++i) {
+          const std::vector<double>& w = filters_[i].weights();
+          for (size_t p = 0; p < w.size(); ++p) log_prior[i][p] = std::log(w[p]);
+        }
+        evaluate();
+      });
   return log_l;
 }
 

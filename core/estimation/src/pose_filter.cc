@@ -176,20 +176,16 @@ double PoseFilter::Update(const Measurement& measurement,
   // the marginal above is of the predicted set and stays.
   last_correction_steps_ = 1;
   if (options_.progressive_correction && !initialized_now) {
-    double remaining = kappa;
-    for (int step = 1;; ++step) {
-      const double phi = step == options_.max_correction_steps
-                             ? remaining
-                             : ProgressiveCorrectionStep({log_prior}, {ll}, {1.0}, remaining,
-                                                         options_.correction_ess_fraction);
-      weights_ = TemperedWeights(log_prior, ll, phi);
-      remaining = phi < remaining ? remaining - phi : 0.0;
-      last_correction_steps_ = step;
-      if (remaining == 0.0) break;
-      Resample();
-      log_prior.assign(n, -std::log(static_cast<double>(n)));
-      ll = ParticleLogLikelihoods(prepared, X_WC);
-    }
+    std::vector<std::vector<double>> log_priors = {std::move(log_prior)}, lls = {std::move(ll)};
+    last_correction_steps_ = RunProgressiveCorrection(
+        &log_priors, &lls, {1.0}, kappa, options_.max_correction_steps,
+        options_.correction_ess_fraction,
+        [&](double phi) { weights_ = TemperedWeights(log_priors[0], lls[0], phi); },
+        [&] {
+          Resample();
+          log_priors[0].assign(n, -std::log(static_cast<double>(n)));
+          lls[0] = ParticleLogLikelihoods(prepared, X_WC);
+        });
   }
   last_update_ess_ = EffectiveSampleSize();
   if (last_update_ess_ < options_.resample_ess_fraction * n) Resample();

@@ -72,4 +72,22 @@ double ProgressiveCorrectionStep(const std::vector<std::vector<double>>& log_pri
   return std::max(lo, remaining / (1 << 20));
 }
 
+int RunProgressiveCorrection(std::vector<std::vector<double>>* log_prior,
+                             std::vector<std::vector<double>>* log_likelihood,
+                             const std::vector<double>& c, double kappa, int max_steps,
+                             double ess_fraction, const std::function<void(double phi)>& set_weights,
+                             const std::function<void()>& resample) {
+  NBV_DEMAND(max_steps >= 1, "RunProgressiveCorrection: needs max_steps >= 1");
+  double remaining = kappa;
+  for (int step = 1;; ++step) {
+    const double phi = step == max_steps ? remaining
+                                         : ProgressiveCorrectionStep(*log_prior, *log_likelihood, c,
+                                                                     remaining, ess_fraction);
+    if (step > 1 || phi < kappa) set_weights(phi);  // else: the one-step weights stand
+    remaining = phi < remaining ? remaining - phi : 0.0;
+    if (remaining == 0.0) return step;
+    resample();
+  }
+}
+
 }  // namespace nbv

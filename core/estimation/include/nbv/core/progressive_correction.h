@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <vector>
 
 namespace nbv {
@@ -42,5 +43,20 @@ double ProgressiveCorrectionStep(const std::vector<std::vector<double>>& log_pri
                                  const std::vector<std::vector<double>>& log_likelihood,
                                  const std::vector<double>& c, double remaining,
                                  double ess_fraction);
+
+/// The step loop of Eq. (12) in steps, for one model and for the shared support alike.
+/// `log_prior` and `log_likelihood` (one vector per model) are this frame's, and the
+/// weights already hold TemperedWeights(log_prior, log_likelihood, kappa) (one step). Each
+/// step takes phi = ProgressiveCorrectionStep(..., remaining, ess_fraction) (the last,
+/// `max_steps`, takes what remains) and calls set_weights(phi) to weigh the particles
+/// with it, except a first step of all of kappa, whose weights are there already; until
+/// nothing remains it then calls resample(), which must resample the particles and
+/// refill both vectors for the resampled set. Returns the number of steps (1: Eq. (12) as
+/// written).
+int RunProgressiveCorrection(std::vector<std::vector<double>>* log_prior,
+                             std::vector<std::vector<double>>* log_likelihood,
+                             const std::vector<double>& c, double kappa, int max_steps,
+                             double ess_fraction, const std::function<void(double phi)>& set_weights,
+                             const std::function<void()>& resample);
 
 }  // namespace nbv
