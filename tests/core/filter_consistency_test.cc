@@ -10,7 +10,12 @@
 // whose collapsed particle sets under-reported the spread; 1.9 and 3.8 when the random
 // walk and the errors were taken in Euler angles) (the filter re-initialises every few
 // frames here, as the lost check does not know the common error), so the tests bound it
-// from below by a third of the band's lower end. Without the weighting
+// from below by a third of the band's lower end. Since the motion estimate starts from
+// its prior (MotionNoiseEstimatorOptions::initial_sigma_per_sqrt_s, 2026-12-20) the moving
+// object's NEES is 1.44: re-initialised every few frames, the filter never holds an
+// estimate over the estimator's full 1 s lag, so it keeps predicting with the prior's
+// 0.2 rad per sqrt(s) of yaw against the truth's 0.05 (2.33 with no prior); that test
+// bounds it by a quarter of the lower end. Without the weighting
 // (the paper's independent points) the static run's NEES is ~100, overconfident.
 #include <cmath>
 #include <random>
@@ -97,7 +102,7 @@ TEST(FilterConsistency, MovingObjectIsNotOverconfident) {
   const double nees = MeanNees(true, 0.01, 0.05);
   RecordProperty("mean_nees", std::to_string(nees));
   EXPECT_LT(nees, kBandHigh) << "overconfident";
-  EXPECT_GT(nees, kBandLow / 3.0) << "more than 3x too cautious";
+  EXPECT_GT(nees, kBandLow / 4.0) << "more than 4x too cautious";
 }
 
 }  // namespace

@@ -57,6 +57,10 @@ std::unique_ptr<Rig> MakePlanner(const ModelDatabase& db, Mode mode, int samples
   to.filter.num_particles = particles;
   to.seed = 3;
   to.measurement.symmetric_outliers = symmetric_outliers;
+  // The scenarios are stated for Eq. (11) at its floor: three frames teach the motion
+  // estimate nothing, and its prior (0.2 rad per sqrt(s) of yaw) would spread a 21 s drive's
+  // prediction over 0.9 rad.
+  to.motion_noise.initial_weight_s = 0.0;
   return std::make_unique<Rig>(db, std::make_unique<RingActionSpace>(ring), po, to);
 }
 
