@@ -237,10 +237,12 @@ TEST(MultiModelTracker, MalformedInputThrows) {
 // distinguishing-face feature and sits where that feature would be, seen with only
 // shared faces in view of true model 0. Returns the largest probability a wrong model
 // reaches over `frames` frames at 5 Hz.
-double MaxWrongProbabilityWithARepeatedStrayMatch(bool evidence_weighting, int frames) {
+double MaxWrongProbabilityWithARepeatedStrayMatch(bool evidence_weighting, int frames,
+                                                  bool pose_negative_information = true) {
   const World& w = GetWorld();
   MultiModelTrackerOptions o = Options();
   o.evidence.enabled = evidence_weighting;
+  o.pose_negative_information = pose_negative_information;
   MultiModelTracker t(w.db, o);
   const Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   const Eigen::Isometry3d X_WC = RingBasePose(0.0, 1.0) * DefaultRingCameraMount();
@@ -273,6 +275,10 @@ TEST(MultiModelTracker, AStrayMatchRepeatedOverFramesOfOneViewCannotIdentifyAWro
   // Counted as independent frames (Eq. 2 as written) the same stray match identifies
   // model 2: the case is one the evidence weighting has to handle.
   EXPECT_GT(independent, 0.999);
+  // The same with the pose update weighing the particles without the detection terms.
+  const double pose_plain = MaxWrongProbabilityWithARepeatedStrayMatch(true, 300, false);
+  RecordProperty("max_wrong_pose_without_detection_terms", std::to_string(pose_plain));
+  EXPECT_LT(pose_plain, 0.95);
 }
 
 }  // namespace

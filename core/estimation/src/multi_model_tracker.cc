@@ -44,6 +44,15 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
   last_ess_.assign(database.num_models(), 0.0);
   shared_rng_.seed(options_.seed ^ 0x5eedc0ffee123457ull);
   if (options_.identity_matching) matcher_.UseIdentities();
+  if (!options_.pose_negative_information && options_.measurement.negative_information) {
+    if (!options_.shared_support) {
+      throw std::invalid_argument(
+          "MultiModelTrackerOptions: pose_negative_information = false needs shared_support");
+    }
+    MeasurementModelOptions pose_options = options_.measurement;
+    pose_options.negative_information = false;
+    for (int i = 0; i < database.num_models(); ++i) pose_models_.emplace_back(database.model(i), pose_options);
+  }
   // The filters predict with the estimator's prior until the tracked motion replaces it.
   ApplyMotionNoise();
 }
@@ -219,9 +228,26 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   // (every frame observes where the object is now); Eq. (10) with tau = kappa nu:
   // p(D_k | M_i) = sum_p w_i,p p(D_k | X_p, M_i)^tau (a view's evidence on which model it
   // is counts once, however many frames repeat it). See EvidenceWeightOptions.
-  std::vector<std::vector<double>> ll(n_models), log_prior(n_models);
+  // ll: what the particles are weighted with (Eq. 12); ll_evidence: what Eq. (10)'s
+  // marginal integrates (the same, unless the pose update leaves out the detection terms).
+  std::vector<std::vector<double>> ll(n_models), ll_full(n_models), log_prior(n_models);
+  const bool split = !pose_models_.empty();
+  const std::vector<std::vector<double>>& ll_evidence = split ? ll_full : ll;
+  auto pose_likelihoods = [&] {
+    const Eigen::Isometry3d X_CW = X_WC.inverse();
+    for (int i = 0; i < n_models; ++i) {
+      const std::vector<Pose6>& x = filters_[i].particles();
+      ll[i].resize(x.size());
+      for (size_t p = 0; p < x.size(); ++p) {
+        ll[i][p] = pose_models_[i].LogLikelihood(prepared[i], X_CW * x[p].ToIsometry());
+      }
+    }
+  };
   auto evaluate = [&] {
-    for (int i = 0; i < n_models; ++i) ll[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+    for (int i = 0; i < n_models; ++i) {
+      (split ? ll_full : ll)[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+    }
+    if (split) pose_likelihoods();
   };
   auto weigh = [&](bool uniform_prior) {
     evaluate();
@@ -232,7 +258,7 @@ std::vector<double> MultiModelTracker::SharedUpdate(
       std::vector<double> log_evidence(w.size());
       for (size_t p = 0; p < w.size(); ++p) {
         log_prior[i][p] = uniform_prior ? -log_n : std::log(w[p]);
-        log_evidence[p] = tau * ll[i][p] + log_prior[i][p];
+        log_evidence[p] = tau * ll_evidence[i][p] + log_prior[i][p];
       }
       log_l[i] = LogSumExp(log_evidence);
       filters_[i].SetParticles(filters_[i].particles(), TemperedWeights(log_prior[i], ll[i], kappa));
@@ -271,7 +297,11 @@ std::vector<double> MultiModelTracker::SharedUpdate(
           const std::vector<double>& w = filters_[i].weights();
           for (size_t p = 0; p < w.size(); ++p) log_prior[i][p] = std::log(w[p]);
         }
-        evaluate();
+        if (split) {
+          pose_likelihoods();  // the evidence is of the predicted support and stays
+        } else {
+          evaluate();
+        }
       });
   return log_l;
 }

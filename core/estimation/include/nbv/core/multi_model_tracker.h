@@ -56,6 +56,13 @@ struct MultiModelTrackerOptions {
   /// has that face, or none. false: each model matched on its own (the ratio test then
   /// depends on each model's other features).
   bool identity_matching = true;
+  /// Whether the pose update (Eq. 12, and its progressive correction) weighs the particles
+  /// with the view table's detection terms too (MeasurementModelOptions::
+  /// negative_information), as the evidence (Eq. 10) does. false (shared support only):
+  /// the particles are weighted with the likelihood without them, the evidence keeps
+  /// them. The table's detection probabilities are those of the nearest 10-degree view
+  /// bin, a step function of the pose; as a pose likelihood the steps pulled the yaw off.
+  bool pose_negative_information = true;
 
   /// The fields, the parts' own, and their ranges (name_value.h).
   template <typename Archive>
@@ -71,6 +78,7 @@ struct MultiModelTrackerOptions {
     a->Visit(NBV_NVP(common_random_numbers));
     a->Visit(NBV_NVP(shared_support));
     a->Visit(NBV_NVP(identity_matching));
+    a->Visit(NBV_NVP(pose_negative_information));
   }
 
   /// Throws std::invalid_argument naming the field and value outside the Bounds
@@ -144,6 +152,9 @@ class MultiModelTracker {
   ModelMatcher matcher_;
   ModelBelief belief_;
   std::vector<PoseFilter> filters_;
+  // !options_.pose_negative_information: each model's likelihood without the detection
+  // terms, for the pose update of the shared support (empty otherwise).
+  std::vector<MeasurementModel> pose_models_;
   std::vector<double> last_log_likelihoods_;
   std::vector<int> last_num_matches_;
   std::vector<double> last_ess_;
