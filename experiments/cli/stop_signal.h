@@ -50,7 +50,7 @@ class StopSignal {
     Signal().compare_exchange_strong(none, signal);
     if (Flag().exchange(true)) {
       // Only async-signal-safe calls here: the emergency stops, write(2), signal, raise.
-      RunEmergencyStops();
+      RunEmergencyStopsBeforeDeath();
       const char* message =
           "\nnbv: second signal: stopping now, without the final report (the run "
           "directory has every frame written so far)\n";

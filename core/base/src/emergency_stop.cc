@@ -25,6 +25,8 @@ static_assert(std::atomic<void*>::is_always_lock_free);
 static_assert(std::atomic<int>::is_always_lock_free);
 
 Slot g_slots[kMaxEmergencyStops];
+// RunEmergencyStopsBeforeDeath: 0 not yet, 1 running, 2 done.
+std::atomic<int> g_death_stops{0};
 std::terminate_handler g_previous_terminate = nullptr;
 
 void WriteStderr(const char* text) noexcept {
@@ -34,7 +36,7 @@ void WriteStderr(const char* text) noexcept {
 }
 
 extern "C" void OnFatalSignal(int signal) {
-  RunEmergencyStops();
+  RunEmergencyStopsBeforeDeath();
   // The signal number without snprintf (not async-signal-safe).
   char text[] = "\nnbv: signal 00: robot emergency stop sent, dying of the signal\n";
   text[13] = static_cast<char>('0' + signal / 10 % 10);
@@ -45,7 +47,7 @@ extern "C" void OnFatalSignal(int signal) {
 }
 
 [[noreturn]] void OnTerminate() {
-  RunEmergencyStops();
+  RunEmergencyStopsBeforeDeath();
   WriteStderr("nbv: std::terminate: robot emergency stop sent\n");
   if (g_previous_terminate != nullptr) g_previous_terminate();
   std::abort();
@@ -83,6 +85,13 @@ void RunEmergencyStops() noexcept {
     if (action != nullptr) action(s.context.load());
     s.running.fetch_sub(1);
   }
+}
+
+void RunEmergencyStopsBeforeDeath() noexcept {
+  int expected = 0;
+  if (!g_death_stops.compare_exchange_strong(expected, 1) && expected == 2) return;
+  RunEmergencyStops();
+  g_death_stops.store(2);
 }
 
 void InstallFatalStopHandlers() {

@@ -20,9 +20,17 @@ int RegisterEmergencyStop(EmergencyStopAction action, void* context);
 /// again (it waits for a concurrent RunEmergencyStops to leave it). -1 is ignored.
 void UnregisterEmergencyStop(int handle) noexcept;
 
-/// Runs every registered action now. Async-signal-safe and reentrant; the process-death
-/// paths call it, and so may a caller about to end the process some other way.
+/// Runs every registered action now. Async-signal-safe and reentrant; a caller about to
+/// end the process some other way may call it.
 void RunEmergencyStops() noexcept;
+
+/// The process-death paths' call (NBV_DEMAND, std::terminate, the fatal signal handler,
+/// the CLI's second SIGINT): RunEmergencyStops, unless a death path already ran them to
+/// the end, so that one death sends the stop once (NBV_DEMAND's and the terminate
+/// handler's abort() raises SIGABRT, whose handler would send it again). A death path that
+/// finds another still running them (two threads dying at once, or a signal inside an
+/// action) runs them too rather than die before they are sent. Async-signal-safe.
+void RunEmergencyStopsBeforeDeath() noexcept;
 
 /// Installs, once per process (later calls do nothing), the handlers that run the
 /// emergency stops before the process dies: std::set_terminate (then the previous
