@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -96,12 +97,19 @@ class RunRecorder final : public AgentObserver {
 // Agent::Run with the stopping rule: frames until the duration passes, `stop` turns true
 // (checked before every frame) or the rule is met (after the frame that met it, its
 // decision included).
+// `fault`: the base's fault message when it ended the run (a robot that faulted while the
+// agent was not moving it: the next frame ends the run, not the next action it refuses).
 RunEnd RunAgent(Agent& agent, AgentObserver& observer, const StopRule& rule,
-                const std::atomic<bool>* stop) {
-  switch (agent.Run(&observer, stop, [&rule] { return rule.met(); })) {
+                const MobileBase& base, std::string* fault, const std::atomic<bool>* stop) {
+  const auto done = [&rule, &base] { return rule.met() || base.fault_message().has_value(); };
+  switch (agent.Run(&observer, stop, done)) {
     case Agent::RunEnd::kStopped:
       return RunEnd::kInterrupted;
     case Agent::RunEnd::kDone:
+      if (std::optional<std::string> message = base.fault_message()) {
+        *fault = *message;
+        return RunEnd::kFault;
+      }
       return RunEnd::kIdentifiedHold;
     case Agent::RunEnd::kDuration:
       break;
@@ -337,7 +345,20 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     recorder.KeepFrames(std::make_unique<FrameKeeper>(dir.dir(), names, agent.tracker()));
   }
   if (times != nullptr) times->Add(setup_stage, StageTimes::Clock::now() - wall_start);
-  const RunEnd end = RunAgent(agent, recorder, stop_rule, stop);
+  RunEnd end = RunEnd::kDuration;
+  std::exception_ptr fault;
+  std::string fault_message;
+  try {
+    end = RunAgent(agent, recorder, stop_rule, backend->base(), &fault_message, stop);
+  } catch (const std::exception& e) {
+    // A robot that fails mid-run (the ER-1's link, a refused action after it) ends the run:
+    // the run directory is finished with the frames so far and says why. In simulation or
+    // on a recording an exception is a bug; its trial must not look finished to a sweep.
+    if (backend->kind() != BackendKind::kHw) throw;
+    end = RunEnd::kFault;
+    fault = std::current_exception();
+    fault_message = e.what();
+  }
   if (options.progress) std::cerr << "\n";
 
   RunOutcome outcome;
@@ -352,6 +373,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   outcome.summary.interrupted = end == RunEnd::kInterrupted;
   outcome.summary.ended_by = ToString(end);
   if (stop_rule.met()) outcome.summary.held_model = names.at(stop_rule.held_model());
+  outcome.summary.fault = fault_message;
   const auto wall_s = [&wall_start] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   };
@@ -361,6 +383,12 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     outcome.summary.profile = profile;
   }
   dir.WriteSummary(outcome.summary);
+  // No figures: the caller reports the fault.
+  if (fault) std::rethrow_exception(fault);
+  if (end == RunEnd::kFault) {
+    throw std::runtime_error("the robot faulted during the run (" + dir.dir() +
+                             " has the frames up to it): " + fault_message);
+  }
   // A signal before the first frame leaves nothing to draw (the script fails on no frames).
   if (options.figures && !recorder.frames().empty()) {
     {

@@ -31,6 +31,12 @@ std::string Quote(const std::string& s) {
       out += "\\n";
       continue;
     }
+    if (static_cast<unsigned char>(c) < 0x20) {  // JSON allows no raw control characters
+      char escaped[8];
+      std::snprintf(escaped, sizeof(escaped), "\\u%04x", static_cast<unsigned>(c));
+      out += escaped;
+      continue;
+    }
     out += c;
   }
   return out + "\"";
@@ -268,6 +274,7 @@ std::string ToJson(const RunSummary& s) {
      << "  \"interrupted\": " << (s.interrupted ? "true" : "false") << ",\n"
      << "  \"ended_by\": " << Quote(s.ended_by) << ",\n"
      << "  \"held_model\": " << Name(s.held_model) << ",\n"
+     << "  \"fault\": " << Name(s.fault) << ",\n"
      << "  \"profile\": ";
   if (s.profile) {
     os << "{\n" << ProfileJson(*s.profile, 4) << "  }\n";

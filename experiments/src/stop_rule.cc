@@ -14,6 +14,8 @@ std::string ToString(RunEnd end) {
       return "identified_hold";
     case RunEnd::kInterrupted:
       return "interrupted";
+    case RunEnd::kFault:
+      return "fault";
   }
   return "unknown";
 }

@@ -9,6 +9,9 @@
 namespace nbv::hw {
 namespace {
 
+// How long the destructor keeps reopening a hung-up port to deliver the final stop.
+constexpr std::chrono::seconds kShutdownStopRetry{2};
+
 using SteadyClock = std::chrono::steady_clock;
 
 // Signals are process-wide: one Er1Base at a time owns the SIGINT and SIGTERM handlers.
@@ -100,8 +103,20 @@ Er1Base::~Er1Base() {
   driver_.StopNoThrow();
   if (control_.joinable()) control_.join();
   if (watchdog_.joinable()) watchdog_.join();
-  // Shutting down always leaves the motors stopped (Player's Shutdown does the same).
-  driver_.StopNoThrow();
+  // Shutting down always leaves the motors stopped (Player's Shutdown does the same). After
+  // a hang-up the control loop that kept reopening the port is gone: keep trying here for
+  // kShutdownStopRetry, so that an adapter re-plugged meanwhile still gets the stop (a run
+  // ends within a frame of the fault, often before the port is back).
+  std::string errors = driver_.StopNoThrow();
+  const auto give_up = SteadyClock::now() + kShutdownStopRetry;
+  while (!errors.empty() && SteadyClock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    try {
+      driver_.Reconnect();
+      errors = driver_.StopNoThrow();
+    } catch (...) {
+    }
+  }
   if (signals_installed_) {
     sigaction(SIGINT, &g_previous_sigint, nullptr);
     sigaction(SIGTERM, &g_previous_sigterm, nullptr);
@@ -112,6 +127,12 @@ Er1Base::~Er1Base() {
 std::optional<Er1FaultRecord> Er1Base::fault() const {
   std::lock_guard lock(mutex_);
   return fault_;
+}
+
+std::optional<std::string> Er1Base::DoFaultMessage() const {
+  std::lock_guard lock(mutex_);
+  if (!fault_) return std::nullopt;
+  return fault_->message;
 }
 
 void Er1Base::ReportFault(const std::string& message) noexcept {

@@ -69,6 +69,20 @@ TEST(RunSummaryJson, CarriesHowTheRunEndedAndItsProfile) {
   EXPECT_EQ(u["ended_by"], "duration");
   EXPECT_TRUE(u["held_model"].is_null());
   EXPECT_TRUE(u["profile"].is_null());
+  EXPECT_TRUE(u["fault"].is_null());
+}
+
+// A robot fault's message goes into summary.json verbatim, quotes and control characters
+// escaped (a raw tab or carriage return would make the file invalid JSON).
+TEST(RunSummaryJson, CarriesTheFaultMessageEscaped) {
+  RunSummary s;
+  s.ended_by = "fault";
+  s.fault = "ER-1 on '/dev/ttyUSB0': \"GETCMDPOS\"\ttimed out\r\nafter 0.6 s\x01";
+  const std::string text = ToJson(s);
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["ended_by"], "fault");
+  EXPECT_EQ(j["fault"], s.fault);
+  EXPECT_NE(text.find("\n  \"fault\": \"ER-1 on"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -92,6 +92,7 @@ TEST(RunEnd, NamesAsSummaryJsonWritesThem) {
   EXPECT_EQ(ToString(RunEnd::kDuration), "duration");
   EXPECT_EQ(ToString(RunEnd::kIdentifiedHold), "identified_hold");
   EXPECT_EQ(ToString(RunEnd::kInterrupted), "interrupted");
+  EXPECT_EQ(ToString(RunEnd::kFault), "fault");
 }
 
 std::string ConfigPath(const std::string& name) {

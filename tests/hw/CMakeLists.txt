@@ -22,6 +22,13 @@ nbv_add_test(NAME hw_paper_box4_test SOURCES hw_paper_box4_test.cc
              LIBS nbv::experiments nbv::sim nbv::hw nbv::hw_testing nbv_test_common LABELS hw integration
              TIMEOUT 600)
 set_tests_properties(hw_paper_box4_test PROPERTIES FIXTURES_REQUIRED box4_database)
+# A robot fault mid-run on the same rig: the ER-1 unplugged 6 s in; the motors stop, the run
+# ends with ended_by "fault" and its run directory is valid up to the fault
+# (tests/common/run_directory_check.h; the soak benchmark hw_run_soak repeats it at random).
+nbv_add_test(NAME hw_fault_run_test SOURCES hw_fault_run_test.cc
+             LIBS nbv::experiments nbv::sim nbv::hw nbv::hw_testing nbv_test_common LABELS hw integration
+             TIMEOUT 300)
+set_tests_properties(hw_fault_run_test PROPERTIES FIXTURES_REQUIRED box4_database)
 # `nbv train` on the hardware code path: the robot drives round the ring to the training
 # views (operator callback places each model on the emulated turntable).
 nbv_add_test(NAME ring_training_test SOURCES ring_training_test.cc

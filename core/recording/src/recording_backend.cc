@@ -32,6 +32,7 @@ class RecordingBase final : public MobileBase {
   bool DoIsIdle() const override;
   Odometry DoGetOdometry() const override;
   void DoStop() noexcept override;
+  std::optional<std::string> DoFaultMessage() const override;
   RecordingBackend& owner_;
 };
 
@@ -110,6 +111,9 @@ void RecordingBase::DoExecute(const RingAction& action) { owner_.Execute(action)
 bool RecordingBase::DoIsIdle() const { return owner_.inner().base().IsIdle(); }
 Odometry RecordingBase::DoGetOdometry() const { return owner_.inner().base().GetOdometry(); }
 void RecordingBase::DoStop() noexcept { owner_.inner().base().Stop(); }
+std::optional<std::string> RecordingBase::DoFaultMessage() const {
+  return owner_.inner().base().fault_message();
+}
 
 }  // namespace
 

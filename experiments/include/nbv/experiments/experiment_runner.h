@@ -101,7 +101,11 @@ std::unique_ptr<ActionPlanner> MakePlanner(const ExperimentConfig& config,
 /// for stop.hold_s) or until `stop` turns true (Ctrl-C), writing the run directory as it
 /// goes, then summary.json (with `ended_by` and, when options.profile, the `profile`) and
 /// the figures (summary.json is written again after them, with their time in the profile).
-/// The robot is stopped on every way out.
+/// The robot is stopped on every way out. A robot fault ends the run at the next frame
+/// (MobileBase::fault_message) or at the action the base refuses (on the hw backend an
+/// exception from the agent loop): the run directory is still finished, with summary.json's
+/// ended_by "fault" and `fault` the message, then std::runtime_error (or that exception)
+/// is thrown, naming it (no figures).
 /// Throws RunInterrupted when `stop` turns true before the agent starts (during the
 /// automatic training).
 RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& options,

@@ -81,10 +81,13 @@ struct RunSummary {
   /// How the run ended (ToString(RunEnd), stop_rule.h): "duration" (duration_s, or the
   /// end of a recording), "identified_hold" (the stopping rule: a model held
   /// P >= identify_threshold for stop.hold_s; simulated_duration_s is then the time it
-  /// ran) or "interrupted".
+  /// ran), "interrupted" or "fault" (the hardware backend failed: `fault`).
   std::string ended_by = "duration";
   /// The stopping rule's model when ended_by is "identified_hold"; empty (null) otherwise.
   std::string held_model;
+  /// When ended_by is "fault": the error that ended the run (e.g. the ER-1's "refuses ...
+  /// after a fault: ... timed out"); empty (null) otherwise.
+  std::string fault;
   /// Where the wall time went (absent: the run was not timed, RunOptions::profile).
   std::optional<RunProfile> profile;
 };

@@ -33,6 +33,8 @@ enum class RunEnd {
   kDuration,        ///< "duration": the clock passed duration_s (or a recording ended)
   kIdentifiedHold,  ///< "identified_hold": the stopping rule (StopRuleOptions::kIdentified)
   kInterrupted,     ///< "interrupted": a signal (Ctrl-C) stopped it
+  kFault,           ///< "fault": the robot failed mid-run (MobileBase::fault_message, or the
+                    ///< hw backend threw); RunSummary::fault says how
 };
 std::string ToString(RunEnd end);
 

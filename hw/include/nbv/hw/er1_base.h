@@ -76,6 +76,7 @@ class Er1Base final : public MobileBase {
   bool DoIsIdle() const override;
   Odometry DoGetOdometry() const override;
   void DoStop() noexcept override;
+  std::optional<std::string> DoFaultMessage() const override;
 
  private:
   void ControlLoop();

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include "nbv/core/odometry.h"
 #include "nbv/core/ring_action.h"
 
@@ -22,6 +25,10 @@ class MobileBase {
   Odometry GetOdometry() const { return DoGetOdometry(); }
   /// Stops the motors now. Never throws: it is what runs on every fault path.
   void Stop() noexcept { DoStop(); }
+  /// The message of the fault that stopped the base for good (a hardware base's sticky
+  /// fault: it refuses every later action), if one happened; a run ends on it even when the
+  /// agent would not move again. Simulated and replayed bases never fault.
+  std::optional<std::string> fault_message() const { return DoFaultMessage(); }
 
  protected:
   MobileBase() = default;
@@ -29,6 +36,7 @@ class MobileBase {
   virtual bool DoIsIdle() const = 0;
   virtual Odometry DoGetOdometry() const = 0;
   virtual void DoStop() noexcept = 0;
+  virtual std::optional<std::string> DoFaultMessage() const { return std::nullopt; }
 };
 
 /// Stops the motors of `base` on every way out of a scope, an exception included.
