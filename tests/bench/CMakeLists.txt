@@ -8,8 +8,10 @@ foreach(source IN LISTS NBV_BENCH_SOURCES)
   nbv_add_benchmark(NAME ${name} SOURCES ${source}
                     LIBS nbv::experiments nbv::sim nbv::hw nbv::hw_testing nbv::core nbv::core_testing
                           PkgConfig::OSMESA)
-  # Internal headers (the GL context) for benchmarks of implementation pieces.
+  # Internal headers (the GL context) for benchmarks of implementation pieces; the tests'
+  # helpers (tests/common) and the emulated rig (tests/hw/emulated_rig.h).
   target_include_directories(nbv_bench_${name} PRIVATE ${NBV_SOURCE_DIR}/sim/src
                                                        ${NBV_SOURCE_DIR}/hw/src
-                                                       ${NBV_SOURCE_DIR}/tests/common)
+                                                       ${NBV_SOURCE_DIR}/tests/common
+                                                       ${NBV_SOURCE_DIR}/tests/hw)
 endforeach()

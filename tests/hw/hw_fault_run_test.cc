@@ -70,9 +70,10 @@ TEST(HwFaultRun, UnpluggedRobotEndsTheRunWithAValidRunDirectory) {
   EXPECT_NE(error.find(fault), std::string::npos) << "summary.json's fault is not the error";
   // Frames ran until the fault and on until the next decision found it.
   EXPECT_GE(check.frames, 2);
-  // The frame being processed when the fault came may be the last: it was captured at most
-  // a frame interval before.
-  EXPECT_GE(check.last_frame_t, fault_t - check.max_frame_gap_s - 0.05)
+  // Every processed frame is written (summary.json's count, checked above); the run went
+  // on to the fault: the last frame was captured at most a frame interval before it, plus
+  // a decision's computing (no frame is captured meanwhile; up to ~0.7 s under load).
+  EXPECT_GE(check.last_frame_t, fault_t - check.max_frame_gap_s - 1.0)
       << "frames before the fault are missing (fault at t " << fault_t << ")";
   EXPECT_LT(check.last_frame_t, 59.0) << "the run went on to its duration";
 }
