@@ -4,6 +4,9 @@
 #   make bench  build and run the Google Benchmarks; JSON goes to build/bench/
 #   make test-sanitize  every ctest test again, built with AddressSanitizer and
 #               UndefinedBehaviorSanitizer in build-sanitize/ (no benchmarks)
+#   make test-sanitize-ci  the same for the tests in tests/sanitizer/ci_tests.txt only,
+#               building only their targets: CI's sanitizer stage (.ci/run), sized to
+#               fit its 30 minutes
 #   make fuzz   build the libFuzzer targets (clang, build-fuzz/) and run each FUZZ_SECONDS
 
 BUILD      ?= build
@@ -15,7 +18,7 @@ FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?= config models database calibration replay er1
 
-.PHONY: all deps configure build demo test test-sanitize bench clean
+.PHONY: all deps configure build demo test test-sanitize test-sanitize-ci bench clean
 .PHONY: fuzz
 
 all: build
@@ -62,11 +65,26 @@ SANITIZE_ENV   := ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:s
                   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
                   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizer/lsan.supp:print_suppressions=0
 
+SANITIZE_CONFIGURE = cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release \
+      -DNBV_WERROR=$(NBV_WERROR) -DNBV_SANITIZE=address,undefined -DNBV_BUILD_BENCHMARKS=OFF \
+      -DNBV_PCH=ON
+
 test-sanitize: deps
-	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DNBV_WERROR=$(NBV_WERROR) \
-	      -DNBV_SANITIZE=address,undefined -DNBV_BUILD_BENCHMARKS=OFF -DNBV_PCH=ON
+	$(SANITIZE_CONFIGURE)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
+
+# CI's selection: each line of tests/sanitizer/ci_tests.txt names a test whose target has
+# the same name (nbv_add_test); only those targets (and what they link) are built, and ctest
+# runs exactly those tests (-R ^(a|b|...)$$; none of them needs a fixture).
+SANITIZE_CI_TESTS := $(shell sed -e 's/\#.*//' tests/sanitizer/ci_tests.txt)
+empty :=
+space := $(empty) $(empty)
+test-sanitize-ci: deps
+	$(SANITIZE_CONFIGURE)
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target $(SANITIZE_CI_TESTS)
+	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) \
+	  -R '^($(subst $(space),|,$(strip $(SANITIZE_CI_TESTS))))$$'
 
 bench: build
 	@mkdir -p $(BUILD)/bench

@@ -43,6 +43,12 @@ function(nbv_add_test)
   nbv_test_precompiled_headers(${T_NAME})
   add_test(NAME ${T_NAME} COMMAND ${T_NAME} WORKING_DIRECTORY ${T_WORKING_DIRECTORY})
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+  if(NBV_SANITIZE AND "hw" IN_LIST T_LABELS)
+    # The ER-1 tests time replies in milliseconds (a 30 ms adaptive timeout); next to an
+    # instrumented compute-bound test on 2 cores they missed (er1_driver_test, er1_base_test
+    # at load 8-11, 2026-12-20); one at a time they passed.
+    set_tests_properties(${T_NAME} PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endfunction()
 
 # nbv_test_precompiled_headers(<target>): with NBV_PCH ON, the test reuses one precompiled
