@@ -62,6 +62,11 @@ struct MultiModelTrackerOptions {
   /// the particles are weighted with the likelihood without them, the evidence keeps
   /// them. The table's detection probabilities are those of the nearest 10-degree view
   /// bin, a step function of the pose; as a pose likelihood the steps pulled the yaw off.
+  /// Measured 2026-12-20: paper_box4's yaw error 19.4 -> 6.5 mrad RMS with the same
+  /// identification, but on varied4 (adversarial, 9 trials) more decisions (11.0 against
+  /// 8.8) and wrong models higher (max 0.75 against 0.62), so not the default: the steps
+  /// that mislead the identification are in the evidence (README, "How the belief stays
+  /// honest").
   bool pose_negative_information = true;
 
   /// The fields, the parts' own, and their ranges (name_value.h).
