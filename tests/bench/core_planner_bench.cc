@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include "nbv/core/action_space.h"
+#include "nbv/core/multi_model_tracker.h"
 #include "nbv/core/next_best_view_planner.h"
 #include "nbv/core/synthetic_world.h"
 #include "planner_rig.h"
@@ -142,25 +143,52 @@ void BM_DecisionSmallReference(benchmark::State& state) {
 BENCHMARK(BM_DecisionSmallFast)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DecisionSmallReference)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// 16 frames of true model 0 from the start pose, and the camera pose they were taken from.
+struct StartFrames {
+  Eigen::Isometry3d X_WC;
+  std::vector<Measurement> frames;
+};
+StartFrames FramesAtStart(const World& w) {
+  RingActionSpaceOptions ring;
+  StartFrames f{AtRingAngle(kStartAngle).X_WB * ring.X_BC, {}};
+  std::mt19937_64 rng(4);
+  for (int k = 0; k < 16; ++k) f.frames.push_back(w.world.Observe(0, kX_WO, f.X_WC, 0, rng));
+  return f;
+}
+
+// Feeds the frames in turn, 0.1 s apart, to tracker.Update once per iteration.
+void RunTrackerUpdates(benchmark::State& state, MultiModelTracker& tracker, const StartFrames& f) {
+  double t = 10.0;
+  size_t k = 0;
+  for (auto _ : state) {
+    Measurement m = f.frames[k++ % f.frames.size()];
+    m.stamp_s = (t += 0.1);
+    benchmark::DoNotOptimize(tracker.Update(m, f.X_WC));
+  }
+}
+
 // F1 per frame: descriptor matching to 4 models and 4 particle-filter updates.
 void BM_CalcCurrentEntropy(benchmark::State& state) {
   const World& w = GetWorld(4);
   auto planner = MakePlanner(w, NextBestViewPlannerOptions::Mode::kFast, 500, 100, 36);
-  RingActionSpaceOptions ring;
-  const Eigen::Isometry3d X_WC = AtRingAngle(kStartAngle).X_WB * ring.X_BC;
-  std::mt19937_64 rng(4);
-  std::vector<Measurement> frames;
-  for (int k = 0; k < 16; ++k) frames.push_back(w.world.Observe(0, kX_WO, X_WC, 0, rng));
-  double t = 10.0;
-  size_t k = 0;
-  for (auto _ : state) {
-    Measurement m = frames[k++ % frames.size()];
-    m.stamp_s = (t += 0.1);
-    benchmark::DoNotOptimize(planner->tracker.Update(m, X_WC));
-  }
-  state.counters["features"] = static_cast<double>(frames[0].features.size());
+  const StartFrames f = FramesAtStart(w);
+  RunTrackerUpdates(state, planner->tracker, f);
+  state.counters["features"] = static_cast<double>(f.frames[0].features.size());
 }
 BENCHMARK(BM_CalcCurrentEntropy)->Unit(benchmark::kMillisecond);
+
+// F1's tracker update alone (matching, the shared support's predict and update, 4 models,
+// 500 particles), with the pose update weighing the particles without the view table's
+// detection terms (arg 0, the default: both likelihoods in one pass over the matches,
+// MeasurementModel::LogLikelihoodPair) and with them (arg 1, one likelihood).
+void BM_TrackerUpdate(benchmark::State& state) {
+  const World& w = GetWorld(4);
+  MultiModelTrackerOptions to;
+  to.pose_negative_information = state.range(0) != 0;
+  MultiModelTracker tracker(w.db, to);
+  RunTrackerUpdates(state, tracker, FramesAtStart(w));
+}
+BENCHMARK(BM_TrackerUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // One PoseFilter: predict + update with precomputed matches (500 particles).
 void BM_PoseFilterUpdate(benchmark::State& state) {

@@ -9,14 +9,20 @@
 // have) and 2.33 for the moving one (4.2 before the progressive correction of Eq. 12,
 // whose collapsed particle sets under-reported the spread; 1.9 and 3.8 when the random
 // walk and the errors were taken in Euler angles) (the filter re-initialises every few
-// frames here, as the lost check does not know the common error), so the tests bound it
-// from below by a third of the band's lower end. Since the motion estimate starts from
-// its prior (MotionNoiseEstimatorOptions::initial_sigma_per_sqrt_s, 2026-12-20) the moving
-// object's NEES is 1.44: re-initialised every few frames, the filter never holds an
-// estimate over the estimator's full 1 s lag, so it keeps predicting with the prior's
-// 0.2 rad per sqrt(s) of yaw against the truth's 0.05 (2.33 with no prior); that test
-// bounds it by a quarter of the lower end. Without the weighting
-// (the paper's independent points) the static run's NEES is ~100, overconfident.
+// frames here, as the lost check does not know the common error). Since the motion
+// estimate starts from its prior (MotionNoiseEstimatorOptions::initial_sigma_per_sqrt_s,
+// 2026-12-20) the moving object's NEES is 1.44: re-initialised every few frames, the
+// filter never holds an estimate over the estimator's full 1 s lag, so it keeps
+// predicting with the prior's 0.2 rad per sqrt(s) of yaw against the truth's 0.05 (2.33
+// with no prior). Since the pose update leaves out the view table's detection terms
+// (MultiModelTrackerOptions::pose_negative_information false, 2026-12-20) it is 1.53
+// static and 0.68 moving: this world draws its detections from the table itself, so
+// here the terms are exact pose information, where in the rendered simulation their
+// 10-degree steps pulled the yaw off (README). So the defaults are bounded from below by
+// a tenth of the band's lower end, and the paper's single likelihood (the terms in the
+// pose update too) by the bounds that held before: a third (static), a quarter (moving).
+// Without the weighting (the paper's independent points) the static run's NEES is ~30-100,
+// overconfident.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -39,18 +45,19 @@ struct Run {
 // (a new view each frame, nu = 1) at 5 Hz. `object_sigma` (x, y m; yaw rad per sqrt(s)) is
 // the truth's random walk. NEES samples every 50 frames after the first 50.
 Run Track(std::uint64_t seed, bool evidence_weighting, double object_sigma_xy,
-          double object_sigma_yaw) {
+          double object_sigma_yaw, bool pose_negative_information) {
   const test::PaperBoxWorld& w = test::SharedPaperBoxWorld();
   MultiModelTrackerOptions o;
   o.filter.num_particles = 300;
   o.seed = seed;
   o.evidence.enabled = evidence_weighting;
+  o.pose_negative_information = pose_negative_information;
   // The synthetic database holds the exact model points: no model point error to add.
   o.measurement.model_point_sigma_m = 1e-4;
   MultiModelTracker t(w.db, o);
   std::mt19937_64 rng(1000 + seed);
   std::normal_distribution<double> n(0.0, 1.0);
-  const double dt = 0.2, common_sigma = o.evidence.frame_position_sigma_m;
+  const double dt = 0.2, common_sigma = o.evidence.pose_frame_position_sigma_m;
   Pose6 truth{0.02, -0.01, 0.0, 0.0, 0.0, 0.3};
   Run r;
   for (int k = 0; k <= 200; ++k) {
@@ -72,11 +79,13 @@ Run Track(std::uint64_t seed, bool evidence_weighting, double object_sigma_xy,
   return r;
 }
 
-double MeanNees(bool evidence_weighting, double sigma_xy, double sigma_yaw) {
+double MeanNees(bool evidence_weighting, double sigma_xy, double sigma_yaw,
+                bool pose_negative_information = MultiModelTrackerOptions{}.pose_negative_information) {
   double sum = 0.0;
   int count = 0;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-    for (double v : Track(seed, evidence_weighting, sigma_xy, sigma_yaw).nees) {
+    for (double v :
+         Track(seed, evidence_weighting, sigma_xy, sigma_yaw, pose_negative_information).nees) {
       sum += v;
       ++count;
     }
@@ -94,15 +103,23 @@ TEST(FilterConsistency, StaticObjectIsNotOverconfident) {
   const double nees = MeanNees(true, 0.0, 0.0);
   RecordProperty("mean_nees", std::to_string(nees));
   EXPECT_LT(nees, kBandHigh) << "overconfident";
-  EXPECT_GT(nees, kBandLow / 3.0) << "more than 3x too cautious";
-  EXPECT_GT(MeanNees(false, 0.0, 0.0), 5.0 * kBandHigh) << "independent points: overconfident";
+  EXPECT_GT(nees, kBandLow / 10.0) << "more than 10x too cautious";
+  const double single = MeanNees(true, 0.0, 0.0, /*pose_negative_information=*/true);
+  RecordProperty("mean_nees_single_likelihood", std::to_string(single));
+  EXPECT_LT(single, kBandHigh) << "overconfident";
+  EXPECT_GT(single, kBandLow / 3.0) << "more than 3x too cautious";
+  EXPECT_GT(MeanNees(false, 0.0, 0.0), 3.0 * kBandHigh) << "independent points: overconfident";
 }
 
 TEST(FilterConsistency, MovingObjectIsNotOverconfident) {
   const double nees = MeanNees(true, 0.01, 0.05);
   RecordProperty("mean_nees", std::to_string(nees));
   EXPECT_LT(nees, kBandHigh) << "overconfident";
-  EXPECT_GT(nees, kBandLow / 4.0) << "more than 4x too cautious";
+  EXPECT_GT(nees, kBandLow / 10.0) << "more than 10x too cautious";
+  const double single = MeanNees(true, 0.01, 0.05, /*pose_negative_information=*/true);
+  RecordProperty("mean_nees_single_likelihood", std::to_string(single));
+  EXPECT_LT(single, kBandHigh) << "overconfident";
+  EXPECT_GT(single, kBandLow / 4.0) << "more than 4x too cautious";
 }
 
 }  // namespace

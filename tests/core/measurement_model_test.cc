@@ -101,6 +101,29 @@ TEST(MeasurementModel, SymmetricOutliersMatchHandComputationAndMakeWrongMatchesF
   EXPECT_THROW(MeasurementModel(c.db.model(0), o), std::invalid_argument);
 }
 
+// The one-pass pair is LogLikelihood of this model and of the same model without the
+// detection terms, exactly (the tracker's pose update and evidence must not change by
+// computing them together), for both outlier models and at poses in other view bins.
+TEST(MeasurementModel, LikelihoodPairIsBothModelsLikelihoods) {
+  const Case c;
+  for (const bool symmetric : {false, true}) {
+    MeasurementModelOptions o = Options();
+    o.symmetric_outliers = symmetric;
+    MeasurementModelOptions plain_options = o;
+    plain_options.negative_information = false;
+    const MeasurementModel mm(c.db.model(0), o), plain(c.db.model(0), plain_options);
+    const PreparedMeasurement p = mm.Prepare(c.m, {{0, 0, 0.0f}});
+    for (const double yaw : {0.0, 0.7, 2.0, -2.5}) {
+      Eigen::Isometry3d X_CO = c.X_CO;
+      X_CO.linear() = X_CO.linear() * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const MeasurementModel::LikelihoodPair pair = mm.LogLikelihoodPair(p, X_CO);
+      EXPECT_EQ(pair.with_detection, mm.LogLikelihood(p, X_CO)) << yaw;
+      EXPECT_EQ(pair.without_detection, plain.LogLikelihood(p, X_CO)) << yaw;
+      EXPECT_NE(pair.with_detection, pair.without_detection) << "the case has detection terms";
+    }
+  }
+}
+
 TEST(MeasurementModel, NegativeInformationPenalisesPredictedButUnseenFeatures) {
   const Case c;
   const MeasurementModel mm(c.db.model(0), Options());

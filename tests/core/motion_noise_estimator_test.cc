@@ -80,6 +80,47 @@ TEST(MotionNoiseEstimator, ThePriorHoldsUntilMotionIsObservedAndIsThenForgotten)
   EXPECT_LT(e.SigmaPerSqrtS()[5], 0.1 * o.initial_sigma_per_sqrt_s[5]);
 }
 
+// The estimate's own jitter is not motion: a random walk of sigma_x observed through an
+// estimate with independent errors of standard deviation s (reported as its variance)
+// gives E[d^2] = sigma_x^2 lag + 2 s^2, and taking the reported variances off recovers
+// sigma_x; a static object (sigma_x = 0) then reads ~0, where the raw d^2 reads
+// s sqrt(2 / lag). Independent check: the closed form above.
+TEST(MotionNoiseEstimator, TheEstimatesReportedVarianceIsNotMistakenForMotion) {
+  for (const double sigma_x : {0.0, 0.01}) {
+    MotionNoiseEstimatorOptions o;
+    o.lag_s = 1.0;
+    o.averaging_time_s = 400.0;
+    o.initial_weight_s = 0.0;
+    MotionNoiseEstimatorOptions raw_options = o;
+    raw_options.subtract_estimate_variance = false;
+    o.subtract_estimate_variance = true;
+    MotionNoiseEstimator e(o), raw(raw_options);
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> n(0.0, 1.0);
+    const double s = 0.006, dt = 0.2;  // raw reads 1.31 sigma_x: outside the 15%
+    Vector6d variance = Vector6d::Zero();
+    variance[0] = s * s;
+    double x = 0.0;
+    for (int k = 0; k < 10000; ++k) {
+      x += sigma_x * std::sqrt(dt) * n(rng);
+      const Pose6 estimate{x + s * n(rng), 0, 0, 0, 0, 0};
+      e.Observe(dt * k, estimate, variance);
+      raw.Observe(dt * k, estimate, variance);
+    }
+    const double expected_raw = std::sqrt(sigma_x * sigma_x + 2.0 * s * s / o.lag_s);
+    EXPECT_NEAR(raw.SigmaPerSqrtS()[0], expected_raw, 0.1 * expected_raw) << sigma_x;
+    if (sigma_x > 0.0) {
+      EXPECT_NEAR(e.SigmaPerSqrtS()[0], sigma_x, 0.15 * sigma_x);
+    } else {
+      EXPECT_LT(e.SigmaPerSqrtS()[0], 0.25 * expected_raw);
+    }
+  }
+  MotionNoiseEstimator e;
+  Vector6d negative = Vector6d::Zero();
+  negative[3] = -1e-6;
+  EXPECT_THROW(e.Observe(0.0, Pose6{}, negative), std::invalid_argument);
+}
+
 TEST(MotionNoiseEstimator, ResetForgetsAndBadInputIsAnError) {
   MotionNoiseEstimatorOptions no_prior;
   no_prior.initial_weight_s = 0.0;

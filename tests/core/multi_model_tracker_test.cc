@@ -59,6 +59,35 @@ TEST(MultiModelTracker, EveryModelHasAPoseEstimateAndProbabilityEachFrame) {
   EXPECT_DOUBLE_EQ(t.last_stamp_s(), 0.9);
 }
 
+// Eq. (12)'s exponent kappa comes from pose_frame_position_sigma_m and the kappa in Eq.
+// (10)'s tau from frame_position_sigma_m: a tracker whose pose sigma is half its evidence
+// sigma gets a larger pose exponent, at most 4 times (sigma^-2) the evidence's (less as the
+// points' own noise counts too: 2.1 here), and the same evidence (so the same belief) as one whose two sigmas
+// are equal; then kappa_pose nu is the evidence exponent.
+TEST(MultiModelTracker, ThePoseAndTheEvidenceTakeTheirOwnCommonModeExponent) {
+  const World& w = GetWorld();
+  MultiModelTrackerOptions split = Options();
+  split.evidence.frame_position_sigma_m = 0.002;
+  split.evidence.pose_frame_position_sigma_m = 0.001;
+  MultiModelTrackerOptions same = split;
+  same.evidence.pose_frame_position_sigma_m = 0.002;
+  MultiModelTracker a(w.db, split), b(w.db, same);
+  const Eigen::Isometry3d X_WC = RingBasePose(0.3, 1.0) * DefaultRingCameraMount();
+  std::mt19937_64 rng(4);
+  const Measurement m = w.world.Observe(1, Eigen::Isometry3d::Identity(), X_WC, 0.0, rng);
+  a.Update(m, X_WC);
+  b.Update(m, X_WC);
+  EXPECT_DOUBLE_EQ(a.last_evidence_exponent(), b.last_evidence_exponent());
+  EXPECT_NEAR(b.last_common_mode_exponent() * b.last_view_novelty(), b.last_evidence_exponent(),
+              1e-15);
+  const double ratio = a.last_common_mode_exponent() / b.last_common_mode_exponent();
+  EXPECT_GT(ratio, 1.5);
+  EXPECT_LE(ratio, 4.0 + 1e-12);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_DOUBLE_EQ(a.belief().probability(i), b.belief().probability(i)) << "model " << i;
+  }
+}
+
 TEST(MultiModelTracker, CommonRandomNumbersKeepSharedFaceEvidenceExactlyEqual) {
   const World& w = GetWorld();
   MultiModelTracker t(w.db, Options());
@@ -238,7 +267,7 @@ TEST(MultiModelTracker, MalformedInputThrows) {
 // shared faces in view of true model 0. Returns the largest probability a wrong model
 // reaches over `frames` frames at 5 Hz.
 double MaxWrongProbabilityWithARepeatedStrayMatch(bool evidence_weighting, int frames,
-                                                  bool pose_negative_information = true) {
+                                                  bool pose_negative_information) {
   const World& w = GetWorld();
   MultiModelTrackerOptions o = Options();
   o.evidence.enabled = evidence_weighting;
@@ -267,18 +296,20 @@ double MaxWrongProbabilityWithARepeatedStrayMatch(bool evidence_weighting, int f
 }
 
 TEST(MultiModelTracker, AStrayMatchRepeatedOverFramesOfOneViewCannotIdentifyAWrongModel) {
-  const double weighted = MaxWrongProbabilityWithARepeatedStrayMatch(true, 300);
-  const double independent = MaxWrongProbabilityWithARepeatedStrayMatch(false, 300);
+  const bool pose_terms = MultiModelTrackerOptions{}.pose_negative_information;  // default
+  const double weighted = MaxWrongProbabilityWithARepeatedStrayMatch(true, 300, pose_terms);
+  const double independent = MaxWrongProbabilityWithARepeatedStrayMatch(false, 300, pose_terms);
   RecordProperty("max_wrong_weighted", std::to_string(weighted));
   RecordProperty("max_wrong_independent", std::to_string(1.0 - independent));
   EXPECT_LT(weighted, 0.95) << "60 s of one view with one stray match";
   // Counted as independent frames (Eq. 2 as written) the same stray match identifies
   // model 2: the case is one the evidence weighting has to handle.
   EXPECT_GT(independent, 0.999);
-  // The same with the pose update weighing the particles without the detection terms.
-  const double pose_plain = MaxWrongProbabilityWithARepeatedStrayMatch(true, 300, false);
-  RecordProperty("max_wrong_pose_without_detection_terms", std::to_string(pose_plain));
-  EXPECT_LT(pose_plain, 0.95);
+  // The same with the other choice of whether the pose update weighs the particles with
+  // the detection terms.
+  const double other = MaxWrongProbabilityWithARepeatedStrayMatch(true, 300, !pose_terms);
+  RecordProperty("max_wrong_other_pose_terms", std::to_string(other));
+  EXPECT_LT(other, 0.95);
 }
 
 }  // namespace

@@ -114,20 +114,45 @@ double MeasurementModel::LogMatchTerm(double hit_bonus, double mahalanobis_sq,
                    log_outlier_);
 }
 
-double MeasurementModel::LogLikelihood(const PreparedMeasurement& prepared,
-                                       const Eigen::Isometry3d& X_CO) const {
+int MeasurementModel::ViewBin(const Eigen::Isometry3d& X_CO) const {
   const ViewTable& table = model_->view_table;
-  const int bin = table.empty() ? 0 : table.grid().BinOfRelativePose(X_CO);
-  double ll = log_miss_sum_[bin] + prepared.num_unmatched * log_unmatched_;
+  return table.empty() ? 0 : table.grid().BinOfRelativePose(X_CO);
+}
+
+template <typename Visit>
+void MeasurementModel::ForEachMatchedResidual(const PreparedMeasurement& prepared,
+                                              const Eigen::Isometry3d& X_CO, int bin,
+                                              Visit&& visit) const {
   const float* bonus = hit_bonus_.data() + static_cast<size_t>(bin) * num_features_;
   const Eigen::Matrix3d R = X_CO.linear();
   const Eigen::Vector3d t = X_CO.translation();
   for (const PreparedMeasurement::Term& term : prepared.matched) {
     const Eigen::Vector3d d = term.p_C - (R * model_->points_O[term.model_feature] + t);
-    const double m2 = d.dot(term.information * d);
-    ll += LogMatchTerm(bonus[term.model_feature], m2, term.log_normalizer);
+    visit(static_cast<double>(bonus[term.model_feature]), d.dot(term.information * d),
+          term.log_normalizer);
   }
+}
+
+double MeasurementModel::LogLikelihood(const PreparedMeasurement& prepared,
+                                       const Eigen::Isometry3d& X_CO) const {
+  const int bin = ViewBin(X_CO);
+  double ll = log_miss_sum_[bin] + prepared.num_unmatched * log_unmatched_;
+  ForEachMatchedResidual(prepared, X_CO, bin, [&](double bonus, double m2, double norm) {
+    ll += LogMatchTerm(bonus, m2, norm);
+  });
   return ll;
+}
+
+MeasurementModel::LikelihoodPair MeasurementModel::LogLikelihoodPair(
+    const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_CO) const {
+  const int bin = ViewBin(X_CO);
+  const double unmatched = prepared.num_unmatched * log_unmatched_;
+  LikelihoodPair out{log_miss_sum_[bin] + unmatched, unmatched};
+  ForEachMatchedResidual(prepared, X_CO, bin, [&](double bonus, double m2, double norm) {
+    out.with_detection += LogMatchTerm(bonus, m2, norm);
+    out.without_detection += LogMatchTerm(0.0, m2, norm);
+  });
+  return out;
 }
 
 int MeasurementModel::CountInliers(const PreparedMeasurement& prepared,

@@ -47,11 +47,10 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
   if (!options_.pose_negative_information && options_.measurement.negative_information) {
     if (!options_.shared_support) {
       throw std::invalid_argument(
-          "MultiModelTrackerOptions: pose_negative_information = false needs shared_support");
+          "MultiModelTrackerOptions: pose_negative_information = false (the default) needs "
+          "shared_support = true; without shared support set pose_negative_information = true");
     }
-    MeasurementModelOptions pose_options = options_.measurement;
-    pose_options.negative_information = false;
-    for (int i = 0; i < database.num_models(); ++i) pose_models_.emplace_back(database.model(i), pose_options);
+    split_pose_likelihood_ = true;
   }
   // The filters predict with the estimator's prior until the tracked motion replaces it.
   ApplyMotionNoise();
@@ -105,7 +104,7 @@ double MultiModelTracker::Update(const Measurement& measurement,
   last_stamp_s_ = measurement.stamp_s;
   ++num_updates_;
   RememberView(X_WC);
-  if (last_X_WO_) AdaptMotionNoise(measurement.stamp_s, *last_X_WO_);
+  if (last_X_WO_) AdaptMotionNoise(measurement.stamp_s, *last_X_WO_, last_X_WO_variance_);
   return belief_.EntropyBits();  // F1 line 7, Eq. (4)
 }
 
@@ -113,6 +112,7 @@ double MultiModelTracker::EvidenceExponent(const Measurement& measurement,
                                            const std::vector<std::vector<FeatureMatch>>& matches,
                                            const Eigen::Isometry3d& X_WC) {
   last_kappa_ = 1.0;
+  last_evidence_kappa_ = 1.0;
   last_nu_ = 1.0;
   if (!options_.evidence.enabled) return 1.0;
   // kappa: from the points that carry pose information under some model (the union of
@@ -127,7 +127,10 @@ double MultiModelTracker::EvidenceExponent(const Measurement& measurement,
     }
   }
   const double s = options_.measurement.model_point_sigma_m;
-  last_kappa_ = CommonModeExponent(covariances, s * s, options_.evidence.frame_position_sigma_m);
+  last_kappa_ =
+      CommonModeExponent(covariances, s * s, options_.evidence.pose_frame_position_sigma_m);
+  last_evidence_kappa_ =
+      CommonModeExponent(covariances, s * s, options_.evidence.frame_position_sigma_m);
   // nu: the view of the object against the previous frame's, at the most probable model's
   // pose estimate (with shared support every model's particles are the same). Nothing
   // has moved the particles since the last update, so that estimate is last_X_WO_.
@@ -136,7 +139,7 @@ double MultiModelTracker::EvidenceExponent(const Measurement& measurement,
     last_nu_ = ViewNovelty(X_WC.inverse() * X_WO, measurement.stamp_s,
                            last_X_WC_.inverse() * X_WO, last_stamp_s_, options_.evidence);
   }
-  return last_kappa_ * last_nu_;
+  return last_evidence_kappa_ * last_nu_;
 }
 
 void MultiModelTracker::RememberView(const Eigen::Isometry3d& X_WC) {
@@ -144,16 +147,19 @@ void MultiModelTracker::RememberView(const Eigen::Isometry3d& X_WC) {
   // frame's nu is measured against it (also right after a (re-)initialisation).
   const int best = belief_.MostLikely();
   if (filters_[best].initialized()) {
-    last_X_WO_ = filters_[best].Mean();
+    const PoseFilter::Moments moments = filters_[best].MeanAndCovariance();
+    last_X_WO_ = moments.mean;
+    last_X_WO_variance_ = moments.covariance.diagonal().cwiseMax(0.0);
   } else {
     last_X_WO_.reset();
   }
   last_X_WC_ = X_WC;
 }
 
-void MultiModelTracker::AdaptMotionNoise(double stamp_s, const Pose6& X_WO) {
+void MultiModelTracker::AdaptMotionNoise(double stamp_s, const Pose6& X_WO,
+                                         const Vector6d& variance) {
   if (!options_.adapt_motion_noise) return;
-  motion_noise_.Observe(stamp_s, X_WO);
+  motion_noise_.Observe(stamp_s, X_WO, variance);
   ApplyMotionNoise();
 }
 
@@ -225,29 +231,23 @@ std::vector<double> MultiModelTracker::SharedUpdate(
     for (int i = 0; i < n_models; ++i) filters_[i].SetParticles(support, filters_[i].weights());
   }
   // Eq. (12) with the frame's common-mode exponent kappa: bel_k,i(X_p) ~ w_i,p p(D_k|X_p)^kappa
-  // (every frame observes where the object is now); Eq. (10) with tau = kappa nu:
+  // (every frame observes where the object is now); Eq. (10) with tau = kappa_e nu (kappa_e
+  // the evidence's common-mode exponent):
   // p(D_k | M_i) = sum_p w_i,p p(D_k | X_p, M_i)^tau (a view's evidence on which model it
   // is counts once, however many frames repeat it). See EvidenceWeightOptions.
   // ll: what the particles are weighted with (Eq. 12); ll_evidence: what Eq. (10)'s
   // marginal integrates (the same, unless the pose update leaves out the detection terms).
   std::vector<std::vector<double>> ll(n_models), ll_full(n_models), log_prior(n_models);
-  const bool split = !pose_models_.empty();
+  const bool split = split_pose_likelihood_;
   const std::vector<std::vector<double>>& ll_evidence = split ? ll_full : ll;
-  auto pose_likelihoods = [&] {
-    const Eigen::Isometry3d X_CW = X_WC.inverse();
-    for (int i = 0; i < n_models; ++i) {
-      const std::vector<Pose6>& x = filters_[i].particles();
-      ll[i].resize(x.size());
-      for (size_t p = 0; p < x.size(); ++p) {
-        ll[i][p] = pose_models_[i].LogLikelihood(prepared[i], X_CW * x[p].ToIsometry());
-      }
-    }
-  };
   auto evaluate = [&] {
     for (int i = 0; i < n_models; ++i) {
-      (split ? ll_full : ll)[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+      if (split) {
+        ll_full[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC, &ll[i]);
+      } else {
+        ll[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+      }
     }
-    if (split) pose_likelihoods();
   };
   auto weigh = [&](bool uniform_prior) {
     evaluate();
@@ -297,11 +297,7 @@ std::vector<double> MultiModelTracker::SharedUpdate(
           const std::vector<double>& w = filters_[i].weights();
           for (size_t p = 0; p < w.size(); ++p) log_prior[i][p] = std::log(w[p]);
         }
-        if (split) {
-          pose_likelihoods();  // the evidence is of the predicted support and stays
-        } else {
-          evaluate();
-        }
+        evaluate();  // with split, the evidence (of the predicted support) stays
       });
   return log_l;
 }

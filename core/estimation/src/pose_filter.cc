@@ -193,12 +193,21 @@ double PoseFilter::Update(const Measurement& measurement,
 }
 
 std::vector<double> PoseFilter::ParticleLogLikelihoods(const PreparedMeasurement& prepared,
-                                                       const Eigen::Isometry3d& X_WC) const {
+                                                       const Eigen::Isometry3d& X_WC,
+                                                       std::vector<double>* without_detection) const {
   NBV_DEMAND(initialized_, "PoseFilter::ParticleLogLikelihoods on an uninitialised filter");
   const Eigen::Isometry3d X_CW = X_WC.inverse();
   std::vector<double> ll(particles_.size());
+  if (without_detection != nullptr) without_detection->resize(particles_.size());
   for (size_t i = 0; i < particles_.size(); ++i) {
-    ll[i] = measurement_model_.LogLikelihood(prepared, X_CW * particles_[i].ToIsometry());
+    const Eigen::Isometry3d X_CO = X_CW * particles_[i].ToIsometry();
+    if (without_detection == nullptr) {
+      ll[i] = measurement_model_.LogLikelihood(prepared, X_CO);
+    } else {
+      const MeasurementModel::LikelihoodPair pair = measurement_model_.LogLikelihoodPair(prepared, X_CO);
+      ll[i] = pair.with_detection;
+      (*without_detection)[i] = pair.without_detection;
+    }
   }
   return ll;
 }

@@ -73,6 +73,7 @@ struct PlannerConfig {
     PoseFilterOptions& f = tracker.filter;
     VisitWithRangeOf(a, "particles", f, f.num_particles);
     VisitWithRangeOf(a, "motion_sigma_per_sqrt_s", f, f.motion_sigma_per_sqrt_s);
+    VisitWithRangeOf(a, "min_step_sigma", f, f.min_step_sigma);
     VisitWithRangeOf(a, "init_spread", f, f.init_spread);
     a->Visit(MakeNameValue("reinitialize_when_lost", &f.reinitialize_when_lost));
     a->Visit(MakeNameValue("regularize_resampling", &f.regularize));
@@ -84,12 +85,14 @@ struct PlannerConfig {
     EvidenceWeightOptions& ev = tracker.evidence;
     a->Visit(MakeNameValue("evidence_weighting", &ev.enabled));
     VisitWithRangeOf(a, "frame_position_sigma_m", ev, ev.frame_position_sigma_m);
+    VisitWithRangeOf(a, "pose_frame_position_sigma_m", ev, ev.pose_frame_position_sigma_m);
     VisitWithRangeOf(a, "view_correlation_angle_rad", ev, ev.view_correlation_angle_rad);
     VisitWithRangeOf(a, "view_correlation_time_s", ev, ev.view_correlation_time_s);
     a->Visit(MakeNameValue("adapt_motion_noise", &tracker.adapt_motion_noise));
     MotionNoiseEstimatorOptions& mn = tracker.motion_noise;
     VisitWithRangeOf(a, "initial_motion_sigma_per_sqrt_s", mn, mn.initial_sigma_per_sqrt_s);
     VisitWithRangeOf(a, "initial_motion_weight_s", mn, mn.initial_weight_s);
+    a->Visit(MakeNameValue("motion_subtract_estimate_variance", &mn.subtract_estimate_variance));
     MeasurementModelOptions& m = tracker.measurement;
     VisitWithRangeOf(a, "outlier_probability", m, m.outlier_probability);
     VisitWithRangeOf(a, "model_point_sigma_m", m, m.model_point_sigma_m);

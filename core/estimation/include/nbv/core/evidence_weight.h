@@ -26,7 +26,8 @@ namespace nbv {
 /// p(D_k | X, M_i)^tau_k with tau_k = kappa_k * nu_k (what a view says about which model it
 /// is counts once, however many frames repeat it):
 ///  - kappa_k, common-mode error: the frame's points share a translation error of standard
-///    deviation `frame_position_sigma_m`. Marginalising it, a frame whose points give the
+///    deviation `pose_frame_position_sigma_m` (Eq. 12; `frame_position_sigma_m` for the
+///    kappa in tau, Eq. 10). Marginalising it, a frame whose points give the
 ///    translation information I (3x3, sum of the points' inverse covariances) carries
 ///    only I_c = (I^-1 + sigma^2 1)^-1; kappa = tr(I_c) / tr(I) makes the tempered point
 ///    likelihood carry that much. Few or noisy points: kappa ~ 1 (no change).
@@ -39,8 +40,20 @@ namespace nbv {
 struct EvidenceWeightOptions {
   /// false: tau = 1, the paper's independent points (Eq. 2 as written).
   bool enabled = true;
-  /// Common translation error of one frame's points (m), > 0.
+  /// Common translation error of one frame's points (m), > 0, as it bears on which model
+  /// the frame shows: the kappa in Eq. (10)'s tau = kappa nu (and in the planner's
+  /// simulated frames, expected_entropy.cc).
   double frame_position_sigma_m = 0.002;
+  /// The same for the pose update, Eq. (12)'s kappa (m), > 0. Separate because the two
+  /// are calibrated on different things: the pose exponent on the pose error against the
+  /// reported covariance (NEES), the evidence exponent on how often a confident model is
+  /// wrong. Measured 2026-12-20 with 1 mm here and 2 mm for the evidence: the pose's NEES
+  /// rose towards its band in simulation (static varied4 box 0.5 -> 1.2, paper_box4
+  /// 1.3 -> 2.2, varied4 adversarial 12 trials 3.1) where 1 mm for both gave 2 of those 12
+  /// trials a wrong model at 0.98; but the synthetic world's random-walk object
+  /// (filter_consistency_test, its common error at this value) was then overconfident
+  /// (NEES 11 against a band of 5.1-7.0; 0.7 at 2 mm), so the default stays 2 mm.
+  double pose_frame_position_sigma_m = 0.002;
   /// Change of view after which a frame is new evidence (rad), > 0.
   double view_correlation_angle_rad = 0.175;
   /// Time after which an unchanged view is new evidence (s), > 0. Long: what repeats in
@@ -53,6 +66,7 @@ struct EvidenceWeightOptions {
   void Serialize(Archive* a) {
     a->Visit(NBV_NVP(enabled));
     a->Visit(NBV_NVP(frame_position_sigma_m), Bounds{1e-6, 1.0});
+    a->Visit(NBV_NVP(pose_frame_position_sigma_m), Bounds{1e-6, 1.0});
     a->Visit(NBV_NVP(view_correlation_angle_rad), Bounds{1e-4, 3.14159265358979323846});
     a->Visit(NBV_NVP(view_correlation_time_s), Bounds{1e-3, 1e6});
   }

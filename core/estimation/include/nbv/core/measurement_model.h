@@ -91,6 +91,16 @@ class MeasurementModel {
   /// log p(D | X_CO, M_i). Finite for any finite X_CO.
   double LogLikelihood(const PreparedMeasurement& prepared,
                        const Eigen::Isometry3d& X_CO) const;
+  /// LogLikelihood, and in the same pass over the matched terms (their residuals are the
+  /// cost) what it is without the view table's detection terms (the value a model with
+  /// negative_information = false gives): MultiModelTrackerOptions::pose_negative_information
+  /// weighs the particles with the second and the evidence with the first.
+  struct LikelihoodPair {
+    double with_detection = 0.0;
+    double without_detection = 0.0;
+  };
+  LikelihoodPair LogLikelihoodPair(const PreparedMeasurement& prepared,
+                                   const Eigen::Isometry3d& X_CO) const;
   /// Number of matched features whose Mahalanobis residual at X_CO is below
   /// sqrt(chi2_threshold).
   int CountInliers(const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_CO,
@@ -116,6 +126,14 @@ class MeasurementModel {
   double log_clutter() const { return log_clutter_; }
 
  private:
+  // The view bin of X_CO (0 without a view table).
+  int ViewBin(const Eigen::Isometry3d& X_CO) const;
+  // Calls visit(hit bonus of `bin`, squared Mahalanobis residual, log normaliser) for every
+  // matched term at X_CO, in order.
+  template <typename Visit>
+  void ForEachMatchedResidual(const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_CO,
+                              int bin, Visit&& visit) const;
+
   const ModelEntry* model_;
   MeasurementModelOptions options_;
   int num_features_;

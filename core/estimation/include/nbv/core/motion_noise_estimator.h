@@ -29,6 +29,17 @@ struct MotionNoiseEstimatorOptions {
   Vector6d initial_sigma_per_sqrt_s =
       (Vector6d() << 0.02, 0.02, 0.01, 0.05, 0.05, 0.2).finished();
   double initial_weight_s = 2.0;
+  /// The displacement of the *estimated* pose over a lag is the object's plus the
+  /// difference of the estimate's errors at both ends, so E[d^2] = q lag + var(t) +
+  /// var(t - lag) for errors uncorrelated over the lag. true: the filter's reported
+  /// variances (Observe's estimate_variance) are taken off. Not the default: measured
+  /// 2026-12-20 it made the synthetic random-walk object overconfident (filter_consistency_
+  /// test's moving object, NEES 27.8 against 11.3 without, pose exponent from 1 mm), since
+  /// right after a (re-)initialisation the variance reported is the initial spread's, not
+  /// the error's, and taking it off hid real motion; at rest in simulation it changed
+  /// little (NEES 0.45 -> 0.55 on paper_box4, 0.18 -> 0.22 static). false: d^2 as it is
+  /// (the estimate's jitter only raises the value, the safe side).
+  bool subtract_estimate_variance = false;
 
   /// The fields and their ranges (name_value.h): the one place each range is written.
   template <typename Archive>
@@ -37,6 +48,7 @@ struct MotionNoiseEstimatorOptions {
     a->Visit(NBV_NVP(averaging_time_s), Bounds{1e-3, 1e6});
     a->Visit(NBV_NVP(initial_sigma_per_sqrt_s), Bounds{0.0, 10.0});
     a->Visit(NBV_NVP(initial_weight_s), Bounds{0.0, 1e6});
+    a->Visit(NBV_NVP(subtract_estimate_variance));
   }
 
   /// Throws std::invalid_argument naming the field and value outside the Bounds
@@ -53,14 +65,18 @@ struct MotionNoiseEstimatorOptions {
 /// weight decays as exp(-age / averaging_time_s), and the prior initial_sigma^2 weighs
 /// initial_weight_s from the start (a normalised average, so no value is biased to zero). An operator turning the object at w rad/s gives
 /// sigma = w sqrt(lag) on that axis: the random walk that covers the turn over the lag.
-/// The estimate's own noise only raises the value (the safe side for a prediction).
+/// The estimate's own noise raises d^2 by the two ends' error variances (taken off with
+/// subtract_estimate_variance; the average is then clamped at 0 when read).
 class MotionNoiseEstimator {
  public:
   explicit MotionNoiseEstimator(const MotionNoiseEstimatorOptions& options = {});
 
-  /// A pose estimate at stamp_s (non-decreasing). Throws std::invalid_argument for a
-  /// non-finite pose or a stamp that goes backwards.
-  void Observe(double stamp_s, const Pose6& X_WO);
+  /// A pose estimate at stamp_s (non-decreasing) with the per-axis variance of its error
+  /// the filter reports (the diagonal of its covariance, in PoseMinus's coordinates; zero:
+  /// unknown). Throws std::invalid_argument for a non-finite pose, a negative or
+  /// non-finite variance or a stamp that goes backwards.
+  void Observe(double stamp_s, const Pose6& X_WO,
+               const Vector6d& estimate_variance = Vector6d::Zero());
   /// Forgets every observation and the estimate (back to the prior).
   void Reset();
   /// Forgets the observations but keeps the estimate: the next displacement is taken from
@@ -75,7 +91,12 @@ class MotionNoiseEstimator {
 
  private:
   MotionNoiseEstimatorOptions options_;
-  std::deque<std::pair<double, Pose6>> history_;
+  struct Observation {
+    double stamp_s;
+    Pose6 X_WO;
+    Vector6d variance;
+  };
+  std::deque<Observation> history_;
   // The average is weighted_rate_sq_ / weight_ (weights in seconds).
   Vector6d weighted_rate_sq_ = Vector6d::Zero();
   double weight_ = 0.0;

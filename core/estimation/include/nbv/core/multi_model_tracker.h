@@ -58,16 +58,14 @@ struct MultiModelTrackerOptions {
   bool identity_matching = true;
   /// Whether the pose update (Eq. 12, and its progressive correction) weighs the particles
   /// with the view table's detection terms too (MeasurementModelOptions::
-  /// negative_information), as the evidence (Eq. 10) does. false (shared support only):
-  /// the particles are weighted with the likelihood without them, the evidence keeps
-  /// them. The table's detection probabilities are those of the nearest 10-degree view
-  /// bin, a step function of the pose; as a pose likelihood the steps pulled the yaw off.
-  /// Measured 2026-12-20: paper_box4's yaw error 19.4 -> 6.5 mrad RMS with the same
-  /// identification, but on varied4 (adversarial, 9 trials) more decisions (11.0 against
-  /// 8.8) and wrong models higher (max 0.75 against 0.62), so not the default: the steps
-  /// that mislead the identification are in the evidence (README, "How the belief stays
-  /// honest").
-  bool pose_negative_information = true;
+  /// negative_information), as the evidence (Eq. 10) does. false (the default; shared
+  /// support only): the particles are weighted with the likelihood without them, the
+  /// evidence keeps them. The table's detection probabilities are those of the nearest
+  /// 10-degree view bin, a step function of the pose (blending the two nearest bins
+  /// linearly, tried 2026-12-20, left paper_box4's yaw error at 18.7 mrad RMS): as a pose
+  /// likelihood they pulled the yaw off, 19.4 mrad RMS on paper_box4 against 6.5 without,
+  /// and at rest 15 against 3.5 (varied4, static). true: the paper's single likelihood.
+  bool pose_negative_information = false;
 
   /// The fields, the parts' own, and their ranges (name_value.h).
   template <typename Archive>
@@ -137,7 +135,8 @@ class MultiModelTracker {
   /// Time of the last update (s); negative before the first.
   double last_stamp_s() const { return last_stamp_s_; }
   /// The last frame's evidence exponent tau_k = kappa_k * nu_k and its two factors.
-  double last_evidence_exponent() const { return last_kappa_ * last_nu_; }
+  double last_evidence_exponent() const { return last_evidence_kappa_ * last_nu_; }
+  /// The pose update's exponent (Eq. 12), from pose_frame_position_sigma_m.
   double last_common_mode_exponent() const { return last_kappa_; }
   double last_view_novelty() const { return last_nu_; }
   /// The random-walk standard deviations the filters predict with now.
@@ -157,9 +156,9 @@ class MultiModelTracker {
   ModelMatcher matcher_;
   ModelBelief belief_;
   std::vector<PoseFilter> filters_;
-  // !options_.pose_negative_information: each model's likelihood without the detection
-  // terms, for the pose update of the shared support (empty otherwise).
-  std::vector<MeasurementModel> pose_models_;
+  // !options_.pose_negative_information (and the measurement model has detection terms):
+  // the shared support's pose update weighs with each model's likelihood without them.
+  bool split_pose_likelihood_ = false;
   std::vector<double> last_log_likelihoods_;
   std::vector<int> last_num_matches_;
   std::vector<double> last_ess_;
@@ -171,14 +170,16 @@ class MultiModelTracker {
                           const std::vector<std::vector<FeatureMatch>>& matches,
                           const Eigen::Isometry3d& X_WC);
   void RememberView(const Eigen::Isometry3d& X_WC);
-  void AdaptMotionNoise(double stamp_s, const Pose6& X_WO);
+  void AdaptMotionNoise(double stamp_s, const Pose6& X_WO, const Vector6d& variance);
   // The filters' random-walk intensity: max(configured floor, the estimator's).
   void ApplyMotionNoise();
-  double last_kappa_ = 1.0;
+  double last_kappa_ = 1.0;           // Eq. (12)'s
+  double last_evidence_kappa_ = 1.0;  // the kappa in Eq. (10)'s tau
   double last_nu_ = 1.0;
   // The most probable model's pose estimate after the last update and the camera pose
   // then (empty while that model has no pose): nu compares the view from X_WC now with it.
   std::optional<Pose6> last_X_WO_;
+  Vector6d last_X_WO_variance_ = Vector6d::Zero();  // its covariance's diagonal
   Eigen::Isometry3d last_X_WC_ = Eigen::Isometry3d::Identity();
   MotionNoiseEstimator motion_noise_;
 

@@ -27,10 +27,15 @@ struct PoseFilterOptions {
   /// MultiModelTrackerOptions::adapt_motion_noise (the default) this is the floor under the
   /// intensity estimated from the tracked motion, so it is small: an object at rest gets
   /// little more, one an operator turns gets what the turn needs.
-  Vector6d motion_sigma_per_sqrt_s = (Vector6d() << 0.005, 0.005, 0.002, 0.005, 0.005, 0.01).finished();
+  /// Halved 2026-12-20 (was 0.005, 0.005, 0.002, 0.005, 0.005, 0.01), with min_step_sigma a
+  /// third of what it was: at rest the prediction they add was what made the covariance
+  /// 2-4 times the error's (static varied4 box, NEES 0.5 -> 1.2 with the pose exponent's 1 mm).
+  Vector6d motion_sigma_per_sqrt_s =
+      (Vector6d() << 0.0025, 0.0025, 0.001, 0.0025, 0.0025, 0.005).finished();
   /// Additional per-step jitter (same tangent axes and units, not scaled by time), >= 0;
   /// also the floor of the regularised resampling kernel (PoseFilter::Regularize).
-  Vector6d min_step_sigma = (Vector6d() << 0.001, 0.001, 0.0005, 0.001, 0.001, 0.002).finished();
+  Vector6d min_step_sigma =
+      (Vector6d() << 0.0003, 0.0003, 0.00015, 0.0003, 0.0003, 0.0006).finished();
   /// Spread (standard deviation per tangent axis) of the particles around a pose
   /// hypothesis, >= 0.
   Vector6d init_spread = (Vector6d() << 0.03, 0.03, 0.01, 0.03, 0.03, 0.08).finished();
@@ -122,9 +127,12 @@ class PoseFilter {
 
   /// log p(D_k | X_p, M_i) of every particle p with the camera at X_WC, leaving the filter
   /// unchanged (the shared-support tracker weighs one particle set under every model).
-  /// Aborts if uninitialised.
+  /// With `without_detection`, also each particle's value without the view table's
+  /// detection terms, in the same pass (MeasurementModel::LogLikelihoodPair). Aborts if
+  /// uninitialised.
   std::vector<double> ParticleLogLikelihoods(const PreparedMeasurement& prepared,
-                                             const Eigen::Isometry3d& X_WC) const;
+                                             const Eigen::Isometry3d& X_WC,
+                                             std::vector<double>* without_detection = nullptr) const;
 
   /// The weighted Karcher mean of the particles (PoseMean, from the particle of largest
   /// weight) and the covariance of their residuals X_p (-) mean in tangent coordinates
