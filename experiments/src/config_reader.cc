@@ -286,7 +286,7 @@ void ConfigReader::Ignore(const std::string& key) { read_.insert(key); }
 void ConfigReader::Finish() {
   if (!node_.IsMap()) return;
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = ::nbv::experiments::internal::KeyName(path_, entry.first, prefix_);
     if (read_.count(key) == 0) {
       std::string known;
       for (const auto& k : read_) known += (known.empty() ? "" : ", ") + k;

@@ -58,6 +58,14 @@ void Fail(const std::string& path, const YAML::Node& node, const std::string& me
   throw std::runtime_error(os.str());
 }
 
+std::string KeyName(const std::string& path, const YAML::Node& key, const std::string& where) {
+  if (!key.IsScalar()) {
+    Fail(path, key, "a key of " + (where.empty() ? std::string("the file") : "'" + where + "'") +
+                        " is a list or map (e.g. written with '? '); keys must be plain names");
+  }
+  return key.Scalar();
+}
+
 void RejectDuplicateKeys(const std::string& path, const YAML::Node& map, const std::string& where) {
   if (!map.IsMap()) return;
   std::map<std::string, int> first_line;
@@ -83,7 +91,7 @@ void RequireKeys(const std::string& path, const YAML::Node& map, const std::stri
     if (!map[key]) Fail(path, map, "missing key '" + Qualified(where, key) + "'");
   }
   for (const auto& entry : map) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = KeyName(path, entry.first, where);
     bool known = false;
     for (const char* a : allowed) known = known || key == a;
     if (!known) {

@@ -24,6 +24,10 @@ YAML::Node LoadYamlFile(const std::string& path);
 /// Throws "FILE:LINE: message" for the node (line numbers are 1-based).
 [[noreturn]] void Fail(const std::string& path, const YAML::Node& node, const std::string& message);
 
+/// The name of a map entry's key, or "FILE:LINE: a key of WHERE is a list or map ..." when
+/// it is not a plain scalar (YAML allows any node as a key, '? - a' makes a list one).
+std::string KeyName(const std::string& path, const YAML::Node& key, const std::string& where);
+
 /// Throws "FILE:LINE: key 'WHERE.KEY' is given twice (first on line N)" when a key of
 /// `map` repeats (yaml-cpp keeps both and reads the first). Does nothing for a non-map.
 void RejectDuplicateKeys(const std::string& path, const YAML::Node& map, const std::string& where);

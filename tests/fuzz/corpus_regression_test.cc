@@ -125,6 +125,10 @@ const FindingCase kFindings[] = {
      "a raw std::length_error (basic_string::_M_create) out of cv::FileStorage::open: OpenCV "
      "4.6 measures the empty key of line 8, '   :', backwards past its start",
      {"calibration.yaml", "line 8: an empty key"}},
+    {"models", "key_that_is_a_list",
+     "yaml-cpp's raw \"bad conversion\": the root map's second key, '? - name: box2' on line "
+     "4, is a list, and the unknown-key check read every key as a string (CI, 2026-12-20)",
+     {"models.yaml:4", "a key of the file is a list or map", "plain names"}},
 };
 
 TEST(FuzzFinding, EachFindingNowGetsAClearError) {
