@@ -50,6 +50,26 @@ TEST(EvidenceWeight, NoPointsOrASingularInformationAreHandled) {
   EXPECT_EQ(CommonModeExponent({-Eigen::Matrix3d::Identity()}, 0.0, 0.003), 1.0);
 }
 
+// The frame's information is the sum of the points' inverse covariances (the model point
+// variance added to each), skipping one that is not positive definite; the exponent from it
+// is the exponent from the covariances.
+TEST(EvidenceWeight, FrameTranslationInformationIsTheSumOfThePointsInverses) {
+  const Eigen::Matrix3d a = Eigen::Vector3d(1e-6, 4e-6, 16e-6).asDiagonal();
+  Eigen::Matrix3d b;
+  b << 2e-6, 1e-6, 0, 1e-6, 2e-6, 0, 0, 0, 9e-6;
+  const double m = 1e-6;
+  const Eigen::Matrix3d info =
+      FrameTranslationInformation({a, -Eigen::Matrix3d::Identity(), b}, m);
+  // By hand: diag(1/2, 1/5, 1/17) e6 for a; b + m I = [[3, 1, 0], [1, 3, 0], [0, 0, 10]] e-6,
+  // whose inverse is [[3, -1, 0], [-1, 3, 0], [0, 0, 0.8]] / 8 e6.
+  Eigen::Matrix3d expected;
+  expected << 0.5 + 3.0 / 8, -1.0 / 8, 0, -1.0 / 8, 0.2 + 3.0 / 8, 0, 0, 0, 1.0 / 17 + 0.1;
+  expected *= 1e6;
+  EXPECT_LT((info - expected).norm(), 1e-6 * expected.norm()) << info;
+  EXPECT_EQ(CommonModeExponentFromInformation(info, 0.002),
+            CommonModeExponent({a, -Eigen::Matrix3d::Identity(), b}, m, 0.002));
+}
+
 Eigen::Isometry3d CameraAround(double azimuth, double range) {
   // A camera on a circle round the object, looking at it (optical z towards O).
   const Eigen::Vector3d p(range * std::cos(azimuth), range * std::sin(azimuth), 0.0);

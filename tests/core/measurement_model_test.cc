@@ -103,7 +103,8 @@ TEST(MeasurementModel, SymmetricOutliersMatchHandComputationAndMakeWrongMatchesF
 
 // The one-pass pair is LogLikelihood of this model and of the same model without the
 // detection terms, exactly (the tracker's pose update and evidence must not change by
-// computing them together), for both outlier models and at poses in other view bins.
+// computing them together), for both outlier models and at poses in other view bins; the
+// second alone (LogLikelihoodWithoutDetection) is the same value.
 TEST(MeasurementModel, LikelihoodPairIsBothModelsLikelihoods) {
   const Case c;
   for (const bool symmetric : {false, true}) {
@@ -119,6 +120,7 @@ TEST(MeasurementModel, LikelihoodPairIsBothModelsLikelihoods) {
       const MeasurementModel::LikelihoodPair pair = mm.LogLikelihoodPair(p, X_CO);
       EXPECT_EQ(pair.with_detection, mm.LogLikelihood(p, X_CO)) << yaw;
       EXPECT_EQ(pair.without_detection, plain.LogLikelihood(p, X_CO)) << yaw;
+      EXPECT_EQ(mm.LogLikelihoodWithoutDetection(p, X_CO), pair.without_detection) << yaw;
       EXPECT_NE(pair.with_detection, pair.without_detection) << "the case has detection terms";
     }
   }

@@ -28,8 +28,8 @@ double CommonModeExponentFromInformation(const Eigen::Matrix3d& information,
   return std::clamp(I_c.trace() / trace, 0.0, 1.0);
 }
 
-double CommonModeExponent(const std::vector<Eigen::Matrix3d>& point_covariances,
-                          double model_point_variance, double frame_position_sigma_m) {
+Eigen::Matrix3d FrameTranslationInformation(const std::vector<Eigen::Matrix3d>& point_covariances,
+                                            double model_point_variance) {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   for (const Eigen::Matrix3d& c : point_covariances) {
     const Eigen::Matrix3d sigma =
@@ -38,7 +38,14 @@ double CommonModeExponent(const std::vector<Eigen::Matrix3d>& point_covariances,
     if (llt.info() != Eigen::Success) continue;
     information += llt.solve(Eigen::Matrix3d::Identity());
   }
-  return CommonModeExponentFromInformation(information, frame_position_sigma_m);
+  return information;
+}
+
+double CommonModeExponent(const std::vector<Eigen::Matrix3d>& point_covariances,
+                          double model_point_variance, double frame_position_sigma_m) {
+  return CommonModeExponentFromInformation(
+      FrameTranslationInformation(point_covariances, model_point_variance),
+      frame_position_sigma_m);
 }
 
 double ViewNovelty(const Eigen::Isometry3d& X_CO, double stamp_s,

@@ -155,6 +155,16 @@ MeasurementModel::LikelihoodPair MeasurementModel::LogLikelihoodPair(
   return out;
 }
 
+double MeasurementModel::LogLikelihoodWithoutDetection(const PreparedMeasurement& prepared,
+                                                       const Eigen::Isometry3d& X_CO) const {
+  // The bin only selects hit bonuses, which are not used here.
+  double ll = prepared.num_unmatched * log_unmatched_;
+  ForEachMatchedResidual(prepared, X_CO, 0, [&](double /*bonus*/, double m2, double norm) {
+    ll += LogMatchTerm(0.0, m2, norm);
+  });
+  return ll;
+}
+
 int MeasurementModel::CountInliers(const PreparedMeasurement& prepared,
                                    const Eigen::Isometry3d& X_CO, double chi2_threshold) const {
   int n = 0;

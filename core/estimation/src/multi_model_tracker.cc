@@ -127,10 +127,11 @@ double MultiModelTracker::EvidenceExponent(const Measurement& measurement,
     }
   }
   const double s = options_.measurement.model_point_sigma_m;
-  last_kappa_ =
-      CommonModeExponent(covariances, s * s, options_.evidence.pose_frame_position_sigma_m);
+  const Eigen::Matrix3d information = FrameTranslationInformation(covariances, s * s);
+  last_kappa_ = CommonModeExponentFromInformation(
+      information, options_.evidence.pose_frame_position_sigma_m);
   last_evidence_kappa_ =
-      CommonModeExponent(covariances, s * s, options_.evidence.frame_position_sigma_m);
+      CommonModeExponentFromInformation(information, options_.evidence.frame_position_sigma_m);
   // nu: the view of the object against the previous frame's, at the most probable model's
   // pose estimate (with shared support every model's particles are the same). Nothing
   // has moved the particles since the last update, so that estimate is last_X_WO_.
@@ -240,17 +241,21 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   std::vector<std::vector<double>> ll(n_models), ll_full(n_models), log_prior(n_models);
   const bool split = split_pose_likelihood_;
   const std::vector<std::vector<double>>& ll_evidence = split ? ll_full : ll;
-  auto evaluate = [&] {
+  // evidence_too = false: only what the weights take (the evidence is of the predicted
+  // support and is not computed again after a resampling step).
+  auto evaluate = [&](bool evidence_too) {
     for (int i = 0; i < n_models; ++i) {
-      if (split) {
+      if (!split) {
+        ll[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+      } else if (evidence_too) {
         ll_full[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC, &ll[i]);
       } else {
-        ll[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+        ll[i] = filters_[i].ParticleLogLikelihoodsWithoutDetection(prepared[i], X_WC);
       }
     }
   };
   auto weigh = [&](bool uniform_prior) {
-    evaluate();
+    evaluate(/*evidence_too=*/true);
     for (int i = 0; i < n_models; ++i) {
       const std::vector<double>& w = filters_[i].weights();
       const double log_n = std::log(static_cast<double>(w.size()));
@@ -297,7 +302,7 @@ std::vector<double> MultiModelTracker::SharedUpdate(
           const std::vector<double>& w = filters_[i].weights();
           for (size_t p = 0; p < w.size(); ++p) log_prior[i][p] = std::log(w[p]);
         }
-        evaluate();  // with split, the evidence (of the predicted support) stays
+        evaluate(/*evidence_too=*/false);
       });
   return log_l;
 }

@@ -212,6 +212,19 @@ std::vector<double> PoseFilter::ParticleLogLikelihoods(const PreparedMeasurement
   return ll;
 }
 
+std::vector<double> PoseFilter::ParticleLogLikelihoodsWithoutDetection(
+    const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_WC) const {
+  NBV_DEMAND(initialized_,
+             "PoseFilter::ParticleLogLikelihoodsWithoutDetection on an uninitialised filter");
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  std::vector<double> ll(particles_.size());
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    ll[i] = measurement_model_.LogLikelihoodWithoutDetection(prepared,
+                                                             X_CW * particles_[i].ToIsometry());
+  }
+  return ll;
+}
+
 bool PoseFilter::CheckLostAndReinitialize(const Measurement& measurement,
                                           const std::vector<FeatureMatch>& matches,
                                           const PreparedMeasurement& prepared,

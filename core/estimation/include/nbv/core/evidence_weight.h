@@ -76,8 +76,15 @@ struct EvidenceWeightOptions {
   void Validate() const;
 };
 
+/// The translation information of a frame (1/m^2): the sum over the points that carry pose
+/// information of (covariance + model_point_variance 1)^-1; a covariance that is not
+/// positive definite adds nothing. Computed once, it serves every CommonModeExponent of
+/// the frame (the pose's and the evidence's).
+Eigen::Matrix3d FrameTranslationInformation(const std::vector<Eigen::Matrix3d>& point_covariances,
+                                            double model_point_variance);
 /// kappa of a frame from the covariances (m^2) of the points that carry pose information
 /// (model_point_variance m^2 added to each), see EvidenceWeightOptions. 1 when there are none.
+/// CommonModeExponentFromInformation(FrameTranslationInformation(...), sigma).
 double CommonModeExponent(const std::vector<Eigen::Matrix3d>& point_covariances,
                           double model_point_variance, double frame_position_sigma_m);
 /// kappa from per-point translation information matrices (the inverses of the covariances

@@ -101,6 +101,9 @@ class MeasurementModel {
   };
   LikelihoodPair LogLikelihoodPair(const PreparedMeasurement& prepared,
                                    const Eigen::Isometry3d& X_CO) const;
+  /// LikelihoodPair's without_detection alone (the same value, bit for bit).
+  double LogLikelihoodWithoutDetection(const PreparedMeasurement& prepared,
+                                       const Eigen::Isometry3d& X_CO) const;
   /// Number of matched features whose Mahalanobis residual at X_CO is below
   /// sqrt(chi2_threshold).
   int CountInliers(const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_CO,

@@ -133,6 +133,9 @@ class PoseFilter {
   std::vector<double> ParticleLogLikelihoods(const PreparedMeasurement& prepared,
                                              const Eigen::Isometry3d& X_WC,
                                              std::vector<double>* without_detection = nullptr) const;
+  /// The `without_detection` values of ParticleLogLikelihoods alone (bit for bit).
+  std::vector<double> ParticleLogLikelihoodsWithoutDetection(const PreparedMeasurement& prepared,
+                                                             const Eigen::Isometry3d& X_WC) const;
 
   /// The weighted Karcher mean of the particles (PoseMean, from the particle of largest
   /// weight) and the covariance of their residuals X_p (-) mean in tangent coordinates
