@@ -21,8 +21,17 @@
 // 10-degree steps pulled the yaw off (README). So the defaults are bounded from below by
 // a tenth of the band's lower end, and the paper's single likelihood (the terms in the
 // pose update too) by the bounds that held before: a third (static), a quarter (moving).
-// Without the weighting (the paper's independent points) the static run's NEES is ~30-100,
-// overconfident.
+// Since the lost check allows the frame's common error and tests the most probable
+// particle instead of the mean (MultiModelTracker::SharedInitialize, 2026-12-20) the
+// moving object re-initialises in 5% of its frames instead of 64%, and its NEES is 4.44
+// (5.54 with the single likelihood, inside the band), the static one's 1.69 (1.94): the
+// moving object's bounds are now half the band's lower end (both likelihoods), the static
+// default's a quarter, and the moving object's re-initialisations are bounded. Without the weighting (the paper's independent points) the static run's NEES is
+// ~30-100, overconfident. With MultiModelTrackerOptions::pose_common_mode_marginal (the
+// common error marginalised, this world's exact error model) the particle filter is
+// overconfident here, 12.0 static and 17.9 moving (7.9 and 8.3 with 3000 particles; 44
+// and 563 without progressive correction): its sharper rotation likelihood is more than
+// 300 particles represent, which is why it is not the default.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -39,6 +48,8 @@ namespace {
 
 struct Run {
   std::vector<double> nees;  // of the true model's pose, at the sampled frames
+  int reinitializations = 0;
+  int frames = 0;
 };
 
 // The true model 0 on the ring's centre; the camera steps 0.2 rad round the ring per frame
@@ -73,24 +84,31 @@ Run Track(std::uint64_t seed, bool evidence_weighting, double object_sigma_xy,
       const ModelEstimate e = t.Estimate(0);
       const Vector6d err = PoseMinus(e.mean_X_WO, truth);
       r.nees.push_back(err.dot(e.covariance.ldlt().solve(err)));
-
     }
+    ++r.frames;
   }
+  r.reinitializations = t.num_shared_reinitializations();
   return r;
 }
 
+// The mean NEES over 12 seeds; `reinitialized_fraction` (if given) gets the share of frames
+// in which the support was re-initialised after being lost.
 double MeanNees(bool evidence_weighting, double sigma_xy, double sigma_yaw,
-                bool pose_negative_information = MultiModelTrackerOptions{}.pose_negative_information) {
+                bool pose_negative_information = MultiModelTrackerOptions{}.pose_negative_information,
+                double* reinitialized_fraction = nullptr) {
   double sum = 0.0;
-  int count = 0;
+  int count = 0, reinitializations = 0, frames = 0;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-    for (double v :
-         Track(seed, evidence_weighting, sigma_xy, sigma_yaw, pose_negative_information).nees) {
+    const Run r = Track(seed, evidence_weighting, sigma_xy, sigma_yaw, pose_negative_information);
+    for (double v : r.nees) {
       sum += v;
       ++count;
     }
+    reinitializations += r.reinitializations;
+    frames += r.frames;
   }
   EXPECT_EQ(count, 48);
+  if (reinitialized_fraction != nullptr) *reinitialized_fraction = double(reinitializations) / frames;
   return sum / count;
 }
 
@@ -103,7 +121,7 @@ TEST(FilterConsistency, StaticObjectIsNotOverconfident) {
   const double nees = MeanNees(true, 0.0, 0.0);
   RecordProperty("mean_nees", std::to_string(nees));
   EXPECT_LT(nees, kBandHigh) << "overconfident";
-  EXPECT_GT(nees, kBandLow / 10.0) << "more than 10x too cautious";
+  EXPECT_GT(nees, kBandLow / 4.0) << "more than 4x too cautious";
   const double single = MeanNees(true, 0.0, 0.0, /*pose_negative_information=*/true);
   RecordProperty("mean_nees_single_likelihood", std::to_string(single));
   EXPECT_LT(single, kBandHigh) << "overconfident";
@@ -112,14 +130,20 @@ TEST(FilterConsistency, StaticObjectIsNotOverconfident) {
 }
 
 TEST(FilterConsistency, MovingObjectIsNotOverconfident) {
-  const double nees = MeanNees(true, 0.01, 0.05);
+  double reinitialized = 0.0;
+  const double nees =
+      MeanNees(true, 0.01, 0.05, MultiModelTrackerOptions{}.pose_negative_information, &reinitialized);
   RecordProperty("mean_nees", std::to_string(nees));
+  RecordProperty("reinitialized_fraction", std::to_string(reinitialized));
   EXPECT_LT(nees, kBandHigh) << "overconfident";
-  EXPECT_GT(nees, kBandLow / 10.0) << "more than 10x too cautious";
+  EXPECT_GT(nees, kBandLow / 2.0) << "more than 2x too cautious";
+  // A tracked object is not lost: the common error and the filter's own uncertainty do not
+  // make the lost check fire (it did in 64% of the frames before).
+  EXPECT_LT(reinitialized, 0.10) << "re-initialised in that share of the frames";
   const double single = MeanNees(true, 0.01, 0.05, /*pose_negative_information=*/true);
   RecordProperty("mean_nees_single_likelihood", std::to_string(single));
   EXPECT_LT(single, kBandHigh) << "overconfident";
-  EXPECT_GT(single, kBandLow / 4.0) << "more than 4x too cautious";
+  EXPECT_GT(single, kBandLow / 2.0) << "more than 2x too cautious";
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
+
+#include <Eigen/Cholesky>
 
 #include <gtest/gtest.h>
 
@@ -124,6 +127,82 @@ TEST(MeasurementModel, LikelihoodPairIsBothModelsLikelihoods) {
       EXPECT_NE(pair.with_detection, pair.without_detection) << "the case has detection terms";
     }
   }
+}
+
+// The common-mode marginal against an independent computation: with every match an inlier
+// the residuals d = (d_1 .. d_n) are jointly Gaussian, N(0, S) with S = blockdiag(Sigma_j)
+// + v (1 1^T (x) I3) when the points share a translation error of variance v, so
+// marginal(v) - marginal(0) = log N(d; 0, S) - log N(d; 0, S at v = 0), here from one dense
+// 3n x 3n Cholesky factorisation per side.
+TEST(MeasurementModel, CommonModeMarginalIsTheJointGaussianOfTheResiduals) {
+  ModelDatabase db;
+  const int model = db.AddModel("m", 1.0);
+  const std::vector<Eigen::Vector3d> points = {
+      {0.0, 0.0, 0.1}, {0.1, 0.0, 0.1}, {0.0, 0.12, 0.05}, {-0.08, 0.03, 0.0}, {0.05, -0.1, 0.02}};
+  for (const Eigen::Vector3d& p : points) db.AddFeature(model, p, cv::Mat::zeros(1, 4, CV_32F));
+  MeasurementModelOptions o;
+  o.model_point_sigma_m = 0.0005;
+  o.outlier_probability = 1e-12;  // every match an inlier (gamma = 1 to 1e-9)
+  const MeasurementModel mm(db.model(0), o);
+  Eigen::Isometry3d X_CO = Eigen::Isometry3d::Identity();
+  X_CO.translation() = Eigen::Vector3d(0.05, -0.02, 1.0);
+  X_CO.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
+  Measurement m;
+  std::vector<FeatureMatch> matches;
+  const int n = static_cast<int>(points.size());
+  const Eigen::Vector3d common(0.0015, -0.001, 0.002);
+  for (int j = 0; j < n; ++j) {
+    StereoFeature f;
+    const double k = 1.0 + 0.3 * j;
+    f.cov_C = Eigen::Vector3d(1e-6 * k, 2e-6, 9e-6 / k).asDiagonal();
+    f.cov_C(0, 1) = f.cov_C(1, 0) = 0.4e-6;
+    f.p_C = X_CO * points[j] + common + Eigen::Vector3d(0.0003 * j, -0.0002, 0.001 * (j % 2));
+    m.features.push_back(f);
+    matches.push_back({j, j, 0.0f});
+  }
+  m.descriptors = cv::Mat::zeros(n, 4, CV_32F);
+  const PreparedMeasurement prepared = mm.Prepare(m, matches);
+  Eigen::VectorXd d(3 * n);
+  Eigen::MatrixXd S0 = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+  for (int j = 0; j < n; ++j) {
+    d.segment<3>(3 * j) = m.features[j].p_C - X_CO * points[j];
+    S0.block<3, 3>(3 * j, 3 * j) =
+        m.features[j].cov_C + o.model_point_sigma_m * o.model_point_sigma_m * Eigen::Matrix3d::Identity();
+  }
+  auto log_normal = [&](const Eigen::MatrixXd& S) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(S);
+    const Eigen::MatrixXd L = llt.matrixL();
+    return -0.5 * d.dot(llt.solve(d)) - L.diagonal().array().log().sum() -
+           0.5 * 3 * n * std::log(2.0 * M_PI);
+  };
+  const double plain = mm.CommonModeMarginalLogLikelihood(prepared, X_CO, 0.0, false);
+  EXPECT_EQ(plain, mm.LogLikelihoodWithoutDetection(prepared, X_CO));
+  for (const double sigma : {0.0005, 0.002, 0.01}) {
+    const double v = sigma * sigma;
+    Eigen::MatrixXd S = S0;
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) S.block<3, 3>(3 * a, 3 * b) += v * Eigen::Matrix3d::Identity();
+    }
+    const double expected = log_normal(S) - log_normal(S0);
+    const double got = mm.CommonModeMarginalLogLikelihood(prepared, X_CO, v, false) - plain;
+    EXPECT_NEAR(got, expected, 1e-6 * (1.0 + std::abs(expected))) << "sigma " << sigma;
+  }
+  // A match far off the pose is an outlier (gamma ~ 0): it adds its outlier term and
+  // nothing to the common-mode correction, which stays that of the inliers.
+  Measurement m2 = m;
+  StereoFeature stray = m.features[0];
+  stray.p_C += Eigen::Vector3d(0.05, 0.0, 0.0);
+  m2.features.push_back(stray);
+  m2.descriptors = cv::Mat::zeros(n + 1, 4, CV_32F);
+  std::vector<FeatureMatch> matches2 = matches;
+  matches2.push_back({n, 1, 0.0f});
+  const PreparedMeasurement prepared2 = mm.Prepare(m2, matches2);
+  const double v = 0.002 * 0.002;
+  const double correction = mm.CommonModeMarginalLogLikelihood(prepared, X_CO, v, false) - plain;
+  const double correction2 = mm.CommonModeMarginalLogLikelihood(prepared2, X_CO, v, false) -
+                             mm.LogLikelihoodWithoutDetection(prepared2, X_CO);
+  EXPECT_NEAR(correction2, correction, 1e-9 * std::abs(correction));
+  EXPECT_GT(correction, 1.0) << "the common error explains most of the residuals here";
 }
 
 TEST(MeasurementModel, NegativeInformationPenalisesPredictedButUnseenFeatures) {

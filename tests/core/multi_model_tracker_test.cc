@@ -88,6 +88,37 @@ TEST(MultiModelTracker, ThePoseAndTheEvidenceTakeTheirOwnCommonModeExponent) {
   }
 }
 
+// pose_common_mode_marginal changes what the particles are weighted with and nothing else:
+// the first frame's evidence (of the same initial support) is exactly that of the power
+// likelihood, the pose estimates then differ; it needs the shared support. (The marginal
+// itself is tested against the joint Gaussian in measurement_model_test.)
+TEST(MultiModelTracker, TheCommonModeMarginalChangesOnlyThePoseUpdate) {
+  const World& w = GetWorld();
+  MultiModelTrackerOptions power = Options();
+  MultiModelTrackerOptions marginal = power;
+  marginal.pose_common_mode_marginal = true;
+  MultiModelTracker a(w.db, power), b(w.db, marginal);
+  const Eigen::Isometry3d X_WC = RingBasePose(0.3, 1.0) * DefaultRingCameraMount();
+  std::mt19937_64 rng(4);
+  for (int k = 0; k < 4; ++k) {
+    const Measurement m = w.world.Observe(1, Eigen::Isometry3d::Identity(), X_WC, 0.2 * k, rng);
+    a.Update(m, X_WC);
+    b.Update(m, X_WC);
+    if (k == 0) {
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_DOUBLE_EQ(a.belief().probability(i), b.belief().probability(i)) << "model " << i;
+      }
+      EXPECT_DOUBLE_EQ(a.last_evidence_exponent(), b.last_evidence_exponent());
+    }
+  }
+  EXPECT_GT((a.Estimate(1).covariance - b.Estimate(1).covariance).norm(),
+            1e-3 * a.Estimate(1).covariance.norm());
+  MultiModelTrackerOptions unshared = marginal;
+  unshared.shared_support = false;
+  unshared.pose_negative_information = true;
+  EXPECT_THROW(MultiModelTracker(w.db, unshared), std::invalid_argument);
+}
+
 TEST(MultiModelTracker, CommonRandomNumbersKeepSharedFaceEvidenceExactlyEqual) {
   const World& w = GetWorld();
   MultiModelTracker t(w.db, Options());

@@ -165,12 +165,60 @@ double MeasurementModel::LogLikelihoodWithoutDetection(const PreparedMeasurement
   return ll;
 }
 
+double MeasurementModel::CommonModeMarginalLogLikelihood(const PreparedMeasurement& prepared,
+                                                         const Eigen::Isometry3d& X_CO,
+                                                         double common_variance_m2,
+                                                         bool with_detection) const {
+  const int bin = with_detection ? ViewBin(X_CO) : 0;
+  double ll = (with_detection ? log_miss_sum_[bin] : 0.0) + prepared.num_unmatched * log_unmatched_;
+  const float* bonus = hit_bonus_.data() + static_cast<size_t>(bin) * num_features_;
+  const Eigen::Matrix3d R = X_CO.linear();
+  const Eigen::Vector3d t = X_CO.translation();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+  for (const PreparedMeasurement::Term& term : prepared.matched) {
+    const Eigen::Vector3d d = term.p_C - (R * model_->points_O[term.model_feature] + t);
+    const Eigen::Vector3d Wd = term.information * d;
+    const double hit = with_detection ? static_cast<double>(bonus[term.model_feature]) : 0.0;
+    // The inlier branch a and the whole term (LogMatchTerm): gamma = exp(a - term).
+    double inlier = log_inlier_ + term.log_normalizer - 0.5 * d.dot(Wd);
+    double whole;
+    if (options_.symmetric_outliers) {
+      inlier += hit;
+      whole = LogAddExp(inlier, log_outlier_);
+      ll += whole;
+    } else {
+      whole = LogAddExp(inlier, log_outlier_);
+      ll += hit + whole;
+    }
+    const double gamma = std::exp(inlier - whole);
+    b += gamma * Wd;
+    J += gamma * term.information;
+  }
+  if (common_variance_m2 > 0.0) {
+    // (J + 1 / v)^-1 = v (1 + v J)^-1.
+    const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() + common_variance_m2 * J;
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+    ll += 0.5 * common_variance_m2 * b.dot(ldlt.solve(b)) -
+          0.5 * ldlt.vectorD().array().log().sum();
+  }
+  return ll;
+}
+
 int MeasurementModel::CountInliers(const PreparedMeasurement& prepared,
-                                   const Eigen::Isometry3d& X_CO, double chi2_threshold) const {
+                                   const Eigen::Isometry3d& X_CO, double chi2_threshold,
+                                   double common_variance_m2) const {
   int n = 0;
   for (const PreparedMeasurement::Term& term : prepared.matched) {
     const Eigen::Vector3d d = term.p_C - X_CO * model_->points_O[term.model_feature];
-    if (d.dot(term.information * d) < chi2_threshold) ++n;
+    if (common_variance_m2 > 0.0) {
+      // (Sigma + v 1)^-1 = I (1 + v I)^-1 with I = Sigma^-1 (I and 1 + v I commute, both
+      // symmetric), no inverse of Sigma needed.
+      const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() + common_variance_m2 * term.information;
+      if (d.dot(term.information * A.ldlt().solve(d)) < chi2_threshold) ++n;
+    } else if (d.dot(term.information * d) < chi2_threshold) {
+      ++n;
+    }
   }
   return n;
 }

@@ -44,6 +44,10 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
   last_ess_.assign(database.num_models(), 0.0);
   shared_rng_.seed(options_.seed ^ 0x5eedc0ffee123457ull);
   if (options_.identity_matching) matcher_.UseIdentities();
+  if (options_.pose_common_mode_marginal && !options_.shared_support) {
+    throw std::invalid_argument(
+        "MultiModelTrackerOptions: pose_common_mode_marginal = true needs shared_support = true");
+  }
   if (!options_.pose_negative_information && options_.measurement.negative_information) {
     if (!options_.shared_support) {
       throw std::invalid_argument(
@@ -240,12 +244,25 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   // marginal integrates (the same, unless the pose update leaves out the detection terms).
   std::vector<std::vector<double>> ll(n_models), ll_full(n_models), log_prior(n_models);
   const bool split = split_pose_likelihood_;
-  const std::vector<std::vector<double>>& ll_evidence = split ? ll_full : ll;
+  const std::vector<std::vector<double>>& ll_evidence =
+      split || options_.pose_common_mode_marginal ? ll_full : ll;
   // evidence_too = false: only what the weights take (the evidence is of the predicted
   // support and is not computed again after a resampling step).
+  // pose_common_mode_marginal: the weights take the likelihood with the common error
+  // marginalised, in full (kappa = 1); the evidence is as before.
+  const bool marginal = options_.pose_common_mode_marginal;
+  const double common_variance =
+      options_.evidence.pose_frame_position_sigma_m * options_.evidence.pose_frame_position_sigma_m;
+  if (marginal) kappa = 1.0;
   auto evaluate = [&](bool evidence_too) {
     for (int i = 0; i < n_models; ++i) {
-      if (!split) {
+      if (marginal) {
+        if (evidence_too) {
+          ll_full[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+        }
+        ll[i] = filters_[i].ParticleCommonModeMarginalLogLikelihoods(prepared[i], X_WC,
+                                                                     common_variance, !split);
+      } else if (!split) {
         ll[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
       } else if (evidence_too) {
         ll_full[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC, &ll[i]);
@@ -321,18 +338,29 @@ bool MultiModelTracker::SharedInitialize(const Measurement& measurement,
   const MeasurementModel& model = filters_[best].measurement_model();
   const PreparedMeasurement prepared = model.Prepare(measurement, matches[best]);
   const Eigen::Isometry3d X_CW = X_WC.inverse();
-  int mean_inliers = 0;
+  // Lost: even the set's most probable particle, allowed the frame's common translation
+  // error (EvidenceWeightOptions), explains fewer than lost_inlier_fraction of the matches,
+  // and a RANSAC hypothesis explains twice as many. (The weighted mean tested against the
+  // points' own covariances, as before 2026-12-20, called precise points lost whenever the
+  // mean was off by its own uncertainty or the common error: the synthetic world's moving
+  // object re-initialised in 64% of its frames, 5% now.)
+  const double common_variance =
+      options_.evidence.pose_frame_position_sigma_m * options_.evidence.pose_frame_position_sigma_m;
+  int top_inliers = 0;
   if (only_if_lost) {
-    mean_inliers = model.CountInliers(prepared, X_CW * filters_[best].Mean().ToIsometry(),
-                                      fo.inlier_chi2);
-    if (mean_inliers >= fo.lost_inlier_fraction * num_matched) return false;
+    const std::vector<double>& w = filters_[best].weights();
+    const size_t top = std::max_element(w.begin(), w.end()) - w.begin();
+    top_inliers = model.CountInliers(prepared, X_CW * filters_[best].particles()[top].ToIsometry(),
+                                     fo.inlier_chi2, common_variance);
+    if (top_inliers >= fo.lost_inlier_fraction * num_matched) return false;
   }
   PoseFilter probe = filters_[best];  // RANSAC on a copy: the filters stay as they are
   if (!probe.InitializeFromMeasurement(measurement, matches[best], X_WC)) return false;
   if (only_if_lost) {
     const int hypothesis_inliers =
-        model.CountInliers(prepared, X_CW * probe.particles()[0].ToIsometry(), fo.inlier_chi2);
-    if (hypothesis_inliers < 2 * mean_inliers) return false;
+        model.CountInliers(prepared, X_CW * probe.particles()[0].ToIsometry(), fo.inlier_chi2,
+                           common_variance);
+    if (hypothesis_inliers < 2 * top_inliers) return false;
   }
   const std::vector<double> uniform(probe.particles().size(), 1.0);
   for (int i = 0; i < num_models(); ++i) filters_[i].SetParticles(probe.particles(), uniform);

@@ -225,6 +225,20 @@ std::vector<double> PoseFilter::ParticleLogLikelihoodsWithoutDetection(
   return ll;
 }
 
+std::vector<double> PoseFilter::ParticleCommonModeMarginalLogLikelihoods(
+    const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_WC, double common_variance_m2,
+    bool with_detection) const {
+  NBV_DEMAND(initialized_,
+             "PoseFilter::ParticleCommonModeMarginalLogLikelihoods on an uninitialised filter");
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  std::vector<double> ll(particles_.size());
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    ll[i] = measurement_model_.CommonModeMarginalLogLikelihood(
+        prepared, X_CW * particles_[i].ToIsometry(), common_variance_m2, with_detection);
+  }
+  return ll;
+}
+
 bool PoseFilter::CheckLostAndReinitialize(const Measurement& measurement,
                                           const std::vector<FeatureMatch>& matches,
                                           const PreparedMeasurement& prepared,

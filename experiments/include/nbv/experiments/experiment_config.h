@@ -98,6 +98,7 @@ struct PlannerConfig {
     VisitWithRangeOf(a, "model_point_sigma_m", m, m.model_point_sigma_m);
     a->Visit(MakeNameValue("negative_information", &m.negative_information));
     a->Visit(MakeNameValue("pose_negative_information", &tracker.pose_negative_information));
+    a->Visit(MakeNameValue("pose_common_mode_marginal", &tracker.pose_common_mode_marginal));
     ModelMatcherOptions& mm = tracker.matcher;
     a->Visit(MakeNameValue("matcher", &mm.method), ModelMatcherOptions::MethodNames());
     VisitWithRangeOf(a, "matcher_checks", mm, mm.max_checks);

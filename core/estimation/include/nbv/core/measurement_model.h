@@ -104,10 +104,26 @@ class MeasurementModel {
   /// LikelihoodPair's without_detection alone (the same value, bit for bit).
   double LogLikelihoodWithoutDetection(const PreparedMeasurement& prepared,
                                        const Eigen::Isometry3d& X_CO) const;
+  /// log p(D | X_CO, M_i) with the frame's points sharing a common translation error
+  /// c ~ N(0, common_variance_m2 1) marginalised out (EvidenceWeightOptions; the pose
+  /// update's likelihood, Eq. 12): with each match's inlier responsibility gamma_j (its
+  /// inlier branch's share of its term), b = sum_j gamma_j W_j r_j and J = sum_j gamma_j W_j
+  /// (W_j the information, r_j the residual),
+  ///   log p = sum of the terms + 1/2 b^T (J + 1 / v)^-1 b - 1/2 log det(1 + v J),
+  /// exact for inliers (residuals linear in c; the responsibilities are the EM-style
+  /// linearisation of the outlier mixture). v = 0: the likelihood itself.
+  /// with_detection: also the view table's detection terms (as LogLikelihood), else
+  /// without them (as LogLikelihoodWithoutDetection).
+  double CommonModeMarginalLogLikelihood(const PreparedMeasurement& prepared,
+                                         const Eigen::Isometry3d& X_CO,
+                                         double common_variance_m2, bool with_detection) const;
   /// Number of matched features whose Mahalanobis residual at X_CO is below
   /// sqrt(chi2_threshold).
+  /// With common_variance_m2 > 0 each residual is tested against its covariance plus
+  /// common_variance_m2 times identity (the frame's common translation error,
+  /// EvidenceWeightOptions): a pose off by that error alone still explains its points.
   int CountInliers(const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_CO,
-                   double chi2_threshold) const;
+                   double chi2_threshold, double common_variance_m2 = 0.0) const;
   /// The log-likelihood when every measured feature is clutter (no pose information).
   double ClutterOnlyLogLikelihood(const PreparedMeasurement& prepared) const;
 

@@ -66,6 +66,19 @@ struct MultiModelTrackerOptions {
   /// likelihood they pulled the yaw off, 19.4 mrad RMS on paper_box4 against 6.5 without,
   /// and at rest 15 against 3.5 (varied4, static). true: the paper's single likelihood.
   bool pose_negative_information = false;
+  /// How the pose update (Eq. 12) treats the frame's common translation error
+  /// (EvidenceWeightOptions::pose_frame_position_sigma_m). false (the default): the power
+  /// likelihood p(D_k | X)^kappa_k, which flattens every direction of the pose alike.
+  /// true (shared support only): the likelihood with the common error marginalised
+  /// (MeasurementModel::CommonModeMarginalLogLikelihood), exponent 1, which flattens only
+  /// what a common shift of the points can explain and keeps the rotation the points'
+  /// spread gives. Measured 2026-12-20 (README): in the rendered simulation it halves the
+  /// pose error and brings the NEES towards its band (paper_box4 1.1 -> 2.6, yaw error
+  /// 7.7 -> 3.3 mrad RMS), but on the synthetic world, whose errors are exactly this
+  /// model's, the particle filter is then overconfident (filter_consistency_test's static
+  /// and moving object: NEES 12 and 18 against a band of 5.1-7.0; 7.9 and 8.3 with 3000
+  /// particles), where with kappa it is cautious; so it is not the default.
+  bool pose_common_mode_marginal = false;
 
   /// The fields, the parts' own, and their ranges (name_value.h).
   template <typename Archive>
@@ -82,6 +95,7 @@ struct MultiModelTrackerOptions {
     a->Visit(NBV_NVP(shared_support));
     a->Visit(NBV_NVP(identity_matching));
     a->Visit(NBV_NVP(pose_negative_information));
+    a->Visit(NBV_NVP(pose_common_mode_marginal));
   }
 
   /// Throws std::invalid_argument naming the field and value outside the Bounds

@@ -136,6 +136,12 @@ class PoseFilter {
   /// The `without_detection` values of ParticleLogLikelihoods alone (bit for bit).
   std::vector<double> ParticleLogLikelihoodsWithoutDetection(const PreparedMeasurement& prepared,
                                                              const Eigen::Isometry3d& X_WC) const;
+  /// Each particle's MeasurementModel::CommonModeMarginalLogLikelihood (common translation
+  /// variance common_variance_m2, with or without the detection terms).
+  std::vector<double> ParticleCommonModeMarginalLogLikelihoods(const PreparedMeasurement& prepared,
+                                                               const Eigen::Isometry3d& X_WC,
+                                                               double common_variance_m2,
+                                                               bool with_detection) const;
 
   /// The weighted Karcher mean of the particles (PoseMean, from the particle of largest
   /// weight) and the covariance of their residuals X_p (-) mean in tangent coordinates
