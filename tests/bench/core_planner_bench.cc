@@ -178,17 +178,20 @@ void BM_CalcCurrentEntropy(benchmark::State& state) {
 BENCHMARK(BM_CalcCurrentEntropy)->Unit(benchmark::kMillisecond);
 
 // F1's tracker update alone (matching, the shared support's predict and update, 4 models,
-// 500 particles), with the pose update weighing the particles without the view table's
-// detection terms (arg 0, the default: both likelihoods in one pass over the matches,
-// MeasurementModel::LogLikelihoodPair) and with them (arg 1, one likelihood).
+// 500 particles). Arg 0, the defaults: the pose update weighs the particles without the
+// view table's detection terms, both likelihoods in one pass over the matches
+// (MeasurementModel::LogLikelihoodPair); 1: with them (pose_negative_information, one
+// likelihood); 2: pose_common_mode_marginal (the pose likelihood with the common error
+// marginalised, a second pass over the residuals).
 void BM_TrackerUpdate(benchmark::State& state) {
   const World& w = GetWorld(4);
   MultiModelTrackerOptions to;
-  to.pose_negative_information = state.range(0) != 0;
+  to.pose_negative_information = state.range(0) == 1;
+  to.pose_common_mode_marginal = state.range(0) == 2;
   MultiModelTracker tracker(w.db, to);
   RunTrackerUpdates(state, tracker, FramesAtStart(w));
 }
-BENCHMARK(BM_TrackerUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackerUpdate)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // One PoseFilter: predict + update with precomputed matches (500 particles).
 void BM_PoseFilterUpdate(benchmark::State& state) {

@@ -25,8 +25,14 @@ add_dependencies(paper_box4_run_test nbv)
 add_test(NAME train_box4_database
          COMMAND nbv train ${NBV_SOURCE_DIR}/experiments/configs/paper_box4.yaml --quiet
                  --out ${CMAKE_BINARY_DIR}/databases/box4.nbvdb)
-set_tests_properties(train_box4_database PROPERTIES LABELS integration TIMEOUT 600
-                     FIXTURES_SETUP box4_database)
+# Instrumented (NBV_SANITIZE), training runs a few times slower, as nbv_add_test's tests do
+# (the sanitized suite's fixture timed out at 600 s on a loaded 2-core machine).
+set(NBV_TRAIN_BOX4_TIMEOUT 600)
+if(NBV_SANITIZE)
+  math(EXPR NBV_TRAIN_BOX4_TIMEOUT "${NBV_TRAIN_BOX4_TIMEOUT} * 3")
+endif()
+set_tests_properties(train_box4_database PROPERTIES LABELS integration
+                     TIMEOUT ${NBV_TRAIN_BOX4_TIMEOUT} FIXTURES_SETUP box4_database)
 set_tests_properties(paper_box4_run_test PROPERTIES FIXTURES_REQUIRED box4_database)
 nbv_add_test(NAME box4_database_test SOURCES box4_database_test.cc LIBS nbv::experiments
              LABELS integration)
