@@ -119,6 +119,24 @@ std::vector<Er1Reply> Er1Driver::TransactLocked(std::span<const Er1Command> comm
   const bool early_deadline = measured && timeout_s < options_.reply_timeout_s;
   // Several commands go out in one write and take effect together (the RCM answers them
   // in order, as it does the emergency stop's packets).
+  // Once motion is inhibited (an emergency or safety stop), no command may start a wheel
+  // again: a SETVEL other than 0 is refused, and so is an UPDATE that would latch one sent
+  // before. A SetWheelSpeeds checks the inhibition once, then takes several round trips;
+  // an emergency stop written in between (by a signal handler) was followed by its
+  // remaining SETVEL and UPDATE, and one wheel drove on (er1_fatal_stop_test, once in CI).
+  std::array<std::int32_t, 2> velocity = sent_velocity_;
+  for (const Er1Command& command : commands) {
+    const std::size_t axis = command.address == kEr1LeftAxis ? 0 : 1;
+    if (command.opcode == Er1Opcode::kSetVel) velocity[axis] = command.argument;
+    const bool starts = (command.opcode == Er1Opcode::kSetVel && command.argument != 0) ||
+                        (command.opcode == Er1Opcode::kUpdate && velocity[axis] != 0);
+    if (starts && inhibited_.load()) {
+      throw Er1Error(Er1Fault::kProtocol, "ER-1 on '" + options_.serial.path +
+                                              "': motion inhibited after a safety stop (" +
+                                              command.ToString() + " not sent)");
+    }
+  }
+  sent_velocity_ = velocity;
   std::vector<std::uint8_t> packet;
   std::size_t expected = 0;
   std::string where = "ER-1 on '" + options_.serial.path + "', ";

@@ -225,6 +225,26 @@ TEST(Er1Driver, InhibitedMotionRefusesSpeedsButStillStops) {
   EXPECT_NO_THROW(driver.SetWheelSpeeds(0.0, 0.0));
 }
 
+// A command sequence that passed the inhibition check before an emergency stop cannot
+// restart a wheel after it: each SETVEL other than 0, and an UPDATE that would latch one
+// sent before, is refused from then on (the race er1_fatal_stop_test once hit in CI).
+TEST(Er1Driver, AfterAnInhibitionNoCommandStartsAWheel) {
+  Er1Emulator emulator;
+  Er1Driver driver(TestOptions(emulator));
+  driver.Initialize();
+  driver.Transact({kEr1RightAxis, Er1Opcode::kSetVel, 5000});  // pending, not yet latched
+  driver.InhibitMotion();
+  EXPECT_THROW(driver.Transact({kEr1RightAxis, Er1Opcode::kUpdate, 0}), Er1Error);
+  EXPECT_THROW(driver.Transact({kEr1LeftAxis, Er1Opcode::kSetVel, 5000}), Er1Error);
+  EXPECT_EQ(emulator.axis(1).active_velocity, 0);
+  EXPECT_EQ(emulator.axis(0).active_velocity, 0);
+  // A stop still goes out: SETVEL 0 then UPDATE.
+  EXPECT_NO_THROW(driver.Transact({kEr1RightAxis, Er1Opcode::kSetVel, 0}));
+  EXPECT_NO_THROW(driver.Transact({kEr1RightAxis, Er1Opcode::kUpdate, 0}));
+  EXPECT_EQ(driver.StopNoThrow(), "");
+  EXPECT_TRUE(emulator.motors_stopped());
+}
+
 TEST(Er1Driver, WheelSpeedsAreScaledTogetherToTheLimit) {
   Er1Emulator emulator;
   const Er1Options options = TestOptions(emulator);

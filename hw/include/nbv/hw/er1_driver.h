@@ -162,6 +162,8 @@ class Er1Driver {
   std::unique_ptr<SerialPort> port_;
   bool stopped_ = true;
   std::atomic<bool> inhibited_{false};
+  // The last SETVEL argument sent to the left and the right axis (TransactLocked).
+  std::array<std::int32_t, 2> sent_velocity_{};
   static constexpr std::size_t kRoundTrips = 256;  // window of the round-trip quantile
   static constexpr std::size_t kMinRoundTrips = 32;
   std::array<double, kRoundTrips> round_trips_s_{};
