@@ -180,18 +180,12 @@ double MeasurementModel::CommonModeMarginalLogLikelihood(const PreparedMeasureme
     const Eigen::Vector3d d = term.p_C - (R * model_->points_O[term.model_feature] + t);
     const Eigen::Vector3d Wd = term.information * d;
     const double hit = with_detection ? static_cast<double>(bonus[term.model_feature]) : 0.0;
-    // The inlier branch a and the whole term (LogMatchTerm): gamma = exp(a - term).
-    double inlier = log_inlier_ + term.log_normalizer - 0.5 * d.dot(Wd);
-    double whole;
-    if (options_.symmetric_outliers) {
-      inlier += hit;
-      whole = LogAddExp(inlier, log_outlier_);
-      ll += whole;
-    } else {
-      whole = LogAddExp(inlier, log_outlier_);
-      ll += hit + whole;
-    }
-    const double gamma = std::exp(inlier - whole);
+    const double m2 = d.dot(Wd);
+    const double whole = LogMatchTerm(hit, m2, term.log_normalizer);
+    ll += whole;
+    // gamma: the inlier branch's share of the term, exp(inlier branch - term); with either
+    // outlier model (LogMatchTerm) the inlier branch is log((1 - eps) N) + hit.
+    const double gamma = std::exp(log_inlier_ + term.log_normalizer - 0.5 * m2 + hit - whole);
     b += gamma * Wd;
     J += gamma * term.information;
   }

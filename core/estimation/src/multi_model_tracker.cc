@@ -251,8 +251,7 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   // pose_common_mode_marginal: the weights take the likelihood with the common error
   // marginalised, in full (kappa = 1); the evidence is as before.
   const bool marginal = options_.pose_common_mode_marginal;
-  const double common_variance =
-      options_.evidence.pose_frame_position_sigma_m * options_.evidence.pose_frame_position_sigma_m;
+  const double common_variance = PoseCommonVariance();
   if (marginal) kappa = 1.0;
   auto evaluate = [&](bool evidence_too) {
     for (int i = 0; i < n_models; ++i) {
@@ -344,8 +343,7 @@ bool MultiModelTracker::SharedInitialize(const Measurement& measurement,
   // points' own covariances, as before 2026-12-20, called precise points lost whenever the
   // mean was off by its own uncertainty or the common error: the synthetic world's moving
   // object re-initialised in 64% of its frames, 5% now.)
-  const double common_variance =
-      options_.evidence.pose_frame_position_sigma_m * options_.evidence.pose_frame_position_sigma_m;
+  const double common_variance = PoseCommonVariance();
   int top_inliers = 0;
   if (only_if_lost) {
     const std::vector<double>& w = filters_[best].weights();

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
@@ -212,31 +213,34 @@ std::vector<double> PoseFilter::ParticleLogLikelihoods(const PreparedMeasurement
   return ll;
 }
 
-std::vector<double> PoseFilter::ParticleLogLikelihoodsWithoutDetection(
-    const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_WC) const {
-  NBV_DEMAND(initialized_,
-             "PoseFilter::ParticleLogLikelihoodsWithoutDetection on an uninitialised filter");
+template <typename Likelihood>
+std::vector<double> PoseFilter::EvaluateParticles(const char* caller, const Eigen::Isometry3d& X_WC,
+                                                  Likelihood&& likelihood) const {
+  NBV_DEMAND(initialized_, std::string(caller) + " on an uninitialised filter");
   const Eigen::Isometry3d X_CW = X_WC.inverse();
   std::vector<double> ll(particles_.size());
   for (size_t i = 0; i < particles_.size(); ++i) {
-    ll[i] = measurement_model_.LogLikelihoodWithoutDetection(prepared,
-                                                             X_CW * particles_[i].ToIsometry());
+    ll[i] = likelihood(X_CW * particles_[i].ToIsometry());
   }
   return ll;
+}
+
+std::vector<double> PoseFilter::ParticleLogLikelihoodsWithoutDetection(
+    const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_WC) const {
+  return EvaluateParticles("PoseFilter::ParticleLogLikelihoodsWithoutDetection", X_WC,
+                           [&](const Eigen::Isometry3d& X_CO) {
+                             return measurement_model_.LogLikelihoodWithoutDetection(prepared, X_CO);
+                           });
 }
 
 std::vector<double> PoseFilter::ParticleCommonModeMarginalLogLikelihoods(
     const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_WC, double common_variance_m2,
     bool with_detection) const {
-  NBV_DEMAND(initialized_,
-             "PoseFilter::ParticleCommonModeMarginalLogLikelihoods on an uninitialised filter");
-  const Eigen::Isometry3d X_CW = X_WC.inverse();
-  std::vector<double> ll(particles_.size());
-  for (size_t i = 0; i < particles_.size(); ++i) {
-    ll[i] = measurement_model_.CommonModeMarginalLogLikelihood(
-        prepared, X_CW * particles_[i].ToIsometry(), common_variance_m2, with_detection);
-  }
-  return ll;
+  return EvaluateParticles("PoseFilter::ParticleCommonModeMarginalLogLikelihoods", X_WC,
+                           [&](const Eigen::Isometry3d& X_CO) {
+                             return measurement_model_.CommonModeMarginalLogLikelihood(
+                                 prepared, X_CO, common_variance_m2, with_detection);
+                           });
 }
 
 bool PoseFilter::CheckLostAndReinitialize(const Measurement& measurement,

@@ -187,6 +187,12 @@ class MultiModelTracker {
   void AdaptMotionNoise(double stamp_s, const Pose6& X_WO, const Vector6d& variance);
   // The filters' random-walk intensity: max(configured floor, the estimator's).
   void ApplyMotionNoise();
+  // The variance (m^2) of the frame's common translation error as the pose update and
+  // the lost check take it: pose_frame_position_sigma_m squared.
+  double PoseCommonVariance() const {
+    return options_.evidence.pose_frame_position_sigma_m *
+           options_.evidence.pose_frame_position_sigma_m;
+  }
   double last_kappa_ = 1.0;           // Eq. (12)'s
   double last_evidence_kappa_ = 1.0;  // the kappa in Eq. (10)'s tau
   double last_nu_ = 1.0;

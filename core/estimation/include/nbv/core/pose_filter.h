@@ -208,6 +208,11 @@ class PoseFilter {
                           std::mt19937_64& rng);
 
  private:
+  // likelihood(X_CO) of every particle with the camera at X_WC; aborts naming `caller` if
+  // uninitialised.
+  template <typename Likelihood>
+  std::vector<double> EvaluateParticles(const char* caller, const Eigen::Isometry3d& X_WC,
+                                        Likelihood&& likelihood) const;
   void Resample();
   bool CheckLostAndReinitialize(const Measurement& measurement,
                                 const std::vector<FeatureMatch>& matches,
