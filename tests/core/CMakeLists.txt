@@ -10,6 +10,7 @@ foreach(name pose6 pose_algebra model_belief view_table model_database name_valu
   nbv_add_test(NAME ${name}_test SOURCES ${name}_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 endforeach()
 nbv_add_test(NAME model_matcher_test SOURCES model_matcher_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
+nbv_add_test(NAME log_add_exp_sum_test SOURCES log_add_exp_sum_test.cc LIBS nbv::core LABELS unit)
 nbv_add_test(NAME measurement_model_test SOURCES measurement_model_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 nbv_add_test(NAME pose_filter_test SOURCES pose_filter_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 nbv_add_test(NAME expected_entropy_test SOURCES expected_entropy_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)

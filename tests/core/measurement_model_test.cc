@@ -1,6 +1,7 @@
 #include "nbv/core/measurement_model.h"
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -104,6 +105,61 @@ TEST(MeasurementModel, SymmetricOutliersMatchHandComputationAndMakeWrongMatchesF
   EXPECT_THROW(MeasurementModel(c.db.model(0), o), std::invalid_argument);
 }
 
+// A frame of 700 matches (more than one fold of LogAddExpSum's product), inliers and
+// outliers, both outlier models: the likelihood equals the sum of its terms computed one by
+// one, independently, in long double (the density of each mixture written out).
+TEST(MeasurementModel, ManyMatchesEqualTheTermByTermSum) {
+  ModelDatabase db;
+  const int model = db.AddModel("m", 1.0);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> position(-0.1, 0.1);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = 700;
+  for (int k = 0; k < n; ++k) {
+    db.AddFeature(model, Eigen::Vector3d(position(rng), position(rng), position(rng)),
+                  cv::Mat::zeros(1, 4, CV_32F));
+  }
+  Eigen::Isometry3d X_CO = Eigen::Isometry3d::Identity();
+  X_CO.translation() = Eigen::Vector3d(0.02, 0.01, 1.2);
+  Measurement m;
+  std::vector<FeatureMatch> matches;
+  for (int k = 0; k < n; ++k) {
+    StereoFeature f;
+    const double sd = k % 7 == 0 ? 0.2 : 0.003;  // every 7th an outlier
+    f.p_C = X_CO * db.model(0).points_O[k] +
+            sd * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    f.cov_C = Eigen::Vector3d(4e-6, 4e-6, 2.5e-5).asDiagonal();
+    m.features.push_back(f);
+    matches.push_back({k, k, 0.0f});
+  }
+  m.descriptors = cv::Mat::zeros(n, 4, CV_32F);
+  for (const bool symmetric : {false, true}) {
+    MeasurementModelOptions o;
+    o.symmetric_outliers = symmetric;
+    const MeasurementModel mm(db.model(0), o);
+    const PreparedMeasurement p = mm.Prepare(m, matches);
+    long double expected = 0.0L;
+    const long double s2 = o.model_point_sigma_m * o.model_point_sigma_m;
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d d = m.features[k].p_C - X_CO * db.model(0).points_O[k];
+      long double m2 = 0.0L, det = 1.0L;
+      for (int a = 0; a < 3; ++a) {
+        const long double var = m.features[k].cov_C(a, a) + s2;
+        m2 += d[a] * d[a] / var;
+        det *= 2.0L * static_cast<long double>(M_PI) * var;
+      }
+      const long double gauss = std::exp(-0.5L * m2) / std::sqrt(det);
+      // No view table: no detection terms, so both outlier models give the same mixture.
+      expected += std::log((1.0L - o.outlier_probability) * gauss +
+                           o.outlier_probability * o.clutter_density_per_m3);
+    }
+    EXPECT_NEAR(mm.LogLikelihood(p, X_CO), static_cast<double>(expected),
+                1e-12 * std::abs(static_cast<double>(expected)))
+        << "symmetric " << symmetric;
+    EXPECT_EQ(mm.LogLikelihoodPair(p, X_CO).with_detection, mm.LogLikelihood(p, X_CO));
+  }
+}
+
 // The one-pass pair is LogLikelihood of this model and of the same model without the
 // detection terms, exactly (the tracker's pose update and evidence must not change by
 // computing them together), for both outlier models and at poses in other view bins; the
@@ -176,7 +232,9 @@ TEST(MeasurementModel, CommonModeMarginalIsTheJointGaussianOfTheResiduals) {
            0.5 * 3 * n * std::log(2.0 * M_PI);
   };
   const double plain = mm.CommonModeMarginalLogLikelihood(prepared, X_CO, 0.0, false);
-  EXPECT_EQ(plain, mm.LogLikelihoodWithoutDetection(prepared, X_CO));
+  // The marginal sums its terms one by one (LogMatchTerm), the likelihood with one log a
+  // sum (LogAddExpSum): equal to rounding.
+  EXPECT_NEAR(plain, mm.LogLikelihoodWithoutDetection(prepared, X_CO), 1e-12 * std::abs(plain));
   for (const double sigma : {0.0005, 0.002, 0.01}) {
     const double v = sigma * sigma;
     Eigen::MatrixXd S = S0;

@@ -8,6 +8,7 @@
 
 #include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
+#include "nbv/core/log_add_exp_sum.h"
 
 namespace nbv {
 namespace {
@@ -114,6 +115,18 @@ double MeasurementModel::LogMatchTerm(double hit_bonus, double mahalanobis_sq,
                    log_outlier_);
 }
 
+void MeasurementModel::AddMatchTerm(LogAddExpSum* sum, double hit_bonus, double mahalanobis_sq,
+                                    double log_normalizer) const {
+  // LogMatchTerm's two branches, summed without a log per term.
+  const double inlier = log_inlier_ + log_normalizer - 0.5 * mahalanobis_sq;
+  if (options_.symmetric_outliers) {
+    sum->Add(inlier + hit_bonus, log_outlier_);
+  } else {
+    sum->AddConstant(hit_bonus);
+    sum->Add(inlier, log_outlier_);
+  }
+}
+
 int MeasurementModel::ViewBin(const Eigen::Isometry3d& X_CO) const {
   const ViewTable& table = model_->view_table;
   return table.empty() ? 0 : table.grid().BinOfRelativePose(X_CO);
@@ -136,33 +149,34 @@ void MeasurementModel::ForEachMatchedResidual(const PreparedMeasurement& prepare
 double MeasurementModel::LogLikelihood(const PreparedMeasurement& prepared,
                                        const Eigen::Isometry3d& X_CO) const {
   const int bin = ViewBin(X_CO);
-  double ll = log_miss_sum_[bin] + prepared.num_unmatched * log_unmatched_;
+  LogAddExpSum matched;
   ForEachMatchedResidual(prepared, X_CO, bin, [&](double bonus, double m2, double norm) {
-    ll += LogMatchTerm(bonus, m2, norm);
+    AddMatchTerm(&matched, bonus, m2, norm);
   });
-  return ll;
+  return log_miss_sum_[bin] + prepared.num_unmatched * log_unmatched_ + matched.value();
 }
 
 MeasurementModel::LikelihoodPair MeasurementModel::LogLikelihoodPair(
     const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_CO) const {
   const int bin = ViewBin(X_CO);
   const double unmatched = prepared.num_unmatched * log_unmatched_;
-  LikelihoodPair out{log_miss_sum_[bin] + unmatched, unmatched};
+  LogAddExpSum with_detection, without_detection;
   ForEachMatchedResidual(prepared, X_CO, bin, [&](double bonus, double m2, double norm) {
-    out.with_detection += LogMatchTerm(bonus, m2, norm);
-    out.without_detection += LogMatchTerm(0.0, m2, norm);
+    AddMatchTerm(&with_detection, bonus, m2, norm);
+    AddMatchTerm(&without_detection, 0.0, m2, norm);
   });
-  return out;
+  return {log_miss_sum_[bin] + unmatched + with_detection.value(),
+          unmatched + without_detection.value()};
 }
 
 double MeasurementModel::LogLikelihoodWithoutDetection(const PreparedMeasurement& prepared,
                                                        const Eigen::Isometry3d& X_CO) const {
   // The bin only selects hit bonuses, which are not used here.
-  double ll = prepared.num_unmatched * log_unmatched_;
+  LogAddExpSum matched;
   ForEachMatchedResidual(prepared, X_CO, 0, [&](double /*bonus*/, double m2, double norm) {
-    ll += LogMatchTerm(0.0, m2, norm);
+    AddMatchTerm(&matched, 0.0, m2, norm);
   });
-  return ll;
+  return prepared.num_unmatched * log_unmatched_ + matched.value();
 }
 
 double MeasurementModel::CommonModeMarginalLogLikelihood(const PreparedMeasurement& prepared,

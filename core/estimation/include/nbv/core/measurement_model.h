@@ -13,6 +13,8 @@
 
 namespace nbv {
 
+class LogAddExpSum;
+
 /// Parameters of p(D | X, M_i) (Eq. 2 with Gaussian xi, paper Sec. IV-A).
 struct MeasurementModelOptions {
   /// Isotropic standard deviation added to every measured point's covariance cov_C: the
@@ -145,6 +147,10 @@ class MeasurementModel {
   double log_clutter() const { return log_clutter_; }
 
  private:
+  // Adds LogMatchTerm(hit_bonus, mahalanobis_sq, log_normalizer) to `sum`: the likelihoods
+  // sum their terms this way (one exp a term, LogAddExpSum), LogMatchTerm is the reference.
+  void AddMatchTerm(LogAddExpSum* sum, double hit_bonus, double mahalanobis_sq,
+                    double log_normalizer) const;
   // The view bin of X_CO (0 without a view table).
   int ViewBin(const Eigen::Isometry3d& X_CO) const;
   // Calls visit(hit bonus of `bin`, squared Mahalanobis residual, log normaliser) for every
