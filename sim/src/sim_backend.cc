@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 
 #include <opencv2/core.hpp>
 
@@ -112,8 +113,7 @@ struct SimBackend::Impl {
     last = RenderNow(RenderRequest{options.render_ground_truth, options.render_ground_truth});
     StereoFrame frame;
     frame.stamp_s = world->time_s();
-    frame.left = noise.Apply(last.left);
-    frame.right = noise.Apply(last.right);
+    std::tie(frame.left, frame.right) = noise.ApplyToPair(last.left, last.right);
     return frame;
   }
 
@@ -235,8 +235,7 @@ class SimTrainingStage final : public TrainingStage {
     const RenderedStereo r = renderer_.Render(X_WC_, RenderRequest{false, false});
     StereoFrame frame;
     frame.stamp_s = static_cast<double>(frames_++) / options_.camera_rate_hz;
-    frame.left = noise_.Apply(r.left);
-    frame.right = noise_.Apply(r.right);
+    std::tie(frame.left, frame.right) = noise_.ApplyToPair(r.left, r.right);
     return frame;
   }
 

@@ -20,3 +20,5 @@ nbv_add_test(NAME model_set_structure_test SOURCES model_set_structure_test.cc
 target_include_directories(model_set_structure_test PRIVATE ${NBV_SOURCE_DIR}/sim/src)
 nbv_add_test(NAME mesh_data_test SOURCES mesh_data_test.cc LIBS nbv::sim LABELS unit)
 target_include_directories(mesh_data_test PRIVATE ${NBV_SOURCE_DIR}/sim/src)
+nbv_add_test(NAME pixel_noise_test SOURCES pixel_noise_test.cc LIBS nbv::sim LABELS unit)
+target_include_directories(pixel_noise_test PRIVATE ${NBV_SOURCE_DIR}/sim/src)

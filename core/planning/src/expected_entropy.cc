@@ -45,6 +45,8 @@ namespace nbv::internal {
 namespace {
 
 constexpr double kLn2 = 0.69314718055994530942;
+// 3 log(2 pi), the normaliser of a 3-D Gaussian.
+constexpr double kLog2Pi3 = 5.513631199228036;
 // A predicted point not yet computed (FastExpectedEntropy::PredictedPoint).
 constexpr double kNotComputed = std::numeric_limits<double>::infinity();
 
@@ -194,6 +196,12 @@ FastExpectedEntropy::FastExpectedEntropy(const MultiModelTracker& state,
   p_.resize(M);
   for (int j = 0; j < M; ++j) p_[j] = std::exp(log_p_[j]);
   initialized_.resize(M);
+  measurement_models_.resize(M);
+  points_O_.resize(M);
+  for (int j = 0; j < M; ++j) {
+    measurement_models_[j] = &state.filter(j).measurement_model();
+    points_O_[j] = &state.database().model(j).points_O;
+  }
   mean_.resize(M);
   var_position_.assign(M, 0.0);
   var_rotation_.assign(M, 0.0);
@@ -372,30 +380,32 @@ void FastExpectedEntropy::SumBaselines(Candidate* c) const {
 
 const Eigen::Vector3d& FastExpectedEntropy::PredictedPoint(Candidate* c, int j, int g) const {
   Eigen::Vector3d& p = c->mu[j][g];
-  if (p.x() == kNotComputed) p = c->X_CO[j] * state_->database().model(j).points_O[g];
+  if (p.x() == kNotComputed) p = c->X_CO[j] * (*points_O_[j])[g];
   return p;
 }
 
 FastExpectedEntropy::MatchInputs FastExpectedEntropy::MatchContributionInputs(
     Candidate* c, int j, int g, const Eigen::Vector3d& p, const Eigen::Vector3f& sigma) const {
-  const double inflate =
-      c->inflate0[j] + c->inflate_rot[j] * state_->database().model(j).points_O[g].squaredNorm();
+  const double inflate = c->inflate0[j] + c->inflate_rot[j] * (*points_O_[j])[g].squaredNorm();
   MatchInputs in;
-  in.hit_bonus = state_->filter(j).measurement_model().HitBonus(c->bin[j], g);
+  in.hit_bonus = measurement_models_[j]->HitBonus(c->bin[j], g);
   in.variance = sigma.cast<double>().cwiseAbs2() + Eigen::Vector3d::Constant(inflate);
   in.d = p - PredictedPoint(c, j, g);
   return in;
 }
 
 double FastExpectedEntropy::MatchContribution(const Candidate& c, const MatchInputs& in) const {
-  double m2 = 0.0, log_det = 0.0;
+  // One log of the determinant, not one per axis (three variances of a point in m^2, each
+  // at most kMaxSigmaM^2 plus the pose spread: their product is far from under- or
+  // overflow).
+  double m2 = 0.0, det = 1.0;
   for (int k = 0; k < 3; ++k) {
     m2 += in.d[k] * in.d[k] / in.variance[k];
-    log_det += std::log(in.variance[k]);
+    det *= in.variance[k];
   }
-  const double log_norm = -0.5 * (3.0 * std::log(2.0 * M_PI) + log_det);
+  const double log_norm = -0.5 * (kLog2Pi3 + std::log(det));
   // Every model shares the measurement options, so model 0's density serves all.
-  return state_->filter(0).measurement_model().LogMatchTerm(in.hit_bonus, m2, log_norm) - c.log_c;
+  return measurement_models_[0]->LogMatchTerm(in.hit_bonus, m2, log_norm) - c.log_c;
 }
 
 bool FastExpectedEntropy::IsInformative(Candidate* c, int identity,
@@ -463,7 +473,8 @@ void FastExpectedEntropy::ListInformativeEntries(int i, Candidate* c, SourceEntr
     list.bin = b;
     for (const ViewEntry& e : mi.view_table.Entries(b)) {
       const int identity = ids.identity[i][e.feature];
-      if (!IsInformative(c, identity, e.sigma_C)) continue;
+      const signed char known = c->informative[identity];  // IsInformative's cache, inline
+      if (known == 0 || (known < 0 && !IsInformative(c, identity, e.sigma_C))) continue;
       const Eigen::Vector3d p_i = PredictedPoint(c, i, e.feature);
       const double p = std::clamp(static_cast<double>(e.detect_probability), 0.0, 1.0);
       const std::uint64_t threshold =

@@ -79,7 +79,10 @@ class FastExpectedEntropy {
   NextBestViewPlannerOptions options_;
   std::vector<double> log_p_;
   std::vector<double> p_;
-  std::vector<bool> initialized_;
+  std::vector<char> initialized_;       // [model] (char, not a bit vector: read per entry)
+  // [model] the filter's measurement model and the model's points, looked up once.
+  std::vector<const MeasurementModel*> measurement_models_;
+  std::vector<const std::vector<Eigen::Vector3d>*> points_O_;
   std::vector<Pose6> mean_;             // [model]
   std::vector<double> var_position_;    // [model] isotropic position variance (m^2)
   std::vector<double> var_rotation_;    // [model] isotropic rotation-vector variance (rad^2)
