@@ -259,6 +259,44 @@ SyntheticMatches MatchesWithOutliers(const ModelEntry& model, const Eigen::Isome
 
 // The filter's RANSAC (rigid_alignment.cc) through InitializeFromMeasurement, which keeps
 // its hypothesis as particle 0.
+// The lost check allows the frame's common translation error (as the shared support's
+// does): a set off by 2.5 cm is lost against the points' own covariances, so the filter
+// re-initialises from RANSAC, but not when the caller allows a common error of 1 cm sd;
+// both counts are of the most probable particle (MostProbableParticleInliers).
+TEST(PoseFilter, LostCheckAllowsTheFramesCommonError) {
+  const World& w = GetWorld();
+  const Pose6 truth{0.0, 0.0, 0.0, 0.0, 0.0, 0.3};
+  std::mt19937_64 rng(11);
+  const Measurement m = w.world.Observe(0, truth.ToIsometry(), Camera(), 0, rng);
+  const std::vector<FeatureMatch> matches = w.matcher.MatchModel(m, 0);
+  Pose6 off = truth;
+  off.x += 0.025;
+  const double common = 0.01 * 0.01;
+  PoseFilterOptions o;
+  o.num_particles = 50;
+  for (const double v : {0.0, common}) {
+    PoseFilter f(w.db.model(0), o, MeasurementModelOptions{}, 3);
+    std::vector<double> weights(50, 1.0);
+    weights[7] = 2.0;  // the most probable particle: the one the check counts with
+    std::vector<Pose6> particles(50, truth);  // all but the most probable are right
+    particles[7] = off;
+    f.SetParticles(particles, weights);
+    const PreparedMeasurement prepared = f.measurement_model().Prepare(m, matches);
+    const int n = static_cast<int>(prepared.matched.size());
+    ASSERT_GE(n, 20);
+    const int top = f.MostProbableParticleInliers(prepared, Camera(), v);
+    if (v == 0.0) {
+      EXPECT_LT(top, o.lost_inlier_fraction * n) << "2.5 cm is lost against the own covariances";
+    } else {
+      EXPECT_GE(top, o.lost_inlier_fraction * n) << "but not with 1 cm of common error";
+    }
+    // All particles at the offset: the update keeps it most probable.
+    f.SetParticles(std::vector<Pose6>(50, off), std::vector<double>(50, 1.0));
+    f.Update(m, matches, Camera(), 1.0, 1.0, v);
+    EXPECT_EQ(f.num_reinitializations(), v == 0.0 ? 1 : 0) << "common variance " << v;
+  }
+}
+
 TEST(PoseFilter, InitialisationFindsThePoseAmongOutliers) {
   const World& w = GetWorld();
   const Pose6 truth{0.03, -0.02, 0.01, 0.1, -0.05, 2.5};

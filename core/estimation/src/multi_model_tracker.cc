@@ -89,7 +89,8 @@ double MultiModelTracker::Update(const Measurement& measurement,
   } else {
     for (int i = 0; i < num_models(); ++i) {
       filters_[i].Predict(dt);                                            // F1 line 3, Eq. (11)
-      log_likelihoods[i] = filters_[i].Update(measurement, matches[i], X_WC, kappa, tau);  // 4-5
+      log_likelihoods[i] = filters_[i].Update(measurement, matches[i], X_WC, kappa, tau,  // 4-5
+                                              PoseCommonVariance());
     }
   }
   for (int i = 0; i < num_models(); ++i) {
@@ -346,10 +347,7 @@ bool MultiModelTracker::SharedInitialize(const Measurement& measurement,
   const double common_variance = PoseCommonVariance();
   int top_inliers = 0;
   if (only_if_lost) {
-    const std::vector<double>& w = filters_[best].weights();
-    const size_t top = std::max_element(w.begin(), w.end()) - w.begin();
-    top_inliers = model.CountInliers(prepared, X_CW * filters_[best].particles()[top].ToIsometry(),
-                                     fo.inlier_chi2, common_variance);
+    top_inliers = filters_[best].MostProbableParticleInliers(prepared, X_WC, common_variance);
     if (top_inliers >= fo.lost_inlier_fraction * num_matched) return false;
   }
   PoseFilter probe = filters_[best];  // RANSAC on a copy: the filters stay as they are

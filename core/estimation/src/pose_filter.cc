@@ -126,7 +126,7 @@ void PoseFilter::Predict(double dt_s) {
 double PoseFilter::Update(const Measurement& measurement,
                           const std::vector<FeatureMatch>& matches,
                           const Eigen::Isometry3d& X_WC, double pose_exponent,
-                          double evidence_exponent) {
+                          double evidence_exponent, double lost_common_variance_m2) {
   for (double e : {pose_exponent, evidence_exponent}) {
     if (!(e > 0.0 && e <= 1.0)) {
       throw std::invalid_argument("PoseFilter::Update: exponent " + std::to_string(e) +
@@ -165,7 +165,7 @@ double PoseFilter::Update(const Measurement& measurement,
   double log_marginal = log_sum(tau);
   weights_ = TemperedWeights(log_prior, ll, kappa);
   if (options_.reinitialize_when_lost &&
-      CheckLostAndReinitialize(measurement, matches, prepared, X_WC)) {
+      CheckLostAndReinitialize(prepared, X_WC, lost_common_variance_m2)) {
     // Re-initialised: the evidence of this frame under the new (uniform) particle set.
     ll = ParticleLogLikelihoods(prepared, X_WC);
     log_prior.assign(n, -std::log(static_cast<double>(n)));
@@ -243,22 +243,29 @@ std::vector<double> PoseFilter::ParticleCommonModeMarginalLogLikelihoods(
                            });
 }
 
-bool PoseFilter::CheckLostAndReinitialize(const Measurement& measurement,
-                                          const std::vector<FeatureMatch>& matches,
-                                          const PreparedMeasurement& prepared,
-                                          const Eigen::Isometry3d& X_WC) {
+int PoseFilter::MostProbableParticleInliers(const PreparedMeasurement& prepared,
+                                            const Eigen::Isometry3d& X_WC,
+                                            double common_variance_m2) const {
+  NBV_DEMAND(initialized_, "PoseFilter::MostProbableParticleInliers on an uninitialised filter");
+  const size_t top = std::max_element(weights_.begin(), weights_.end()) - weights_.begin();
+  return measurement_model_.CountInliers(prepared, X_WC.inverse() * particles_[top].ToIsometry(),
+                                         options_.inlier_chi2, common_variance_m2);
+}
+
+bool PoseFilter::CheckLostAndReinitialize(const PreparedMeasurement& prepared,
+                                          const Eigen::Isometry3d& X_WC,
+                                          double common_variance_m2) {
+  // The same test as the shared support's (MultiModelTracker::SharedInitialize).
   const int num_matched = static_cast<int>(prepared.matched.size());
   if (num_matched < options_.min_hypothesis_inliers) return false;
-  const Eigen::Isometry3d X_CW = X_WC.inverse();
-  const int mean_inliers =
-      measurement_model_.CountInliers(prepared, X_CW * Mean().ToIsometry(), options_.inlier_chi2);
-  if (mean_inliers >= options_.lost_inlier_fraction * num_matched) return false;
+  const int top_inliers = MostProbableParticleInliers(prepared, X_WC, common_variance_m2);
+  if (top_inliers >= options_.lost_inlier_fraction * num_matched) return false;
   const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
                                          options_.ransac_iterations, options_.inlier_chi2, rng_);
-  if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers ||
-      hyp->num_inliers < 2 * mean_inliers) {
-    return false;
-  }
+  if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers) return false;
+  const int hypothesis_inliers = measurement_model_.CountInliers(
+      prepared, X_WC.inverse() * hyp->X_WO, options_.inlier_chi2, common_variance_m2);
+  if (hypothesis_inliers < 2 * top_inliers) return false;
   Initialize(Pose6::FromIsometry(hyp->X_WO), options_.init_spread);
   ++num_reinitializations_;
   return true;

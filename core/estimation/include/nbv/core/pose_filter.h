@@ -52,9 +52,10 @@ struct PoseFilterOptions {
   bool progressive_correction = true;
   double correction_ess_fraction = 0.1;  ///< in (0, 1]
   int max_correction_steps = 6;  ///< >= 1; the last step takes what is left of the exponent
-  /// Re-initialise from the measurement when the filter has lost the object: the weighted
-  /// mean pose explains fewer than lost_inlier_fraction of the matches while a RANSAC
-  /// hypothesis explains at least min_hypothesis_inliers and twice as many.
+  /// Re-initialise from the measurement when the filter has lost the object: its most
+  /// probable particle explains fewer than lost_inlier_fraction of the matches while a
+  /// RANSAC hypothesis explains at least min_hypothesis_inliers and twice as many, both
+  /// counted with the frame's common translation variance (MostProbableParticleInliers).
   bool reinitialize_when_lost = true;
   double lost_inlier_fraction = 0.3;  ///< in [0, 1]
   int min_hypothesis_inliers = 5;     ///< >= 3
@@ -121,9 +122,20 @@ class PoseFilter {
   /// Exponents in (0, 1] (EvidenceWeightOptions; 1 is Eq. 10 and 12 as written): the
   /// particle weights take p(D_k | X)^pose_exponent, the returned marginal likelihood is
   /// that of p(D_k | X)^evidence_exponent.
+  /// lost_common_variance_m2: the frame's common translation variance the lost check
+  /// allows (MultiModelTracker passes pose_frame_position_sigma_m^2; 0: each point's own
+  /// covariance only).
   double Update(const Measurement& measurement, const std::vector<FeatureMatch>& matches,
                 const Eigen::Isometry3d& X_WC, double pose_exponent = 1.0,
-                double evidence_exponent = 1.0);
+                double evidence_exponent = 1.0, double lost_common_variance_m2 = 0.0);
+  /// The lost check's count (reinitialize_when_lost): how many of `prepared`'s matches the
+  /// most probable particle explains (MeasurementModel::CountInliers with inlier_chi2 and
+  /// the common translation variance common_variance_m2), the camera at X_WC. The weighted
+  /// mean, tested against the points' own covariances (as before 2026-12-20), called
+  /// precise points lost whenever the mean was off by its own uncertainty or by the
+  /// frame's common error. Aborts if uninitialised.
+  int MostProbableParticleInliers(const PreparedMeasurement& prepared,
+                                  const Eigen::Isometry3d& X_WC, double common_variance_m2) const;
 
   /// log p(D_k | X_p, M_i) of every particle p with the camera at X_WC, leaving the filter
   /// unchanged (the shared-support tracker weighs one particle set under every model).
@@ -214,10 +226,8 @@ class PoseFilter {
   std::vector<double> EvaluateParticles(const char* caller, const Eigen::Isometry3d& X_WC,
                                         Likelihood&& likelihood) const;
   void Resample();
-  bool CheckLostAndReinitialize(const Measurement& measurement,
-                                const std::vector<FeatureMatch>& matches,
-                                const PreparedMeasurement& prepared,
-                                const Eigen::Isometry3d& X_WC);
+  bool CheckLostAndReinitialize(const PreparedMeasurement& prepared,
+                                const Eigen::Isometry3d& X_WC, double common_variance_m2);
   PoseFilterOptions options_;
   MeasurementModel measurement_model_;
   std::mt19937_64 rng_;
