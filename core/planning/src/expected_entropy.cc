@@ -410,9 +410,17 @@ double FastExpectedEntropy::MatchContribution(const Candidate& c, const MatchInp
 
 bool FastExpectedEntropy::IsInformative(Candidate* c, int identity,
                                         const Eigen::Vector3f& sigma) const {
-  // Decided at the probability-weighted consensus point (A5).
-  signed char& flag = c->informative[identity];
+  // Read for every entry of every list: the cached answer, decided on first use.
+  const signed char flag = c->informative[identity];
   if (flag >= 0) return flag == 1;
+  const bool result = DecideInformative(c, identity, sigma);
+  c->informative[identity] = result ? 1 : 0;
+  return result;
+}
+
+bool FastExpectedEntropy::DecideInformative(Candidate* c, int identity,
+                                            const Eigen::Vector3f& sigma) const {
+  // Decided at the probability-weighted consensus point (A5).
   // Owners are listed in model order; an identity is uninformative only when every
   // initialised model owns it exactly once and contributes the same.
   const auto& owners = identities_->owners[identity];
@@ -447,7 +455,6 @@ bool FastExpectedEntropy::IsInformative(Candidate* c, int identity,
       result = hi - lo > options_.fast_uninformative_tolerance_nats;
     }
   }
-  flag = result ? 1 : 0;
   return result;
 }
 
@@ -473,8 +480,7 @@ void FastExpectedEntropy::ListInformativeEntries(int i, Candidate* c, SourceEntr
     list.bin = b;
     for (const ViewEntry& e : mi.view_table.Entries(b)) {
       const int identity = ids.identity[i][e.feature];
-      const signed char known = c->informative[identity];  // IsInformative's cache, inline
-      if (known == 0 || (known < 0 && !IsInformative(c, identity, e.sigma_C))) continue;
+      if (!IsInformative(c, identity, e.sigma_C)) continue;
       const Eigen::Vector3d p_i = PredictedPoint(c, i, e.feature);
       const double p = std::clamp(static_cast<double>(e.detect_probability), 0.0, 1.0);
       const std::uint64_t threshold =

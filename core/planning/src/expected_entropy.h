@@ -65,8 +65,10 @@ class FastExpectedEntropy {
   MatchInputs MatchContributionInputs(Candidate* c, int j, int g, const Eigen::Vector3d& p_C,
                                       const Eigen::Vector3f& sigma) const;
   double MatchContribution(const Candidate& c, const MatchInputs& in) const;
-  /// Whether a feature identity changes the posterior (A5), cached in c.
+  /// Whether a feature identity changes the posterior (A5), cached in c: DecideInformative
+  /// on first use.
   bool IsInformative(Candidate* c, int identity, const Eigen::Vector3f& sigma) const;
+  bool DecideInformative(Candidate* c, int identity, const Eigen::Vector3f& sigma) const;
   /// D~'s informative entries at each pose sample of source model i (A4, A5).
   void ListInformativeEntries(int i, Candidate* c, SourceEntries* out) const;
   /// G / num_samples of F2 for one source (nats): the mean entropy of the posterior over
