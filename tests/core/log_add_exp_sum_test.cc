@@ -30,8 +30,10 @@ TEST(LogAddExpSum, EqualsTheTermByTermSum) {
       sum.Add(a, b);
       reference += TermByTerm(a, b);
     }
+    // Rounding of the running sums only (relative 1e-12): one factor left out or counted
+    // twice moves the sum by up to log 2.
     EXPECT_NEAR(sum.value(), static_cast<double>(reference),
-                1e-14 * n * (1.0 + std::abs(static_cast<double>(reference))))
+                1e-12 * (1.0 + std::abs(static_cast<double>(reference))))
         << n << " terms";
   }
 }
