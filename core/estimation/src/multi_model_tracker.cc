@@ -332,31 +332,29 @@ bool MultiModelTracker::SharedInitialize(const Measurement& measurement,
   for (int i = 1; i < num_models(); ++i) {
     if (matches[i].size() > matches[best].size()) best = i;
   }
-  const PoseFilterOptions& fo = options_.filter;
   const int num_matched = static_cast<int>(matches[best].size());
-  if (num_matched < fo.min_hypothesis_inliers) return false;
-  const MeasurementModel& model = filters_[best].measurement_model();
-  const PreparedMeasurement prepared = model.Prepare(measurement, matches[best]);
-  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  if (num_matched < options_.filter.min_hypothesis_inliers) return false;
+  const PreparedMeasurement prepared =
+      filters_[best].measurement_model().Prepare(measurement, matches[best]);
   // Lost: even the set's most probable particle, allowed the frame's common translation
   // error (EvidenceWeightOptions), explains fewer than lost_inlier_fraction of the matches,
-  // and a RANSAC hypothesis explains twice as many. (The weighted mean tested against the
-  // points' own covariances, as before 2026-12-20, called precise points lost whenever the
-  // mean was off by its own uncertainty or the common error: the synthetic world's moving
-  // object re-initialised in 64% of its frames, 5% now.)
+  // and a RANSAC hypothesis explains twice as many: PoseFilter's own check, on the model
+  // with the most matches. (The weighted mean tested against the points' own covariances,
+  // as before 2026-12-20, called precise points lost whenever the mean was off by its own
+  // uncertainty or the common error: the synthetic world's moving object re-initialised in
+  // 64% of its frames, 5% now.)
   const double common_variance = PoseCommonVariance();
   int top_inliers = 0;
-  if (only_if_lost) {
-    top_inliers = filters_[best].MostProbableParticleInliers(prepared, X_WC, common_variance);
-    if (top_inliers >= fo.lost_inlier_fraction * num_matched) return false;
+  if (only_if_lost && !filters_[best].LooksLost(prepared, X_WC, common_variance, &top_inliers)) {
+    return false;
   }
   PoseFilter probe = filters_[best];  // RANSAC on a copy: the filters stay as they are
-  if (!probe.InitializeFromMeasurement(measurement, matches[best], X_WC)) return false;
   if (only_if_lost) {
-    const int hypothesis_inliers =
-        model.CountInliers(prepared, X_CW * probe.particles()[0].ToIsometry(), fo.inlier_chi2,
-                           common_variance);
-    if (hypothesis_inliers < 2 * top_inliers) return false;
+    const auto X_WO = probe.BetterHypothesis(prepared, X_WC, common_variance, top_inliers);
+    if (!X_WO) return false;
+    probe.Initialize(Pose6::FromIsometry(*X_WO));
+  } else if (!probe.InitializeFromMeasurement(prepared, X_WC)) {
+    return false;
   }
   const std::vector<double> uniform(probe.particles().size(), 1.0);
   for (int i = 0; i < num_models(); ++i) filters_[i].SetParticles(probe.particles(), uniform);

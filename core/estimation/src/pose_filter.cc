@@ -65,7 +65,11 @@ void PoseFilter::Initialize(const Pose6& X_WO, const Vector6d& spread) {
 bool PoseFilter::InitializeFromMeasurement(const Measurement& measurement,
                                            const std::vector<FeatureMatch>& matches,
                                            const Eigen::Isometry3d& X_WC) {
-  const PreparedMeasurement prepared = measurement_model_.Prepare(measurement, matches);
+  return InitializeFromMeasurement(measurement_model_.Prepare(measurement, matches), X_WC);
+}
+
+bool PoseFilter::InitializeFromMeasurement(const PreparedMeasurement& prepared,
+                                           const Eigen::Isometry3d& X_WC) {
   const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
                                          options_.ransac_iterations, options_.inlier_chi2, rng_);
   if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers) return false;
@@ -142,14 +146,8 @@ double PoseFilter::Update(const Measurement& measurement,
   // A set (re-)initialised in this update takes Eq. (12) in one step: correcting in steps
   // would resample away the hypothesis it keeps as one particle (see MultiModelTracker).
   bool initialized_now = !initialized_;
-  if (!initialized_) {
-    const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
-                                           options_.ransac_iterations, options_.inlier_chi2,
-                                           rng_);
-    if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers) {
-      return tau * measurement_model_.ClutterOnlyLogLikelihood(prepared);
-    }
-    Initialize(Pose6::FromIsometry(hyp->X_WO), options_.init_spread);
+  if (!initialized_ && !InitializeFromMeasurement(prepared, X_WC)) {
+    return tau * measurement_model_.ClutterOnlyLogLikelihood(prepared);
   }
   const int n = static_cast<int>(particles_.size());
   // Eq. (12) with exponent kappa for the weights, Eq. (10) with tau for the marginal:
@@ -252,21 +250,35 @@ int PoseFilter::MostProbableParticleInliers(const PreparedMeasurement& prepared,
                                          options_.inlier_chi2, common_variance_m2);
 }
 
+bool PoseFilter::LooksLost(const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_WC,
+                           double common_variance_m2, int* top_inliers) const {
+  const int num_matched = static_cast<int>(prepared.matched.size());
+  if (num_matched < options_.min_hypothesis_inliers) return false;
+  *top_inliers = MostProbableParticleInliers(prepared, X_WC, common_variance_m2);
+  return *top_inliers < options_.lost_inlier_fraction * num_matched;
+}
+
+std::optional<Eigen::Isometry3d> PoseFilter::BetterHypothesis(const PreparedMeasurement& prepared,
+                                                              const Eigen::Isometry3d& X_WC,
+                                                              double common_variance_m2,
+                                                              int top_inliers) {
+  const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
+                                         options_.ransac_iterations, options_.inlier_chi2, rng_);
+  if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers) return std::nullopt;
+  const int hypothesis_inliers = measurement_model_.CountInliers(
+      prepared, X_WC.inverse() * hyp->X_WO, options_.inlier_chi2, common_variance_m2);
+  if (hypothesis_inliers < 2 * top_inliers) return std::nullopt;
+  return hyp->X_WO;
+}
+
 bool PoseFilter::CheckLostAndReinitialize(const PreparedMeasurement& prepared,
                                           const Eigen::Isometry3d& X_WC,
                                           double common_variance_m2) {
-  // The same test as the shared support's (MultiModelTracker::SharedInitialize).
-  const int num_matched = static_cast<int>(prepared.matched.size());
-  if (num_matched < options_.min_hypothesis_inliers) return false;
-  const int top_inliers = MostProbableParticleInliers(prepared, X_WC, common_variance_m2);
-  if (top_inliers >= options_.lost_inlier_fraction * num_matched) return false;
-  const auto hyp = internal::RansacAlign(measurement_model_, prepared, X_WC,
-                                         options_.ransac_iterations, options_.inlier_chi2, rng_);
-  if (!hyp || hyp->num_inliers < options_.min_hypothesis_inliers) return false;
-  const int hypothesis_inliers = measurement_model_.CountInliers(
-      prepared, X_WC.inverse() * hyp->X_WO, options_.inlier_chi2, common_variance_m2);
-  if (hypothesis_inliers < 2 * top_inliers) return false;
-  Initialize(Pose6::FromIsometry(hyp->X_WO), options_.init_spread);
+  int top_inliers = 0;
+  if (!LooksLost(prepared, X_WC, common_variance_m2, &top_inliers)) return false;
+  const auto X_WO = BetterHypothesis(prepared, X_WC, common_variance_m2, top_inliers);
+  if (!X_WO) return false;
+  Initialize(Pose6::FromIsometry(*X_WO), options_.init_spread);
   ++num_reinitializations_;
   return true;
 }

@@ -107,6 +107,9 @@ class PoseFilter {
   bool InitializeFromMeasurement(const Measurement& measurement,
                                  const std::vector<FeatureMatch>& matches,
                                  const Eigen::Isometry3d& X_WC);
+  /// The same from a measurement already prepared by this filter's measurement model.
+  bool InitializeFromMeasurement(const PreparedMeasurement& prepared,
+                                 const Eigen::Isometry3d& X_WC);
   bool initialized() const { return initialized_; }
 
   /// Dynamic prediction, Eq. (11): random walk over dt_s seconds (>= 0).
@@ -136,6 +139,21 @@ class PoseFilter {
   /// frame's common error. Aborts if uninitialised.
   int MostProbableParticleInliers(const PreparedMeasurement& prepared,
                                   const Eigen::Isometry3d& X_WC, double common_variance_m2) const;
+  /// The lost check of reinitialize_when_lost, in two steps, the one place it is written
+  /// (this filter's Update and MultiModelTracker's shared support both call them).
+  /// LooksLost: `prepared` has at least min_hypothesis_inliers matches and the most
+  /// probable particle explains fewer than lost_inlier_fraction of them
+  /// (MostProbableParticleInliers, whose count goes to *top_inliers). Aborts if
+  /// uninitialised.
+  bool LooksLost(const PreparedMeasurement& prepared, const Eigen::Isometry3d& X_WC,
+                 double common_variance_m2, int* top_inliers) const;
+  /// BetterHypothesis: a RANSAC hypothesis X_WO (drawn from this filter's engine) with at
+  /// least min_hypothesis_inliers inliers that explains at least twice `top_inliers` of
+  /// `prepared`'s matches, counted as MostProbableParticleInliers counts; empty otherwise.
+  /// The particles are unchanged.
+  std::optional<Eigen::Isometry3d> BetterHypothesis(const PreparedMeasurement& prepared,
+                                                    const Eigen::Isometry3d& X_WC,
+                                                    double common_variance_m2, int top_inliers);
 
   /// log p(D_k | X_p, M_i) of every particle p with the camera at X_WC, leaving the filter
   /// unchanged (the shared-support tracker weighs one particle set under every model).
