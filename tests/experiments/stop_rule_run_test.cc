@@ -1,6 +1,7 @@
 // Integration: short paper_box4 runs in-process (real Bullet world, OSMesa rendering, SIFT,
 // the trained database). Timing the stages must change no record, and the stopping rule
 // must end a run as the prefix of the unstopped run, with the same identification.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -87,6 +88,29 @@ TEST_F(StopRuleRun, TheProfileTimesEveryStage) {
   EXPECT_LE(t.Find("camera")->calls, s.frames + 1);
   ASSERT_NE(t.Find("decisions"), nullptr);
   EXPECT_EQ(t.Find("decisions")->calls, s.decisions);
+  // The decisions that evaluated E[H+] for some candidate (a finite gain in decisions.csv)
+  // are timed again as a part: the first, at H = 2 bits, evaluates all 36.
+  std::istringstream rows(ReadFile(fs::path(full_->out_dir) / "decisions.csv"));
+  std::string line;
+  std::getline(rows, line);
+  ASSERT_EQ(line.rfind("decision,frame,t,planner,ring_angle,entropy_bits,candidate,target_angle,"
+                       "camera_x,camera_y,camera_z,gain_bits,chosen", 0), 0u) << line;
+  std::vector<char> evaluated(s.decisions, 0);
+  while (std::getline(rows, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cell(line);
+    for (std::string c; std::getline(cell, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 13u) << line;
+    const int d = std::stoi(cells[0]);
+    ASSERT_GE(d, 0);
+    ASSERT_LT(d, s.decisions);
+    if (cells[11] != "nan") evaluated[d] = 1;
+  }
+  const long long num_evaluated = std::count(evaluated.begin(), evaluated.end(), 1);
+  ASSERT_GE(num_evaluated, 1);
+  ASSERT_NE(t.Find("decisions/expected_entropy"), nullptr);
+  EXPECT_EQ(t.Find("decisions/expected_entropy")->calls, num_evaluated);
+  EXPECT_GE(t.Find("decisions")->total, t.Find("decisions/expected_entropy")->total);
   ASSERT_NE(t.Find("setup"), nullptr);
   ASSERT_NE(t.Find("records"), nullptr);
   EXPECT_LE(t.TopLevelTotalS(), s.profile->wall_s);

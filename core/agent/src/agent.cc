@@ -172,10 +172,20 @@ bool Agent::Step(AgentObserver* observer) {
   }
   if (idle_frames_++ < options_.settle_frames && decisions_ > 0) return true;
 
-  const Decision decision = [&] {
-    const ScopedStageTimer timer(times, "decisions");
-    return planner_.Decide(tracker_, odometry);
-  }();
+  const StageTimes::Clock::time_point decision_start =
+      times != nullptr ? StageTimes::Clock::now() : StageTimes::Clock::time_point{};
+  const Decision decision = planner_.Decide(tracker_, odometry);
+  if (times != nullptr) {
+    const StageTimes::Clock::duration elapsed = StageTimes::Clock::now() - decision_start;
+    times->Add("decisions", elapsed);
+    // A decision that evaluated F2 for no candidate (every one unwinnable once H_k = 0, or
+    // a baseline's pick) takes next to nothing; their mean would hide what a decision
+    // with F2 costs, so those are timed again as a part of their own.
+    if (std::any_of(decision.expected_entropy_bits.begin(), decision.expected_entropy_bits.end(),
+                    [](double h) { return std::isfinite(h); })) {
+      times->Add("decisions/expected_entropy", elapsed);
+    }
+  }
   DecisionRecord d;
   d.decision = decisions_;
   d.frame = record.frame;

@@ -27,7 +27,8 @@ struct AgentOptions {
   /// Not owned; when set, Step() adds the wall time of each stage to it: "camera" (Grab),
   /// "perception" (D_k: "perception/detection", "perception/stereo_matching", then
   /// "perception/database_matching"), "f1" (the filters and probabilities), "frame_record"
-  /// (the record's estimates) and "decisions" (the planner). Results are the same with or
+  /// (the record's estimates) and "decisions" (the planner; those that evaluated Eq. 19's
+  /// E[H+] for at least one candidate also as "decisions/expected_entropy"). Results are the same with or
   /// without it; the observer's own time is the observer's to measure.
   StageTimes* stage_times = nullptr;
   /// Detect only where the belief predicts the object (DetectionRegionOptions). A repeated
