@@ -369,6 +369,7 @@ RunOutcome RunExperiment(const ExperimentConfig& config, const RunOptions& optio
                                 recorder.decisions(), config.planner.identify_threshold);
   }
   outcome.summary.planner = planner->name();
+  outcome.summary.reinitializations = agent.tracker().num_reinitializations();
   outcome.summary.seed = config.seed;
   outcome.summary.interrupted = end == RunEnd::kInterrupted;
   outcome.summary.ended_by = ToString(end);

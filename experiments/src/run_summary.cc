@@ -265,6 +265,7 @@ std::string ToJson(const RunSummary& s) {
      << "  \"min_true_ess_fraction\": " << Optional(s.min_true_ess_fraction) << ",\n"
      << "  \"min_true_distinct_particles\": " << Optional(s.min_true_distinct_particles)
      << ",\n"
+     << "  \"reinitializations\": " << s.reinitializations << ",\n"
      << "  \"simulated_duration_s\": " << Number(s.simulated_duration_s) << ",\n"
      << "  \"wall_time_s\": " << Number(s.wall_time_s) << ",\n"
      << "  \"real_time_factor\": "

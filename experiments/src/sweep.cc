@@ -281,7 +281,7 @@ std::string WriteSweepSummary(const std::string& out_dir) {
       "first_identified_model", "first_identified_s", "first_identification_correct",
       "max_wrong_probability", "wrong_confident_s", "pose_nees_mean", "pose_nees_frames",
       "pose_nees_band_low", "pose_nees_band_high", "min_true_ess", "min_true_ess_fraction",
-      "min_true_distinct_particles", "ended_by", "held_model"};
+      "min_true_distinct_particles", "reinitializations", "ended_by", "held_model"};
   {
     std::ofstream csv(fs::path(out_dir) / "summary.csv");
     for (size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i];

@@ -59,6 +59,36 @@ TEST(MultiModelTracker, EveryModelHasAPoseEstimateAndProbabilityEachFrame) {
   EXPECT_DOUBLE_EQ(t.last_stamp_s(), 0.9);
 }
 
+// A kidnapped object is lost and found again, with or without shared support, and the
+// tracker counts it: the shared support's re-initialisations, or the sum of the models'
+// own filters' (each filter runs PoseFilter's check on its own matches).
+TEST(MultiModelTracker, CountsTheReinitialisationsAfterAKidnap) {
+  const World& w = GetWorld();
+  for (const bool shared : {true, false}) {
+    MultiModelTrackerOptions o = Options();
+    o.shared_support = shared;
+    o.pose_negative_information = !shared;  // what independent filters need
+    MultiModelTracker t(w.db, o);
+    Pose6 truth{0.03, -0.02, 0.0, 0.0, 0.0, -0.4};
+    std::mt19937_64 rng(4);
+    for (int k = 0; k < 16; ++k) {
+      if (k == 10) {
+        EXPECT_EQ(t.num_reinitializations(), 0) << "shared " << shared << ": tracked";
+        truth = Pose6{0.25, 0.2, 0.0, 0.0, 0.0, 0.5};  // moved 0.3 m and turned 0.9 rad
+      }
+      const Eigen::Isometry3d X_WC = RingBasePose(0.35 + 0.05 * k, 1.0) * DefaultRingCameraMount();
+      t.Update(w.world.Observe(2, truth.ToIsometry(), X_WC, 0.2 * k, rng), X_WC);
+    }
+    EXPECT_GE(t.num_reinitializations(), 1) << "shared " << shared;
+    int per_filter = 0;
+    for (int i = 0; i < t.num_models(); ++i) per_filter += t.filter(i).num_reinitializations();
+    EXPECT_EQ(t.num_reinitializations(), shared ? t.num_shared_reinitializations() : per_filter)
+        << "shared " << shared;
+    EXPECT_LT(PoseMinus(t.Estimate(2).mean_X_WO, truth).head<3>().norm(), 0.03)
+        << "shared " << shared << ": found again";
+  }
+}
+
 // Eq. (12)'s exponent kappa comes from pose_frame_position_sigma_m and the kappa in Eq.
 // (10)'s tau from frame_position_sigma_m: a tracker whose pose sigma is half its evidence
 // sigma gets a larger pose exponent, at most 4 times (sigma^-2) the evidence's (less as the

@@ -100,6 +100,8 @@ TEST(PaperBox4, ShippedTrialIdentifiesTheTrueModel) {
   EXPECT_LT(std::stod(JsonValue(summary, "pose_nees_mean")),
             3.0 * std::stod(JsonValue(summary, "pose_nees_band_high"))) << summary;
   EXPECT_GT(std::stoi(JsonValue(summary, "min_true_distinct_particles")), 10) << summary;
+  // Tracked from the first match to the end without losing the object.
+  EXPECT_EQ(JsonValue(summary, "reinitializations"), "0") << summary;
 }
 
 TEST(PaperBox4, SameSeedReproducesTheRunExactly) {

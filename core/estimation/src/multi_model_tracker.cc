@@ -324,6 +324,13 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   return log_l;
 }
 
+int MultiModelTracker::num_reinitializations() const {
+  if (options_.shared_support) return num_shared_reinitializations_;
+  int n = 0;
+  for (const PoseFilter& f : filters_) n += f.num_reinitializations();
+  return n;
+}
+
 bool MultiModelTracker::SharedInitialize(const Measurement& measurement,
                                          const std::vector<std::vector<FeatureMatch>>& matches,
                                          const Eigen::Isometry3d& X_WC, bool only_if_lost) {

@@ -72,6 +72,10 @@ struct RunSummary {
   /// Smallest number of different poses in that set over its tracked frames (1: all
   /// particles are one, the collapse that resampling hides from the ESS).
   std::optional<int> min_true_distinct_particles;
+  /// Times the tracker lost the object and re-initialised its pose belief from a RANSAC
+  /// hypothesis (MultiModelTracker::num_reinitializations); set by the run, not by
+  /// Summarize (the records do not hold it).
+  int reinitializations = 0;
   double simulated_duration_s = 0.0;
   double wall_time_s = 0.0;
   int frames = 0;

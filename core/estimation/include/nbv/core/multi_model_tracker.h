@@ -146,6 +146,10 @@ class MultiModelTracker {
   const MultiModelTrackerOptions& options() const { return options_; }
   /// Times the shared particle set was re-initialised after losing the object.
   int num_shared_reinitializations() const { return num_shared_reinitializations_; }
+  /// Times the pose belief was re-initialised after losing the object (the lost check of
+  /// PoseFilterOptions::reinitialize_when_lost): num_shared_reinitializations() with
+  /// shared support, else the sum of the models' PoseFilter::num_reinitializations().
+  int num_reinitializations() const;
   /// Time of the last update (s); negative before the first.
   double last_stamp_s() const { return last_stamp_s_; }
   /// The last frame's evidence exponent tau_k = kappa_k * nu_k and its two factors.
