@@ -182,16 +182,18 @@ BENCHMARK(BM_CalcCurrentEntropy)->Unit(benchmark::kMillisecond);
 // view table's detection terms, both likelihoods in one pass over the matches
 // (MeasurementModel::LogLikelihoodPair); 1: with them (pose_negative_information, one
 // likelihood); 2: pose_common_mode_marginal (the pose likelihood with the common error
-// marginalised, a second pass over the residuals).
+// marginalised, a second pass over the residuals); 3: the defaults with every model's terms
+// evaluated on their own (share_identical_terms false, the reference of the shared terms).
 void BM_TrackerUpdate(benchmark::State& state) {
   const World& w = GetWorld(4);
   MultiModelTrackerOptions to;
   to.pose_negative_information = state.range(0) == 1;
   to.pose_common_mode_marginal = state.range(0) == 2;
+  to.share_identical_terms = state.range(0) != 3;
   MultiModelTracker tracker(w.db, to);
   RunTrackerUpdates(state, tracker, FramesAtStart(w));
 }
-BENCHMARK(BM_TrackerUpdate)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackerUpdate)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 // One PoseFilter: predict + update with precomputed matches (500 particles).
 void BM_PoseFilterUpdate(benchmark::State& state) {

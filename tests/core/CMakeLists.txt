@@ -21,4 +21,5 @@ nbv_add_test(NAME ring_follower_test SOURCES ring_follower_test.cc LIBS nbv::cor
 nbv_add_test(NAME progressive_correction_test SOURCES progressive_correction_test.cc LIBS nbv::core LABELS unit)
 nbv_add_test(NAME evidence_weight_test SOURCES evidence_weight_test.cc LIBS nbv::core nbv::core_testing LABELS unit)
 nbv_add_test(NAME motion_noise_estimator_test SOURCES motion_noise_estimator_test.cc LIBS nbv::core nbv::core_testing LABELS unit)
+nbv_add_test(NAME shared_term_likelihoods_test SOURCES shared_term_likelihoods_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 nbv_add_test(NAME filter_consistency_test SOURCES filter_consistency_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)

@@ -92,6 +92,7 @@ PreparedMeasurement MeasurementModel::Prepare(const Measurement& measurement,
     PreparedMeasurement::Term t;
     t.p_C = f.p_C;
     t.model_feature = m.model_feature;
+    t.measured = m.measured;
     t.information = llt.solve(Eigen::Matrix3d::Identity());
     const Eigen::Matrix3d L = llt.matrixL();
     const double log_det = 2.0 * (std::log(L(0, 0)) + std::log(L(1, 1)) + std::log(L(2, 2)));

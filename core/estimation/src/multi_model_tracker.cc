@@ -1,16 +1,16 @@
 #include "nbv/core/multi_model_tracker.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
 #include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
 #include "nbv/core/progressive_correction.h"
-
-#include <limits>
-
-#include <algorithm>
-
-#include <cmath>
-#include <sstream>
-#include <stdexcept>
+#include "nbv/core/shared_term_likelihoods.h"
 
 namespace nbv {
 
@@ -55,6 +55,11 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
           "shared_support = true; without shared support set pose_negative_information = true");
     }
     split_pose_likelihood_ = true;
+  }
+  if (options_.shared_support && options_.share_identical_terms) {
+    std::vector<const MeasurementModel*> models;
+    for (const PoseFilter& f : filters_) models.push_back(&f.measurement_model());
+    term_classes_ = SharedTermLikelihoods::TermClasses(models, database.feature_identities());
   }
   // The filters predict with the estimator's prior until the tracked motion replaces it.
   ApplyMotionNoise();
@@ -254,7 +259,22 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   const bool marginal = options_.pose_common_mode_marginal;
   const double common_variance = PoseCommonVariance();
   if (marginal) kappa = 1.0;
+  // share_identical_terms: the terms several models share are evaluated once for all.
+  std::optional<SharedTermLikelihoods> shared_terms;
+  if (!term_classes_.empty() && !marginal) {
+    std::vector<const MeasurementModel*> models;
+    for (const PoseFilter& f : filters_) models.push_back(&f.measurement_model());
+    shared_terms.emplace(models, term_classes_, prepared);
+  }
   auto evaluate = [&](bool evidence_too) {
+    if (shared_terms) {
+      if (!split) {
+        shared_terms->Evaluate(filters_[0].particles(), X_WC, &ll, nullptr);
+      } else {
+        shared_terms->Evaluate(filters_[0].particles(), X_WC, evidence_too ? &ll_full : nullptr, &ll);
+      }
+      return;
+    }
     for (int i = 0; i < n_models; ++i) {
       if (marginal) {
         if (evidence_too) {

@@ -99,6 +99,7 @@ struct PlannerConfig {
     a->Visit(MakeNameValue("negative_information", &m.negative_information));
     a->Visit(MakeNameValue("pose_negative_information", &tracker.pose_negative_information));
     a->Visit(MakeNameValue("pose_common_mode_marginal", &tracker.pose_common_mode_marginal));
+    a->Visit(MakeNameValue("share_identical_terms", &tracker.share_identical_terms));
     ModelMatcherOptions& mm = tracker.matcher;
     a->Visit(MakeNameValue("matcher", &mm.method), ModelMatcherOptions::MethodNames());
     VisitWithRangeOf(a, "matcher_checks", mm, mm.max_checks);

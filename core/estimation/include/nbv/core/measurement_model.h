@@ -67,6 +67,7 @@ struct PreparedMeasurement {
   struct Term {
     Eigen::Vector3d p_C = Eigen::Vector3d::Zero();  ///< measured point (m)
     int model_feature = 0;
+    int measured = -1;  ///< index of the measured feature (Measurement::features)
     Eigen::Matrix3d information = Eigen::Matrix3d::Identity();  ///< (cov_C + s^2 I)^-1
     double log_normalizer = 0.0;  ///< -0.5 log det(2 pi (cov_C + s^2 I))
   };
@@ -146,13 +147,14 @@ class MeasurementModel {
   const MeasurementModelOptions& options() const { return options_; }
   double log_clutter() const { return log_clutter_; }
 
- private:
-  // Adds LogMatchTerm(hit_bonus, mahalanobis_sq, log_normalizer) to `sum`: the likelihoods
-  // sum their terms this way (one exp a term, LogAddExpSum), LogMatchTerm is the reference.
+  /// Adds LogMatchTerm(hit_bonus, mahalanobis_sq, log_normalizer) to `sum`: the likelihoods
+  /// sum their terms this way (one exp a term, LogAddExpSum), LogMatchTerm is the reference.
   void AddMatchTerm(LogAddExpSum* sum, double hit_bonus, double mahalanobis_sq,
                     double log_normalizer) const;
-  // The view bin of X_CO (0 without a view table).
+  /// The view bin of X_CO (0 without a view table).
   int ViewBin(const Eigen::Isometry3d& X_CO) const;
+
+ private:
   // Calls visit(hit bonus of `bin`, squared Mahalanobis residual, log normaliser) for every
   // matched term at X_CO, in order.
   template <typename Visit>

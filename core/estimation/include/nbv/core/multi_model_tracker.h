@@ -77,8 +77,20 @@ struct MultiModelTrackerOptions {
   /// 7.7 -> 3.3 mrad RMS), but on the synthetic world, whose errors are exactly this
   /// model's, the particle filter is then overconfident (filter_consistency_test's static
   /// and moving object: NEES 12 and 18 against a band of 5.1-7.0; 7.9 and 8.3 with 3000
-  /// particles), where with kappa it is cautious; so it is not the default.
+  /// particles), where with kappa it is cautious; so it is not the default. Where the
+  /// excess is (2026-12-21, 192 samples each): per axis its error is 0.8-1.2 of the sd it
+  /// reports at rest, but along the reported covariance's smallest eigen-direction (80% the
+  /// world's z) the mean squared error is 5-7 times the eigenvalue (5.3 with 600
+  /// particles); neither shrinking the resampling kernel's covariance (OAS), three times
+  /// min_step_sigma, 20 correction steps at an ESS fraction of 0.3, resampling every frame,
+  /// nor z's floor raised to x's brought it near 1 (3.6-6.3 at rest).
   bool pose_common_mode_marginal = false;
+  /// Shared support: a matched term that several models share (the same measured feature
+  /// on a shared face, SharedTermLikelihoods) is evaluated once per particle and added to
+  /// each of them, instead of once per model. The same likelihoods up to the order of
+  /// summation (1e-12 relative, tested); false: every model's terms on their own
+  /// (PoseFilter::ParticleLogLikelihoods), the reference.
+  bool share_identical_terms = true;
 
   /// The fields, the parts' own, and their ranges (name_value.h).
   template <typename Archive>
@@ -96,6 +108,7 @@ struct MultiModelTrackerOptions {
     a->Visit(NBV_NVP(identity_matching));
     a->Visit(NBV_NVP(pose_negative_information));
     a->Visit(NBV_NVP(pose_common_mode_marginal));
+    a->Visit(NBV_NVP(share_identical_terms));
   }
 
   /// Throws std::invalid_argument naming the field and value outside the Bounds
@@ -177,6 +190,9 @@ class MultiModelTracker {
   // !options_.pose_negative_information (and the measurement model has detection terms):
   // the shared support's pose update weighs with each model's likelihood without them.
   bool split_pose_likelihood_ = false;
+  // SharedTermLikelihoods::TermClasses of the filters' models (share_identical_terms with
+  // shared support; empty otherwise).
+  std::vector<std::vector<int>> term_classes_;
   std::vector<double> last_log_likelihoods_;
   std::vector<int> last_num_matches_;
   std::vector<double> last_ess_;
