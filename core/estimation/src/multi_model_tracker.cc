@@ -57,9 +57,8 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
     split_pose_likelihood_ = true;
   }
   if (options_.shared_support && options_.share_identical_terms) {
-    std::vector<const MeasurementModel*> models;
-    for (const PoseFilter& f : filters_) models.push_back(&f.measurement_model());
-    term_classes_ = SharedTermLikelihoods::TermClasses(models, database.feature_identities());
+    term_classes_ =
+        SharedTermLikelihoods::TermClasses(MeasurementModels(), database.feature_identities());
   }
   // The filters predict with the estimator's prior until the tracked motion replaces it.
   ApplyMotionNoise();
@@ -262,9 +261,7 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   // share_identical_terms: the terms several models share are evaluated once for all.
   std::optional<SharedTermLikelihoods> shared_terms;
   if (!term_classes_.empty() && !marginal) {
-    std::vector<const MeasurementModel*> models;
-    for (const PoseFilter& f : filters_) models.push_back(&f.measurement_model());
-    shared_terms.emplace(models, term_classes_, prepared);
+    shared_terms.emplace(MeasurementModels(), term_classes_, prepared);
   }
   auto evaluate = [&](bool evidence_too) {
     if (shared_terms) {
@@ -342,6 +339,12 @@ std::vector<double> MultiModelTracker::SharedUpdate(
         evaluate(/*evidence_too=*/false);
       });
   return log_l;
+}
+
+std::vector<const MeasurementModel*> MultiModelTracker::MeasurementModels() const {
+  std::vector<const MeasurementModel*> models;
+  for (const PoseFilter& f : filters_) models.push_back(&f.measurement_model());
+  return models;
 }
 
 int MultiModelTracker::num_reinitializations() const {

@@ -193,6 +193,8 @@ class MultiModelTracker {
   // SharedTermLikelihoods::TermClasses of the filters' models (share_identical_terms with
   // shared support; empty otherwise).
   std::vector<std::vector<int>> term_classes_;
+  // The filters' measurement models, in model order.
+  std::vector<const MeasurementModel*> MeasurementModels() const;
   std::vector<double> last_log_likelihoods_;
   std::vector<int> last_num_matches_;
   std::vector<double> last_ess_;
