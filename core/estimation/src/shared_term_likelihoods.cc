@@ -14,12 +14,18 @@ const ViewTableGrid* GridOf(const MeasurementModel& m) {
   return m.model().view_table.empty() ? nullptr : &m.model().view_table.grid();
 }
 
+// Both models have a view table on the same grid.
+bool SameGrid(const MeasurementModel& a, const MeasurementModel& b) {
+  const ViewTableGrid* ga = GridOf(a);
+  const ViewTableGrid* gb = GridOf(b);
+  return ga != nullptr && gb != nullptr && *ga == *gb;
+}
+
 // Whether models a and b score a term alike: the same view grid (or none) and the same
 // measurement scalars (the tracker builds every model from one MeasurementModelOptions).
 bool SameScoring(const MeasurementModel& a, const MeasurementModel& b) {
-  const ViewTableGrid* ga = GridOf(a);
-  const ViewTableGrid* gb = GridOf(b);
-  if ((ga == nullptr) != (gb == nullptr) || (ga != nullptr && !(*ga == *gb))) return false;
+  const bool no_tables = GridOf(a) == nullptr && GridOf(b) == nullptr;
+  if (!no_tables && !SameGrid(a, b)) return false;
   return a.log_clutter() == b.log_clutter() && a.log_unmatched() == b.log_unmatched() &&
          a.options().symmetric_outliers == b.options().symmetric_outliers &&
          a.options().outlier_probability == b.options().outlier_probability &&
@@ -81,11 +87,7 @@ SharedTermLikelihoods::SharedTermLikelihoods(const std::vector<const Measurement
     : models_(models) {
   const int n_models = static_cast<int>(models.size());
   bin_of_first_.assign(n_models, 0);
-  for (int i = 1; i < n_models; ++i) {
-    const ViewTableGrid* g = GridOf(*models[i]);
-    const ViewTableGrid* g0 = GridOf(*models[0]);
-    bin_of_first_[i] = g != nullptr && g0 != nullptr && *g == *g0;
-  }
+  for (int i = 1; i < n_models; ++i) bin_of_first_[i] = SameGrid(*models[i], *models[0]);
   NBV_DEMAND(static_cast<int>(prepared.size()) == n_models &&
                  static_cast<int>(classes.size()) == n_models,
              "SharedTermLikelihoods: one prepared measurement and class list per model");
@@ -109,9 +111,9 @@ SharedTermLikelihoods::SharedTermLikelihoods(const std::vector<const Measurement
   std::map<std::vector<int>, int> set_of;
   sets_of_model_.resize(n_models);
   for (size_t k = 0; k < terms_.size(); ++k) {
-    const auto [it, inserted] = set_of.emplace(owners[k], static_cast<int>(owner_sets_.size()));
+    const auto [it, inserted] = set_of.emplace(owners[k], num_owner_sets_);
     if (inserted) {
-      owner_sets_.push_back(owners[k]);
+      ++num_owner_sets_;
       for (int i : owners[k]) sets_of_model_[i].push_back(it->second);
     }
     terms_[k].owner_set = it->second;
@@ -130,7 +132,7 @@ void SharedTermLikelihoods::Evaluate(const std::vector<Pose6>& particles,
     for (auto& v : *out) v.resize(n);
   }
   const Eigen::Isometry3d X_CW = X_WC.inverse();
-  std::vector<LogAddExpSum> with(owner_sets_.size()), without(owner_sets_.size());
+  std::vector<LogAddExpSum> with(num_owner_sets_), without(num_owner_sets_);
   std::vector<int> bin(n_models);
   for (size_t p = 0; p < n; ++p) {
     const Eigen::Isometry3d X_CO = X_CW * particles[p].ToIsometry();

@@ -60,7 +60,7 @@ class SharedTermLikelihoods {
   };
   std::vector<const MeasurementModel*> models_;
   std::vector<Term> terms_;
-  std::vector<std::vector<int>> owner_sets_;    // [set] its models, ascending
+  int num_owner_sets_ = 0;                       // distinct sets of models sharing a term
   std::vector<std::vector<int>> sets_of_model_;  // [model] the sets it belongs to
   std::vector<int> num_unmatched_;               // [model]
   std::vector<char> bin_of_first_;               // [model] its grid is model 0's
