@@ -11,12 +11,8 @@ namespace nbv::sim::tools {
 /// writes the same bytes everywhere.
 class AssetRng {
  public:
-  explicit AssetRng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t Next() {
-    const std::uint64_t z = nbv::internal::SplitMix64(state_);
-    state_ += 0x9E3779B97F4A7C15ull;
-    return z;
-  }
+  explicit AssetRng(std::uint64_t seed) : engine_(seed) {}
+  std::uint64_t Next() { return engine_(); }
   int Int(int lo, int hi) {  // [lo, hi]
     return lo + static_cast<int>(Next() % static_cast<std::uint64_t>(hi - lo + 1));
   }
@@ -25,7 +21,7 @@ class AssetRng {
   }
 
  private:
-  std::uint64_t state_;
+  nbv::internal::SplitMix64Engine engine_;
 };
 
 }  // namespace nbv::sim::tools

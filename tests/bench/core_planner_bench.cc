@@ -8,6 +8,7 @@
 #include <random>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/core/utility.hpp>
 
 #include "nbv/core/action_space.h"
 #include "nbv/core/multi_model_tracker.h"
@@ -52,6 +53,18 @@ constexpr double kStartAngle = M_PI / 4;
 
 using Rig = test::PlannerRig;
 
+// OpenCV's thread count (which the fast planner scores candidates on) for one benchmark.
+class ScopedThreads {
+ public:
+  explicit ScopedThreads(int threads) : saved_(cv::getNumThreads()) { cv::setNumThreads(threads); }
+  ~ScopedThreads() { cv::setNumThreads(saved_); }
+  ScopedThreads(const ScopedThreads&) = delete;
+  ScopedThreads& operator=(const ScopedThreads&) = delete;
+
+ private:
+  int saved_;
+};
+
 std::unique_ptr<Rig> MakePlanner(const World& w, NextBestViewPlannerOptions::Mode mode,
                                                  int num_particles, int num_samples,
                                                  int num_positions, bool evidence_weighting = true) {
@@ -73,9 +86,12 @@ std::unique_ptr<Rig> MakePlanner(const World& w, NextBestViewPlannerOptions::Mod
   return planner;
 }
 
-// One decision (Algorithm 1), fast path, 500 particles, N = 100, 36 candidates.
+// One decision (Algorithm 1), fast path, 500 particles, N = 100, 36 candidates; the
+// second argument is the OpenCV thread count the candidates are scored on (the decision is
+// the same bit for bit with any).
 void BM_DecisionFast(benchmark::State& state) {
   const int num_models = static_cast<int>(state.range(0));
+  const ScopedThreads threads(static_cast<int>(state.range(1)));
   const World& w = GetWorld(num_models);
   auto planner = MakePlanner(w, NextBestViewPlannerOptions::Mode::kFast, 500, 100, 36);
   const Odometry odo = AtRingAngle(kStartAngle);
@@ -85,12 +101,21 @@ void BM_DecisionFast(benchmark::State& state) {
   }
   state.counters["models"] = num_models;
 }
-BENCHMARK(BM_DecisionFast)->Arg(4)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DecisionFast)
+    ->ArgNames({"models", "threads"})
+    ->Args({4, 1})
+    ->Args({4, 2})
+    ->Args({16, 1})
+    ->Args({64, 1})
+    ->Args({256, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The same decision with the paper's independent points (evidence weighting off): what
 // the calibrated belief's exponent costs the planner, compared in the same run.
 void BM_DecisionFastIndependentPoints(benchmark::State& state) {
   const int num_models = static_cast<int>(state.range(0));
+  const ScopedThreads threads(1);  // as BM_DecisionFast/4/1
   const World& w = GetWorld(num_models);
   auto planner = MakePlanner(w, NextBestViewPlannerOptions::Mode::kFast, 500, 100, 36, false);
   const Odometry odo = AtRingAngle(kStartAngle);
@@ -126,6 +151,7 @@ BENCHMARK(BM_ExpectedEntropyReference)->Unit(benchmark::kMillisecond)->Iteration
 // A whole decision in both modes on a configuration small enough for the reference:
 // 4 models, 6 candidates, N = 20, 100 particles.
 void DecisionSmall(benchmark::State& state, NextBestViewPlannerOptions::Mode mode) {
+  const ScopedThreads threads(1);  // the reference is serial: compare like with like
   const World& w = GetWorld(4);
   auto planner = MakePlanner(w, mode, 100, 20, 6);
   const Odometry odo = AtRingAngle(kStartAngle);

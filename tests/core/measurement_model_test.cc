@@ -164,6 +164,41 @@ TEST(MeasurementModel, ManyMatchesEqualTheTermByTermSum) {
 // detection terms, exactly (the tracker's pose update and evidence must not change by
 // computing them together), for both outlier models and at poses in other view bins; the
 // second alone (LogLikelihoodWithoutDetection) is the same value.
+// The vectorised terms F2 scores with: the mixture of each term written out in long double,
+// both outlier models and none, inliers and far outliers.
+TEST(MeasurementModel, VectorisedMatchTermsEqualTheMixtureWrittenOut) {
+  const ModelDatabase db = TwoFeatureModel();
+  const int n = 41;
+  Eigen::ArrayXd hit(n), m2(n), log_norm(n);
+  for (int k = 0; k < n; ++k) {
+    hit[k] = -1.5 + 0.08 * k;
+    m2[k] = k == n - 1 ? 1e4 : 0.37 * k * k / 10.0;
+    log_norm[k] = 9.0 - 0.05 * k;
+  }
+  for (const double eps : {0.1, 0.0}) {
+    for (const bool symmetric : {true, false}) {
+      if (symmetric && eps == 0.0) continue;  // rejected by the options
+      MeasurementModelOptions o = Options();
+      o.outlier_probability = eps;
+      o.symmetric_outliers = symmetric;
+      const MeasurementModel mm(db.model(0), o);
+      const Eigen::ArrayXd got = mm.LogMatchTerms(hit, m2, log_norm);
+      ASSERT_EQ(got.size(), n);
+      for (int k = 0; k < n; ++k) {
+        const long double gauss = std::exp(static_cast<long double>(log_norm[k]) - 0.5L * m2[k]);
+        const long double bonus = std::exp(static_cast<long double>(hit[k]));
+        const long double c = 2.0L;  // Options().clutter_density_per_m3
+        const long double expected =
+            symmetric ? std::log((1.0L - eps) * bonus * gauss + eps * c)
+                      : hit[k] + std::log((1.0L - eps) * gauss + eps * c);
+        EXPECT_NEAR(got[k], static_cast<double>(expected), 1e-12 * (1.0 + std::abs(got[k])))
+            << "eps " << eps << " symmetric " << symmetric << " term " << k;
+        EXPECT_NEAR(got[k], mm.LogMatchTerm(hit[k], m2[k], log_norm[k]), 1e-12 * (1.0 + std::abs(got[k])));
+      }
+    }
+  }
+}
+
 TEST(MeasurementModel, LikelihoodPairIsBothModelsLikelihoods) {
   const Case c;
   for (const bool symmetric : {false, true}) {

@@ -5,9 +5,11 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 
 #include "paper_box_world.h"
 #include "planner_rig.h"
@@ -196,6 +198,29 @@ TEST(NextBestViewPlanner, SameSeedSameDecision) {
     EXPECT_EQ(da.chosen, db.chosen);
     EXPECT_EQ(da.information_gain_bits, db.information_gain_bits);
     EXPECT_EQ(da.planner, "information_gain");
+  }
+}
+
+TEST(NextBestViewPlanner, FastDecisionIsTheSameOnAnyNumberOfThreads) {
+  // The fast path scores candidates concurrently on OpenCV's threads; each has its own
+  // stream, so the gains must be equal bit for bit to the serial ones, in a state where the
+  // belief is still open (every candidate evaluated).
+  const World& w = GetWorld();
+  const Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  const int saved = cv::getNumThreads();
+  std::vector<Decision> decisions;
+  for (int threads : {1, 2, 4}) {
+    cv::setNumThreads(threads);
+    auto p = MakePlanner(w.db, Mode::kFast, 100, 200, 12, 0.0, 5, true, false);
+    Observe(*p, w.world, 1, X_WO, 1.0, 3, 4);
+    decisions.push_back(p->SelectAction(AtRingAngle(1.0)));
+  }
+  cv::setNumThreads(saved);
+  ASSERT_EQ(decisions[0].information_gain_bits.size(), 12u);
+  for (double g : decisions[0].information_gain_bits) EXPECT_TRUE(std::isfinite(g));
+  for (size_t k = 1; k < decisions.size(); ++k) {
+    EXPECT_EQ(decisions[k].chosen, decisions[0].chosen);
+    EXPECT_EQ(decisions[k].information_gain_bits, decisions[0].information_gain_bits);
   }
 }
 

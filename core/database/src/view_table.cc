@@ -58,7 +58,9 @@ Eigen::Vector3i ViewTableGrid::BinIndices(int bin) const {
 }
 
 int ViewTableGrid::BinOf(const Eigen::Vector3d& p_OC) const {
-  const double rho = std::hypot(p_OC.x(), p_OC.y());
+  // sqrt, not std::hypot: the coordinates are metres, far from overflow, and hypot's
+  // care costs more than the two atan2 (F2 bins thousands of pose samples a decision).
+  const double rho = std::sqrt(p_OC.x() * p_OC.x() + p_OC.y() * p_OC.y());
   const double az = std::atan2(p_OC.y(), p_OC.x());
   const double el = std::atan2(p_OC.z(), rho);
   const double dist = p_OC.norm();

@@ -116,6 +116,22 @@ double MeasurementModel::LogMatchTerm(double hit_bonus, double mahalanobis_sq,
                    log_outlier_);
 }
 
+Eigen::ArrayXd MeasurementModel::LogMatchTerms(const Eigen::ArrayXd& hit_bonus,
+                                              const Eigen::ArrayXd& mahalanobis_sq,
+                                              const Eigen::ArrayXd& log_normalizer) const {
+  NBV_DEMAND(hit_bonus.size() == mahalanobis_sq.size() &&
+                 hit_bonus.size() == log_normalizer.size(),
+             "MeasurementModel::LogMatchTerms: arrays of different sizes");
+  // LogAddExp(a, log_outlier_) = max + log(1 + exp(-|a - log_outlier_|)); with no
+  // outliers (log_outlier_ = -inf) the exp is 0 and the term is a.
+  Eigen::ArrayXd a = log_inlier_ + log_normalizer - 0.5 * mahalanobis_sq;
+  if (options_.symmetric_outliers) a += hit_bonus;
+  const Eigen::ArrayXd gap = (a - log_outlier_).abs();
+  Eigen::ArrayXd out = a.max(log_outlier_) + (1.0 + (-gap).exp()).log();
+  if (!options_.symmetric_outliers) out += hit_bonus;
+  return out;
+}
+
 void MeasurementModel::AddMatchTerm(LogAddExpSum* sum, double hit_bonus, double mahalanobis_sq,
                                     double log_normalizer) const {
   // LogMatchTerm's two branches, summed without a log per term.

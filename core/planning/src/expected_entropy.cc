@@ -28,6 +28,12 @@
 //     of models.
 //  A6 Models with p_k,i < fast_prune_probability are not simulated as sources (their
 //     share of Eq. 19 is dropped and the rest renormalised); they remain hypotheses M_j.
+// And, for speed only (the same distributions): a source's detections are Bernoulli trials
+// on a splitmix64 stream seeded from the candidate's engine; the contributions of a
+// source's lists are computed in one vectorised batch (MeasurementModel::LogMatchTerms);
+// a pose sample's bin is found from the camera centre rotated into it (CameraInObject)
+// instead of the sample's whole pose; and the candidates are scored concurrently
+// (NextBestViewPlanner::DoDecide), each on its own stream.
 #include "expected_entropy.h"
 
 #include <algorithm>
@@ -38,6 +44,7 @@
 #include <unordered_set>
 
 #include "nbv/core/check.h"
+#include "nbv/core/internal/splitmix64.h"
 #include "nbv/core/model_belief.h"
 #include "nbv/core/pose_algebra.h"
 
@@ -50,10 +57,20 @@ constexpr double kLog2Pi3 = 5.513631199228036;
 // A predicted point not yet computed (FastExpectedEntropy::PredictedPoint).
 constexpr double kNotComputed = std::numeric_limits<double>::infinity();
 
-// p (+) (sigma .* z): the random walk of PoseFilter::RandomWalk with given unit noise z.
-Eigen::Isometry3d AddScaled(const Eigen::Isometry3d& p, const Vector6d& sigma,
-                            const Vector6d& z) {
-  return PosePlus(p, sigma.cwiseProduct(z));
+// The camera centre p_WC in the frame of X (+) (sigma .* z), without forming that pose:
+// R^T (p_WC - t) with R = Exp(w) R_X, so R^T v = R_X^T Exp(-w) v (Rodrigues on v).
+Eigen::Vector3d CameraInObject(const Eigen::Isometry3d& X, const Vector6d& sigma,
+                               const Vector6d& z, const Eigen::Vector3d& p_WC) {
+  const Vector6d tau = sigma.cwiseProduct(z);
+  Eigen::Vector3d v = p_WC - (X.translation() + tau.head<3>());
+  const Eigen::Vector3d w = tau.tail<3>();
+  const double angle = w.norm();
+  if (angle > 0.0) {
+    const Eigen::Vector3d k = w / angle;
+    const double cos_a = std::cos(angle), sin_a = std::sin(angle);
+    v = v * cos_a - k.cross(v) * sin_a + k * (k.dot(v) * (1.0 - cos_a));
+  }
+  return X.linear().transpose() * v;
 }
 
 Vector6d StepSigma(const PoseFilterOptions& o, double horizon_s) {
@@ -247,6 +264,7 @@ FastExpectedEntropy::FastExpectedEntropy(const MultiModelTracker& state,
 struct FastExpectedEntropy::Candidate {
   double horizon = 0.0;
   Eigen::Isometry3d X_CW = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // the camera centre in W
   double log_c = 0.0;   // log density of an unmatched (clutter) point
   double kappa = 1.0;   // the simulated frame's evidence exponent
   std::vector<Eigen::Isometry3d> X_CO;  // [model] pose at the mean of bel_k+1,j (A2)
@@ -258,6 +276,7 @@ struct FastExpectedEntropy::Candidate {
   std::vector<double> inflate0, inflate_rot;
   // Sums over all hypotheses for the sparse entropy update (A5).
   double m0 = 0.0, Z0 = 0.0, S0 = 0.0, H_base_nats = 0.0;
+  std::vector<double> exp_base;  // [model] exp(b_j - m0)
   // informative[identity]: -1 unknown, 0 no, 1 yes (A5).
   std::vector<signed char> informative;
   int num_initialized = 0;
@@ -281,16 +300,19 @@ struct FastExpectedEntropy::SourceEntries {
     double delta;
   };
   struct Entry {
-    std::uint64_t threshold;  // detected when rng() < threshold, i.e. P_d * 2^64
+    std::uint64_t threshold;  // detected when a draw < threshold, i.e. P_d * 2^64
     int begin, end;           // range in `touches`
   };
   struct EntryList {
-    int bin = -1;
-    std::vector<Entry> entries;
+    int begin, end;           // range in `entries`
   };
   std::vector<Touch> touches;
-  std::vector<EntryList> lists;
+  std::vector<Entry> entries;
+  std::vector<EntryList> lists;     // one per view-table bin of the samples
   std::vector<int> list_of_sample;  // [sample] index into lists
+  std::vector<int> list_of_bin;     // [bin] index into lists, -1 for none
+  // Each touch's contribution inputs, scored in one batch (LogMatchTerms).
+  std::vector<double> hit_bonus, mahalanobis_sq, variance_det;
 };
 
 // Per-draw scratch of the sparse entropy update, reused across sources.
@@ -301,7 +323,7 @@ struct FastExpectedEntropy::Scratch {
   std::vector<char> touched;
 };
 
-static_assert(std::mt19937_64::min() == 0 && std::mt19937_64::max() == ~0ull);
+static_assert(SplitMix64Engine::min() == 0 && SplitMix64Engine::max() == ~0ull);
 
 double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& rng) const {
   if (sources_.empty() || source_weight_sum_ <= 0.0) return state_->belief().EntropyBits();
@@ -326,6 +348,7 @@ FastExpectedEntropy::Candidate FastExpectedEntropy::PredictHypotheses(
   Candidate c;
   c.horizon = PredictionHorizon(u, options_);
   c.X_CW = u.X_WC.inverse();
+  c.p_WC = u.X_WC.translation();
   c.log_c = state.filter(0).measurement_model().log_unmatched();
   const int best = MostProbableInitializedModel(state);
   c.kappa = PlanningEvidenceExponent(state, u, best, best >= 0 ? mean_[best] : Pose6{});
@@ -370,8 +393,10 @@ void FastExpectedEntropy::SumBaselines(Candidate* c) const {
   c->m0 = *std::max_element(c->base.begin(), c->base.end());
   c->Z0 = 0.0;
   c->S0 = 0.0;
+  c->exp_base.resize(M);
   for (int j = 0; j < M; ++j) {
     const double e = std::exp(c->base[j] - c->m0);
+    c->exp_base[j] = e;
     c->Z0 += e;
     c->S0 += e * (c->base[j] - c->m0);
   }
@@ -463,39 +488,63 @@ void FastExpectedEntropy::ListInformativeEntries(int i, Candidate* c, SourceEntr
   const MultiModelTracker& state = *state_;
   const FeatureIdentities& ids = *identities_;
   const ModelEntry& mi = state.database().model(i);
+  const ViewTableGrid& grid = mi.view_table.grid();
   const int S = options_.fast_pose_samples;
   const Vector6d step = StepSigma(state.filter(i).options(), c->horizon);
   out->touches.clear();
+  out->entries.clear();
   out->lists.clear();
+  out->hit_bonus.clear();
+  out->mahalanobis_sq.clear();
+  out->variance_det.clear();
   out->list_of_sample.assign(S, -1);
+  out->list_of_bin.assign(mi.view_table.empty() ? 1 : grid.num_bins(), -1);
   for (int s = 0; s < S; ++s) {
-    const Eigen::Isometry3d X_WO = AddScaled(pose_samples_[i][s], step, unit_noise_[i][s]);
-    const int b = mi.view_table.grid().BinOfRelativePose(c->X_CW * X_WO);
-    for (size_t l = 0; l < out->lists.size(); ++l) {
-      if (out->lists[l].bin == b) out->list_of_sample[s] = static_cast<int>(l);
-    }
-    if (out->list_of_sample[s] >= 0) continue;
-    out->list_of_sample[s] = static_cast<int>(out->lists.size());
-    SourceEntries::EntryList list;
-    list.bin = b;
-    for (const ViewEntry& e : mi.view_table.Entries(b)) {
-      const int identity = ids.identity[i][e.feature];
-      if (!IsInformative(c, identity, e.sigma_C)) continue;
-      const Eigen::Vector3d p_i = PredictedPoint(c, i, e.feature);
-      const double p = std::clamp(static_cast<double>(e.detect_probability), 0.0, 1.0);
-      const std::uint64_t threshold =
-          p >= 1.0 ? ~0ull : static_cast<std::uint64_t>(std::ldexp(p, 64));
-      SourceEntries::Entry entry{threshold, static_cast<int>(out->touches.size()), 0};
-      for (const auto& [j, g] : ids.owners[identity]) {
-        if (!initialized_[j]) continue;
-        out->touches.push_back(
-            {j, c->kappa * MatchContribution(*c, MatchContributionInputs(c, j, g, p_i, e.sigma_C))});
+    const int b = mi.view_table.empty()
+                      ? 0
+                      : grid.BinOf(CameraInObject(pose_samples_[i][s], step, unit_noise_[i][s],
+                                                  c->p_WC));
+    int& list = out->list_of_bin[b];
+    if (list < 0) {
+      list = static_cast<int>(out->lists.size());
+      SourceEntries::EntryList range{static_cast<int>(out->entries.size()), 0};
+      for (const ViewEntry& e : mi.view_table.Entries(b)) {
+        const int identity = ids.identity[i][e.feature];
+        if (!IsInformative(c, identity, e.sigma_C)) continue;
+        const Eigen::Vector3d p_i = PredictedPoint(c, i, e.feature);
+        const double p = std::clamp(static_cast<double>(e.detect_probability), 0.0, 1.0);
+        const std::uint64_t threshold =
+            p >= 1.0 ? ~0ull : static_cast<std::uint64_t>(std::ldexp(p, 64));
+        SourceEntries::Entry entry{threshold, static_cast<int>(out->touches.size()), 0};
+        for (const auto& [j, g] : ids.owners[identity]) {
+          if (!initialized_[j]) continue;
+          const MatchInputs in = MatchContributionInputs(c, j, g, p_i, e.sigma_C);
+          out->touches.push_back({j, 0.0});
+          out->hit_bonus.push_back(in.hit_bonus);
+          out->mahalanobis_sq.push_back(
+              (in.d.array().square() / in.variance.array()).sum());
+          out->variance_det.push_back(in.variance.prod());
+        }
+        entry.end = static_cast<int>(out->touches.size());
+        out->entries.push_back(entry);
       }
-      entry.end = static_cast<int>(out->touches.size());
-      list.entries.push_back(entry);
+      range.end = static_cast<int>(out->entries.size());
+      out->lists.push_back(range);
     }
-    out->lists.push_back(std::move(list));
+    out->list_of_sample[s] = list;
   }
+  // Every touch's contribution at once (A3), relative to clutter and tempered by kappa.
+  const auto n = static_cast<Eigen::Index>(out->touches.size());
+  if (n == 0) return;
+  using Map = Eigen::Map<const Eigen::ArrayXd>;
+  const Eigen::ArrayXd log_norm = -0.5 * (kLog2Pi3 + Map(out->variance_det.data(), n).log());
+  // Every model shares the measurement options, so model 0's density serves all.
+  const Eigen::ArrayXd delta =
+      c->kappa * (measurement_models_[0]->LogMatchTerms(Map(out->hit_bonus.data(), n),
+                                                        Map(out->mahalanobis_sq.data(), n),
+                                                        log_norm) -
+                  c->log_c);
+  for (Eigen::Index t = 0; t < n; ++t) out->touches[t].delta = delta[t];
 }
 
 double FastExpectedEntropy::SampleSourceEntropyNats(const Candidate& c,
@@ -507,16 +556,19 @@ double FastExpectedEntropy::SampleSourceEntropyNats(const Candidate& c,
   std::vector<double>& accum = scratch->accum;
   std::vector<int>& touched_list = scratch->touched_list;
   std::vector<char>& touched = scratch->touched;
+  // One engine draw seeds the detections' Bernoulli trials (one 64-bit value each).
+  SplitMix64Engine detect(rng());
   double G = 0.0;
   for (int n = 0; n < options_.num_samples; ++n) {
-    const auto& list = entries.lists[entries.list_of_sample[n % S]].entries;
-    if (list.empty()) {
+    const SourceEntries::EntryList& list = entries.lists[entries.list_of_sample[n % S]];
+    if (list.begin == list.end) {
       G += c.H_base_nats;
       continue;
     }
     touched_list.clear();
-    for (const SourceEntries::Entry& e : list) {
-      if (rng() >= e.threshold) continue;
+    for (int k = list.begin; k < list.end; ++k) {
+      const SourceEntries::Entry& e = entries.entries[k];
+      if (detect() >= e.threshold) continue;
       for (int t = e.begin; t < e.end; ++t) {
         const SourceEntries::Touch& touch = entries.touches[t];
         if (!touched[touch.model]) {
@@ -539,7 +591,7 @@ double FastExpectedEntropy::SampleSourceEntropyNats(const Candidate& c,
     double removed = 0.0;
     for (int j : touched_list) {
       const double lb = c.base[j] - m, ll = c.base[j] + accum[j] - m;
-      const double eb = std::exp(lb), el = std::exp(ll);
+      const double eb = c.exp_base[j] * scale, el = std::exp(ll);
       Z += el - eb;
       Sm += el * ll - eb * lb;
       removed += eb;

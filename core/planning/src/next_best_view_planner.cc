@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+
+#include <opencv2/core/utility.hpp>
 
 #include "expected_entropy.h"
 #include "nbv/core/bounds_check.h"
@@ -86,11 +90,11 @@ Decision NextBestViewPlanner::DoDecide(const MultiModelTracker& state, const Odo
     std::mt19937_64 rng = StreamFor(options_.seed, decision, ~0ull);
     fast = std::make_unique<internal::FastExpectedEntropy>(state, options_, rng);
   }
-  for (size_t m = 0; m < n; ++m) {  // lines 6-13
+  const auto score = [&](size_t m) {  // lines 6-13 for candidate m
     if (!evaluate[m]) {
       const double not_evaluated = std::numeric_limits<double>::quiet_NaN();
       d.expected_entropy_bits[m] = d.information_gain_bits[m] = d.score[m] = not_evaluated;
-      continue;
+      return;
     }
     std::mt19937_64 rng = StreamFor(options_.seed, decision, m);
     const double H_plus = fast ? fast->Evaluate(d.candidates[m], rng)
@@ -99,6 +103,27 @@ Decision NextBestViewPlanner::DoDecide(const MultiModelTracker& state, const Odo
     d.expected_entropy_bits[m] = H_plus;
     d.information_gain_bits[m] = d.current_entropy_bits - H_plus;  // line 8
     d.score[m] = d.information_gain_bits[m] - d.candidates[m].cost;
+  };
+  if (fast) {
+    // Each candidate has its own stream and FastExpectedEntropy::Evaluate is const, so the
+    // candidates are scored concurrently on OpenCV's threads (cv::setNumThreads) with the
+    // same decision bit for bit (tested). The reference runs the descriptor matcher, which
+    // is not thread-safe: it stays serial. The first exception is rethrown as it was.
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& range) {
+      for (int m = range.start; m < range.end; ++m) {
+        try {
+          score(static_cast<size_t>(m));
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+        }
+      }
+    });
+    if (error) std::rethrow_exception(error);
+  } else {
+    for (size_t m = 0; m < n; ++m) score(m);
   }
   d.chosen = SelectBestScore(d.score);  // lines 9-12
   return d;

@@ -141,6 +141,12 @@ class MeasurementModel {
   /// The whole term of one match to a feature with hit bonus `hit_bonus` (see
   /// symmetric_outliers), and the term of one unmatched measured feature.
   double LogMatchTerm(double hit_bonus, double mahalanobis_sq, double log_normalizer) const;
+  /// LogMatchTerm of many terms at once, with Eigen's vectorised exp and log (log(1 + x)
+  /// for log1p: at most 2.2e-16 off in absolute terms); LogMatchTerm is the reference.
+  /// F2's fast path scores its simulated matches with it.
+  Eigen::ArrayXd LogMatchTerms(const Eigen::ArrayXd& hit_bonus,
+                               const Eigen::ArrayXd& mahalanobis_sq,
+                               const Eigen::ArrayXd& log_normalizer) const;
   double log_unmatched() const { return log_unmatched_; }
 
   const ModelEntry& model() const { return *model_; }

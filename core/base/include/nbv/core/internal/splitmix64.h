@@ -13,4 +13,24 @@ inline std::uint64_t SplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+/// splitmix64 as an engine (Steele, Lea and Flood 2014: the finaliser of a Weyl sequence),
+/// a std::uniform_random_bit_generator. For hot loops that draw one 64-bit value per
+/// Bernoulli trial, seeded from a std::mt19937_64 draw: several times cheaper than that
+/// engine, and its stream passes BigCrush.
+class SplitMix64Engine {
+ public:
+  using result_type = std::uint64_t;
+  explicit SplitMix64Engine(std::uint64_t seed) : state_(seed) {}
+  static constexpr result_type min() { return 0; }
+  static constexpr result_type max() { return ~0ull; }
+  result_type operator()() {
+    const result_type r = SplitMix64(state_);
+    state_ += 0x9e3779b97f4a7c15ull;
+    return r;
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
 }  // namespace nbv::internal
