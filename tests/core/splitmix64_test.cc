@@ -26,7 +26,7 @@ TEST(SplitMix64Engine, IsTheReferenceSplitMix64Sequence) {
 }
 
 TEST(SplitMix64Engine, DrawsBernoulliTrialsAtTheirProbability) {
-  // F2 draws a detection when a 64-bit value is below P_d * 2^64: over 200000 draws the
+  // A draw below P_d * 2^64 is a detection (as F2 draws them): over 200000 draws the
   // frequency is P_d within 5 standard deviations.
   SplitMix64Engine e(7);
   for (const double p : {0.05, 0.5, 0.875}) {

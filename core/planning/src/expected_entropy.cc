@@ -28,9 +28,8 @@
 //     of models.
 //  A6 Models with p_k,i < fast_prune_probability are not simulated as sources (their
 //     share of Eq. 19 is dropped and the rest renormalised); they remain hypotheses M_j.
-// And, for speed only (the same distributions): a source's detections are Bernoulli trials
-// on a splitmix64 stream seeded from the candidate's engine; the contributions of a
-// source's lists are computed in one vectorised batch (MeasurementModel::LogMatchTerms);
+// And, for speed only (the same numbers to rounding): the contributions of a source's
+// lists are computed in one vectorised batch (MeasurementModel::LogMatchTerms);
 // a pose sample's bin is found from the camera centre rotated into it (CameraInObject)
 // instead of the sample's whole pose; and the candidates are scored concurrently
 // (NextBestViewPlanner::DoDecide), each on its own stream.
@@ -44,7 +43,6 @@
 #include <unordered_set>
 
 #include "nbv/core/check.h"
-#include "nbv/core/internal/splitmix64.h"
 #include "nbv/core/model_belief.h"
 #include "nbv/core/pose_algebra.h"
 
@@ -323,7 +321,7 @@ struct FastExpectedEntropy::Scratch {
   std::vector<char> touched;
 };
 
-static_assert(SplitMix64Engine::min() == 0 && SplitMix64Engine::max() == ~0ull);
+static_assert(std::mt19937_64::min() == 0 && std::mt19937_64::max() == ~0ull);
 
 double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& rng) const {
   if (sources_.empty() || source_weight_sum_ <= 0.0) return state_->belief().EntropyBits();
@@ -556,8 +554,6 @@ double FastExpectedEntropy::SampleSourceEntropyNats(const Candidate& c,
   std::vector<double>& accum = scratch->accum;
   std::vector<int>& touched_list = scratch->touched_list;
   std::vector<char>& touched = scratch->touched;
-  // One engine draw seeds the detections' Bernoulli trials (one 64-bit value each).
-  SplitMix64Engine detect(rng());
   double G = 0.0;
   for (int n = 0; n < options_.num_samples; ++n) {
     const SourceEntries::EntryList& list = entries.lists[entries.list_of_sample[n % S]];
@@ -568,7 +564,7 @@ double FastExpectedEntropy::SampleSourceEntropyNats(const Candidate& c,
     touched_list.clear();
     for (int k = list.begin; k < list.end; ++k) {
       const SourceEntries::Entry& e = entries.entries[k];
-      if (detect() >= e.threshold) continue;
+      if (rng() >= e.threshold) continue;
       for (int t = e.begin; t < e.end; ++t) {
         const SourceEntries::Touch& touch = entries.touches[t];
         if (!touched[touch.model]) {

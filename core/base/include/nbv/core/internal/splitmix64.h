@@ -14,9 +14,9 @@ inline std::uint64_t SplitMix64(std::uint64_t x) {
 }
 
 /// splitmix64 as an engine (Steele, Lea and Flood 2014: the finaliser of a Weyl sequence),
-/// a std::uniform_random_bit_generator. For hot loops that draw one 64-bit value per
-/// Bernoulli trial, seeded from a std::mt19937_64 draw: several times cheaper than that
-/// engine, and its stream passes BigCrush.
+/// a std::uniform_random_bit_generator: the same numbers on every platform and standard
+/// library (the asset generators' AssetRng), several times cheaper than std::mt19937_64,
+/// and its stream passes BigCrush.
 class SplitMix64Engine {
  public:
   using result_type = std::uint64_t;
