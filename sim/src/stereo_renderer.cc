@@ -178,7 +178,7 @@ struct StereoRenderer::Impl {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
+    glDepthFunc(GL_LEQUAL);  // instances are drawn last added first (DrawView)
     glEnable(GL_CULL_FACE);
     // The projection maps image rows (y down) to GL rows counted from the bottom of memory:
     // a reflection, so outward counter-clockwise triangles come out clockwise.
@@ -244,7 +244,14 @@ struct StereoRenderer::Impl {
     const int W = calibration.size.width, H = calibration.size.height;
     glViewport(viewport_x, 0, W, H);
     const Eigen::Matrix4d clip_from_W = clip_from_C * X_CW.matrix();
-    for (const Instance& instance : instances) {
+    // The last added first: a scene adds its background first (BuildScene: the ground, the
+    // turntable, then the object), so what is in front is mostly drawn before what it hides
+    // and the depth test rejects the hidden fragments before they are shaded (llvmpipe
+    // tests depth early). With GL_LEQUAL (Init) a tie goes to the instance drawn last, the
+    // one added first, as GL_LESS in the order added did: the same image bit for bit
+    // (where the object stands on the turntable their surfaces meet at equal depth).
+    for (auto it = instances.rbegin(); it != instances.rend(); ++it) {
+      const Instance& instance = *it;
       if (!instance.visible) continue;
       const Eigen::Matrix4f clip_from_M = (clip_from_W * instance.X_WM.matrix()).cast<float>();
       const Eigen::Matrix3f R_WM = instance.X_WM.linear().cast<float>();
@@ -256,6 +263,27 @@ struct StereoRenderer::Impl {
         glBindTexture(GL_TEXTURE_2D, part.texture);
         glBindVertexArray(part.vao);
         glDrawElements(GL_TRIANGLES, part.index_count, GL_UNSIGNED_INT, nullptr);
+      }
+    }
+  }
+
+  // The metric depth of each pixel from the depth buffer's window values (max_value: the
+  // far plane or nothing drawn, which is +inf): z_ndc = 2 value / max - 1 and
+  // z = 2 f n / ((f + n) - (f - n) z_ndc) = 2 f n / (2 f - c value), c = 2 (f - n) / max.
+  // One division a pixel and no branch in the arithmetic, so the compiler vectorises it.
+  template <typename T>
+  void DepthFromWindow(const T* raw, unsigned int max_value, int row_values,
+                       cv::Mat* depth) const {
+    const double n = options.near_m, f = options.far_m;
+    const double a = 2.0 * f * n, b = 2.0 * f, c = 2.0 * (f - n) / max_value;
+    const float inf = std::numeric_limits<float>::infinity();
+    for (int v = 0; v < depth->rows; ++v) {
+      float* dst = depth->ptr<float>(v);
+      const T* src = raw + static_cast<size_t>(v) * row_values;
+      for (int u = 0; u < depth->cols; ++u) {
+        const int value = static_cast<int>(src[u] & max_value);  // 24 bits at most
+        const float z = static_cast<float>(a / (b - c * value));
+        dst[u] = static_cast<unsigned int>(value) >= max_value ? inf : z;
       }
     }
   }
@@ -296,23 +324,10 @@ struct StereoRenderer::Impl {
       int bytes = 0, row_values = 0;
       const void* raw = context->GetRawDepth(&bytes, &row_values);
       out.depth.create(H, W, CV_32F);
-      const double n = options.near_m, f = options.far_m;
-      const double max_value = bytes == 4 ? 16777215.0 : 65535.0;
-      for (int v = 0; v < H; ++v) {
-        float* dst = out.depth.ptr<float>(v);
-        const size_t row = static_cast<size_t>(v) * row_values;
-        for (int u = 0; u < W; ++u) {
-          const double value =
-              bytes == 4 ? static_cast<double>(static_cast<const unsigned int*>(raw)[row + u] &
-                                               0xFFFFFFu)
-                         : static_cast<double>(static_cast<const unsigned short*>(raw)[row + u]);
-          if (value >= max_value) {
-            dst[u] = std::numeric_limits<float>::infinity();
-          } else {
-            const double z_ndc = 2.0 * value / max_value - 1.0;
-            dst[u] = static_cast<float>(2.0 * f * n / ((f + n) - (f - n) * z_ndc));
-          }
-        }
+      if (bytes == 4) {
+        DepthFromWindow(static_cast<const unsigned int*>(raw), 0xFFFFFFu, row_values, &out.depth);
+      } else {
+        DepthFromWindow(static_cast<const unsigned short*>(raw), 0xFFFFu, row_values, &out.depth);
       }
     }
     return out;

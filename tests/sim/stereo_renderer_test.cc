@@ -129,6 +129,30 @@ TEST(StereoRenderer, RowsComeOutTopFirst) {
   EXPECT_EQ(px[1], 0);
 }
 
+TEST(StereoRenderer, WhereSurfacesMeetAtEqualDepthTheInstanceAddedFirstWins) {
+  // Two boxes of one mesh at one pose: every pixel of them is a tie. The renderer draws
+  // the last added first (early depth rejection of what the background hides) and must
+  // still give the image of drawing them in the order added with a strict depth test: the
+  // first added (label 1) everywhere, never the second (label 2).
+  const StereoCalibration calibration = Bumblebee320();
+  StereoRenderer renderer(calibration);
+  const int red = renderer.AddBox({0.2, 0.2, 0.2}, {1.0, 0.0, 0.0});
+  const int blue = renderer.AddBox({0.2, 0.2, 0.2}, {0.0, 0.0, 1.0});
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  renderer.AddInstance(red, X_WO, 1);
+  renderer.AddInstance(blue, X_WO, 2);
+  const RenderedStereo r =
+      renderer.Render(LookAt({0.8, 0.3, 0.5}, {0, 0, 0.1}), RenderRequest{false, true});
+  const int first = cv::countNonZero(r.labels == 1);
+  EXPECT_GT(first, 2000);  // the box fills a good part of the view
+  EXPECT_EQ(cv::countNonZero(r.labels == 2), 0);
+  // And the colour is the red box's there.
+  cv::Mat bgr[3];
+  cv::split(r.left, bgr);
+  EXPECT_EQ(cv::countNonZero((r.labels == 1) & (bgr[0] > bgr[2])), 0);
+}
+
 TEST(StereoRenderer, DepthIsTheDistanceAlongTheOpticalAxis) {
   // A face of the box fronto-parallel at a known distance: depth = that distance.
   const StereoCalibration calibration = Bumblebee320();
