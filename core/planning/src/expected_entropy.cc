@@ -268,7 +268,8 @@ struct FastExpectedEntropy::Candidate {
   std::vector<Eigen::Isometry3d> X_CO;  // [model] pose at the mean of bel_k+1,j (A2)
   std::vector<int> bin;                 // [model] its view-table bin
   std::vector<double> base;             // [model] b_j = log p_j + B_j
-  // Predicted points X_CO^j p_O, computed on first use (most are never needed).
+  // Predicted points X_CO^j p_O, computed on first use (most are never needed); a
+  // model's vector is empty until then.
   std::vector<std::vector<Eigen::Vector3d>> mu;
   // Isotropic covariance inflation of model j's predicted points (A2).
   std::vector<double> inflate0, inflate_rot;
@@ -324,18 +325,39 @@ struct FastExpectedEntropy::Scratch {
 static_assert(std::mt19937_64::min() == 0 && std::mt19937_64::max() == ~0ull);
 
 double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& rng) const {
-  if (sources_.empty() || source_weight_sum_ <= 0.0) return state_->belief().EntropyBits();
-  Candidate c = PredictHypotheses(u);
-  InflatePointCovariances(&c);
-  SumBaselines(&c);
+  return EvaluateAll({&u}, {&rng})[0];
+}
+
+std::vector<double> FastExpectedEntropy::EvaluateAll(
+    const std::vector<const CandidateAction*>& candidates,
+    const std::vector<std::mt19937_64*>& rngs) const {
+  NBV_DEMAND(candidates.size() == rngs.size(),
+             "FastExpectedEntropy::EvaluateAll: one engine per candidate");
+  const size_t n = candidates.size();
+  if (sources_.empty() || source_weight_sum_ <= 0.0) {
+    return std::vector<double>(n, state_->belief().EntropyBits());
+  }
+  std::vector<Candidate> c;
+  c.reserve(n);
+  for (const CandidateAction* u : candidates) {
+    c.push_back(PredictHypotheses(*u));
+    InflatePointCovariances(&c.back());
+    SumBaselines(&c.back());
+  }
   SourceEntries entries;
   Scratch scratch(state_->num_models());
-  double H_plus = 0.0;
+  std::vector<double> H_plus(n, 0.0);
+  // Sources outer, candidates inner: a source's view table, points and pose samples stay
+  // in the caches over all the candidates. Each candidate still takes its sources in
+  // order on its own engine, so its E[H+] is the one it has alone, bit for bit.
   for (int i : sources_) {
-    ListInformativeEntries(i, &c, &entries);
-    H_plus += SampleSourceEntropyNats(c, entries, &scratch, rng) * p_[i];
+    for (size_t m = 0; m < n; ++m) {
+      ListInformativeEntries(i, &c[m], &entries);
+      H_plus[m] += SampleSourceEntropyNats(c[m], entries, &scratch, *rngs[m]) * p_[i];
+    }
   }
-  return H_plus / source_weight_sum_ / kLn2;
+  for (double& h : H_plus) h = h / source_weight_sum_ / kLn2;
+  return H_plus;
 }
 
 FastExpectedEntropy::Candidate FastExpectedEntropy::PredictHypotheses(
@@ -362,7 +384,6 @@ FastExpectedEntropy::Candidate FastExpectedEntropy::PredictHypotheses(
     const MeasurementModel& mm = state.filter(j).measurement_model();
     c.bin[j] = db.model(j).view_table.grid().BinOfRelativePose(c.X_CO[j]);
     c.base[j] += c.kappa * mm.LogMissSum(c.bin[j]);
-    c.mu[j].assign(db.model(j).points_O.size(), Eigen::Vector3d::Constant(kNotComputed));
   }
   c.informative.assign(identities_->num_identities(), -1);
   for (int j = 0; j < M; ++j) c.num_initialized += initialized_[j] ? 1 : 0;
@@ -402,7 +423,11 @@ void FastExpectedEntropy::SumBaselines(Candidate* c) const {
 }
 
 const Eigen::Vector3d& FastExpectedEntropy::PredictedPoint(Candidate* c, int j, int g) const {
-  Eigen::Vector3d& p = c->mu[j][g];
+  // A model's cache is made on first use: most models' points are never needed, and the
+  // caches of every candidate of a decision are alive at once (EvaluateAll).
+  std::vector<Eigen::Vector3d>& mu = c->mu[j];
+  if (mu.empty()) mu.assign(points_O_[j]->size(), Eigen::Vector3d::Constant(kNotComputed));
+  Eigen::Vector3d& p = mu[g];
   if (p.x() == kNotComputed) p = c->X_CO[j] * (*points_O_[j])[g];
   return p;
 }

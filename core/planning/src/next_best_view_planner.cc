@@ -7,6 +7,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/core/utility.hpp>
 
@@ -90,31 +91,48 @@ Decision NextBestViewPlanner::DoDecide(const MultiModelTracker& state, const Odo
     std::mt19937_64 rng = StreamFor(options_.seed, decision, ~0ull);
     fast = std::make_unique<internal::FastExpectedEntropy>(state, options_, rng);
   }
-  const auto score = [&](size_t m) {  // lines 6-13 for candidate m
-    if (!evaluate[m]) {
-      const double not_evaluated = std::numeric_limits<double>::quiet_NaN();
-      d.expected_entropy_bits[m] = d.information_gain_bits[m] = d.score[m] = not_evaluated;
-      return;
-    }
-    std::mt19937_64 rng = StreamFor(options_.seed, decision, m);
-    const double H_plus = fast ? fast->Evaluate(d.candidates[m], rng)
-                               : internal::ExpectedEntropyReference(state, d.candidates[m],
-                                                                    options_, rng);
+  const auto record = [&](size_t m, double H_plus) {  // lines 7-8 for candidate m
     d.expected_entropy_bits[m] = H_plus;
     d.information_gain_bits[m] = d.current_entropy_bits - H_plus;  // line 8
     d.score[m] = d.information_gain_bits[m] - d.candidates[m].cost;
   };
+  std::vector<size_t> evaluated;
+  for (size_t m = 0; m < n; ++m) {
+    if (evaluate[m]) {
+      evaluated.push_back(m);
+    } else {
+      const double not_evaluated = std::numeric_limits<double>::quiet_NaN();
+      d.expected_entropy_bits[m] = d.information_gain_bits[m] = d.score[m] = not_evaluated;
+    }
+  }
   if (fast) {
-    // Each candidate has its own stream and FastExpectedEntropy::Evaluate is const, so the
-    // candidates are scored concurrently on OpenCV's threads (cv::setNumThreads) with the
-    // same decision bit for bit (tested). The reference runs the descriptor matcher, which
-    // is not thread-safe: it stays serial. The first exception is rethrown as it was.
+    // Each candidate has its own stream and FastExpectedEntropy is const, so the
+    // candidates are scored in blocks, one per OpenCV thread (cv::setNumThreads),
+    // with the same decision bit for bit (tested); within a block source by source
+    // (EvaluateAll). The reference runs the descriptor matcher, which is not thread-safe:
+    // it stays serial. The first exception is rethrown as it was.
+    const int blocks =
+        static_cast<int>(std::min<size_t>(std::max(1, cv::getNumThreads()), evaluated.size()));
     std::exception_ptr error;
     std::mutex error_mutex;
-    cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& range) {
-      for (int m = range.start; m < range.end; ++m) {
+    cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
+      for (int b = range.start; b < range.end; ++b) {
         try {
-          score(static_cast<size_t>(m));
+          // Every blocks-th candidate: neighbours on the ring cost about the same, so the
+          // blocks take about as long as each other.
+          std::vector<size_t> mine;
+          for (size_t k = b; k < evaluated.size(); k += blocks) mine.push_back(evaluated[k]);
+          std::vector<const CandidateAction*> us;
+          std::vector<std::mt19937_64> engines;
+          engines.reserve(mine.size());
+          for (const size_t m : mine) {
+            us.push_back(&d.candidates[m]);
+            engines.push_back(StreamFor(options_.seed, decision, m));
+          }
+          std::vector<std::mt19937_64*> rngs;
+          for (std::mt19937_64& e : engines) rngs.push_back(&e);
+          const std::vector<double> H_plus = fast->EvaluateAll(us, rngs);
+          for (size_t k = 0; k < mine.size(); ++k) record(mine[k], H_plus[k]);
         } catch (...) {
           const std::lock_guard<std::mutex> lock(error_mutex);
           if (!error) error = std::current_exception();
@@ -123,7 +141,10 @@ Decision NextBestViewPlanner::DoDecide(const MultiModelTracker& state, const Odo
     });
     if (error) std::rethrow_exception(error);
   } else {
-    for (size_t m = 0; m < n; ++m) score(m);
+    for (const size_t m : evaluated) {  // lines 6-13
+      std::mt19937_64 rng = StreamFor(options_.seed, decision, m);
+      record(m, internal::ExpectedEntropyReference(state, d.candidates[m], options_, rng));
+    }
   }
   d.chosen = SelectBestScore(d.score);  // lines 9-12
   return d;
