@@ -290,6 +290,11 @@ struct FastExpectedEntropy::MatchInputs {
   bool operator==(const MatchInputs& o) const {
     return hit_bonus == o.hit_bonus && variance == o.variance && d == o.d;
   }
+  // The Gaussian term's Mahalanobis square and the determinant of its diagonal covariance
+  // (one log of the determinant, not one per axis: three variances of a point in m^2, each
+  // at most kMaxSigmaM^2 plus the pose spread, are far from under- or overflow).
+  double MahalanobisSq() const { return (d.array().square() / variance.array()).sum(); }
+  double VarianceDet() const { return variance.prod(); }
 };
 
 // The informative entries of D~'s distribution at each pose sample of one source model.
@@ -325,13 +330,16 @@ struct FastExpectedEntropy::Scratch {
 static_assert(std::mt19937_64::min() == 0 && std::mt19937_64::max() == ~0ull);
 
 double FastExpectedEntropy::Evaluate(const CandidateAction& u, std::mt19937_64& rng) const {
-  return EvaluateAll({&u}, {&rng})[0];
+  std::vector<std::mt19937_64> engine{rng};
+  const double H_plus = EvaluateAll({&u}, &engine)[0];
+  rng = engine[0];  // advanced as by the draws
+  return H_plus;
 }
 
 std::vector<double> FastExpectedEntropy::EvaluateAll(
     const std::vector<const CandidateAction*>& candidates,
-    const std::vector<std::mt19937_64*>& rngs) const {
-  NBV_DEMAND(candidates.size() == rngs.size(),
+    std::vector<std::mt19937_64>* rngs) const {
+  NBV_DEMAND(candidates.size() == rngs->size(),
              "FastExpectedEntropy::EvaluateAll: one engine per candidate");
   const size_t n = candidates.size();
   if (sources_.empty() || source_weight_sum_ <= 0.0) {
@@ -353,7 +361,7 @@ std::vector<double> FastExpectedEntropy::EvaluateAll(
   for (int i : sources_) {
     for (size_t m = 0; m < n; ++m) {
       ListInformativeEntries(i, &c[m], &entries);
-      H_plus[m] += SampleSourceEntropyNats(c[m], entries, &scratch, *rngs[m]) * p_[i];
+      H_plus[m] += SampleSourceEntropyNats(c[m], entries, &scratch, (*rngs)[m]) * p_[i];
     }
   }
   for (double& h : H_plus) h = h / source_weight_sum_ / kLn2;
@@ -443,17 +451,10 @@ FastExpectedEntropy::MatchInputs FastExpectedEntropy::MatchContributionInputs(
 }
 
 double FastExpectedEntropy::MatchContribution(const Candidate& c, const MatchInputs& in) const {
-  // One log of the determinant, not one per axis (three variances of a point in m^2, each
-  // at most kMaxSigmaM^2 plus the pose spread: their product is far from under- or
-  // overflow).
-  double m2 = 0.0, det = 1.0;
-  for (int k = 0; k < 3; ++k) {
-    m2 += in.d[k] * in.d[k] / in.variance[k];
-    det *= in.variance[k];
-  }
-  const double log_norm = -0.5 * (kLog2Pi3 + std::log(det));
+  const double log_norm = -0.5 * (kLog2Pi3 + std::log(in.VarianceDet()));
   // Every model shares the measurement options, so model 0's density serves all.
-  return measurement_models_[0]->LogMatchTerm(in.hit_bonus, m2, log_norm) - c.log_c;
+  return measurement_models_[0]->LogMatchTerm(in.hit_bonus, in.MahalanobisSq(), log_norm) -
+         c.log_c;
 }
 
 bool FastExpectedEntropy::IsInformative(Candidate* c, int identity,
@@ -544,9 +545,8 @@ void FastExpectedEntropy::ListInformativeEntries(int i, Candidate* c, SourceEntr
           const MatchInputs in = MatchContributionInputs(c, j, g, p_i, e.sigma_C);
           out->touches.push_back({j, 0.0});
           out->hit_bonus.push_back(in.hit_bonus);
-          out->mahalanobis_sq.push_back(
-              (in.d.array().square() / in.variance.array()).sum());
-          out->variance_det.push_back(in.variance.prod());
+          out->mahalanobis_sq.push_back(in.MahalanobisSq());
+          out->variance_det.push_back(in.VarianceDet());
         }
         entry.end = static_cast<int>(out->touches.size());
         out->entries.push_back(entry);
@@ -556,12 +556,11 @@ void FastExpectedEntropy::ListInformativeEntries(int i, Candidate* c, SourceEntr
     }
     out->list_of_sample[s] = list;
   }
-  // Every touch's contribution at once (A3), relative to clutter and tempered by kappa.
+  // Every touch's contribution at once (A3): MatchContribution's, tempered by kappa.
   const auto n = static_cast<Eigen::Index>(out->touches.size());
   if (n == 0) return;
   using Map = Eigen::Map<const Eigen::ArrayXd>;
   const Eigen::ArrayXd log_norm = -0.5 * (kLog2Pi3 + Map(out->variance_det.data(), n).log());
-  // Every model shares the measurement options, so model 0's density serves all.
   const Eigen::ArrayXd delta =
       c->kappa * (measurement_models_[0]->LogMatchTerms(Map(out->hit_bonus.data(), n),
                                                         Map(out->mahalanobis_sq.data(), n),

@@ -44,11 +44,11 @@ class FastExpectedEntropy {
                       std::mt19937_64& rng);
   /// E[H+] (bits) for candidate u.
   double Evaluate(const CandidateAction& u, std::mt19937_64& rng) const;
-  /// E[H+] (bits) for each candidate, candidate m on engine *rngs[m]: each value is
+  /// E[H+] (bits) for each candidate, candidate m on engine (*rngs)[m]: each value is
   /// Evaluate's on that engine, bit for bit, computed source by source over all the
   /// candidates (a source's data then stays in the caches).
   std::vector<double> EvaluateAll(const std::vector<const CandidateAction*>& candidates,
-                                  const std::vector<std::mt19937_64*>& rngs) const;
+                                  std::vector<std::mt19937_64>* rngs) const;
 
  private:
   // Evaluate's steps, in order (expected_entropy.cc); the state of one candidate lives in

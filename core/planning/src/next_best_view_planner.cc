@@ -124,14 +124,11 @@ Decision NextBestViewPlanner::DoDecide(const MultiModelTracker& state, const Odo
           for (size_t k = b; k < evaluated.size(); k += blocks) mine.push_back(evaluated[k]);
           std::vector<const CandidateAction*> us;
           std::vector<std::mt19937_64> engines;
-          engines.reserve(mine.size());
           for (const size_t m : mine) {
             us.push_back(&d.candidates[m]);
             engines.push_back(StreamFor(options_.seed, decision, m));
           }
-          std::vector<std::mt19937_64*> rngs;
-          for (std::mt19937_64& e : engines) rngs.push_back(&e);
-          const std::vector<double> H_plus = fast->EvaluateAll(us, rngs);
+          const std::vector<double> H_plus = fast->EvaluateAll(us, &engines);
           for (size_t k = 0; k < mine.size(); ++k) record(mine[k], H_plus[k]);
         } catch (...) {
           const std::lock_guard<std::mutex> lock(error_mutex);

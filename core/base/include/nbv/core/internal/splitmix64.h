@@ -15,8 +15,7 @@ inline std::uint64_t SplitMix64(std::uint64_t x) {
 
 /// splitmix64 as an engine (Steele, Lea and Flood 2014: the finaliser of a Weyl sequence),
 /// a std::uniform_random_bit_generator: the same numbers on every platform and standard
-/// library (the asset generators' AssetRng), several times cheaper than std::mt19937_64,
-/// and its stream passes BigCrush.
+/// library (the asset generators' AssetRng).
 class SplitMix64Engine {
  public:
   using result_type = std::uint64_t;
