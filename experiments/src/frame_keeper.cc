@@ -70,6 +70,10 @@ FrameKeeper::FrameKeeper(const std::string& dir, const std::vector<std::string>&
   for (const std::string& m : model_names_) {
     details_ << ",loglik_" << m << ",matches_" << m << ",inliers_" << m;
   }
+  for (const char* axis : {"x", "y", "z", "alpha", "beta", "gamma"}) {
+    details_ << ",motion_sigma_" << axis;
+  }
+  details_ << ",pose_exponent,evidence_exponent,view_novelty,correction_steps";
   details_ << "\n" << std::flush;
 }
 
@@ -145,6 +149,12 @@ void FrameKeeper::Keep(const FrameRecord& record, const cv::Mat& left,
     const ModelEstimate& e = estimates[i];
     details_ << "," << Num(e.log_likelihood) << "," << matches[i].size() << "," << inliers[i];
   }
+  // The tracker's own scalars after this frame's update: the random walk it predicts with
+  // (estimated from the tracked motion), the frame's exponents and correction steps.
+  for (int k = 0; k < 6; ++k) details_ << "," << Num(tracker_.motion_sigma_per_sqrt_s()[k]);
+  details_ << "," << Num(tracker_.last_common_mode_exponent()) << ","
+           << Num(tracker_.last_evidence_exponent()) << "," << Num(tracker_.last_view_novelty())
+           << "," << tracker_.last_correction_steps();
   details_ << "\n" << std::flush;
   if (!features_ || !details_) {
     throw std::runtime_error("run directory '" + dir_ +

@@ -1,11 +1,13 @@
 // Integration: a shortened paper_box4 trial end to end through the `nbv` executable —
 // real Bullet world, real OSMesa rendering, real SIFT, the trained database — and the
 // run directory it leaves.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -31,6 +33,32 @@ std::string JsonValue(const std::string& json, const std::string& key) {
   std::string v = json.substr(begin, end - begin);
   if (!v.empty() && v.front() == '"') v = v.substr(1, v.size() - 2);
   return v;
+}
+
+std::vector<std::string> SplitComma(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+  return fields;
+}
+
+// Column `name` of a CSV file as numbers, one per row (empty when there is no such column).
+std::vector<double> CsvColumn(const fs::path& p, const std::string& name) {
+  std::ifstream in(p);
+  std::string line;
+  if (!std::getline(in, line)) return {};
+  const std::vector<std::string> header = SplitComma(line);
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) return {};
+  const size_t k = static_cast<size_t>(it - header.begin());
+  std::vector<double> values;
+  while (std::getline(in, line)) values.push_back(std::stod(SplitComma(line).at(k)));
+  return values;
+}
+
+double MedianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
 }
 
 int CountLines(const fs::path& p) {
@@ -102,6 +130,32 @@ TEST(PaperBox4, ShippedTrialIdentifiesTheTrueModel) {
   EXPECT_GT(std::stoi(JsonValue(summary, "min_true_distinct_particles")), 10) << summary;
   // Tracked from the first match to the end without losing the object.
   EXPECT_EQ(JsonValue(summary, "reinitializations"), "0") << summary;
+  // The tracker's scalars each frame (frame_details.csv): while the operator turns the
+  // object at 0.15 rad/s (the first minute) the random walk estimated from the tracked
+  // motion has about that yaw intensity (a turn at w gives w sqrt(lag) per sqrt(s), lag
+  // 1 s), and by the end, the object long at rest, it is back at the floor the filter
+  // options set (0.005 rad per sqrt(s)); the exponents are in (0, 1] and the evidence's
+  // (kappa nu) at most the pose's (kappa).
+  const fs::path details = out / "frame_details.csv";
+  const std::vector<double> t = CsvColumn(details, "t");
+  const std::vector<double> yaw_sigma = CsvColumn(details, "motion_sigma_gamma");
+  const std::vector<double> kappa = CsvColumn(details, "pose_exponent");
+  const std::vector<double> tau = CsvColumn(details, "evidence_exponent");
+  ASSERT_GT(t.size(), 590u);
+  ASSERT_EQ(yaw_sigma.size(), t.size());
+  ASSERT_EQ(kappa.size(), t.size());
+  ASSERT_EQ(tau.size(), t.size());
+  std::vector<double> turning;
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (t[k] >= 20.0 && t[k] <= 40.0) turning.push_back(yaw_sigma[k]);
+    EXPECT_GT(kappa[k], 0.0) << "t " << t[k];
+    EXPECT_LE(kappa[k], 1.0) << "t " << t[k];
+    EXPECT_GT(tau[k], 0.0) << "t " << t[k];
+    EXPECT_LE(tau[k], kappa[k] * (1.0 + 1e-9)) << "t " << t[k];
+  }
+  EXPECT_GT(MedianOf(turning), 0.10);
+  EXPECT_LT(MedianOf(turning), 0.25);
+  EXPECT_NEAR(yaw_sigma.back(), 0.005, 1e-3);
 }
 
 TEST(PaperBox4, SameSeedReproducesTheRunExactly) {

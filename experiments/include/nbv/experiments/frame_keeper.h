@@ -20,7 +20,10 @@ namespace nbv::experiments {
 ///                       and whether the model's pose estimate explains the match
 ///   frame_details.csv   one row per frame: the camera pose the measurement was taken at
 ///                       (odometry; and the truth where known), and per model the frame's
-///                       log-likelihood, matches and inliers
+///                       log-likelihood, matches and inliers; then the tracker's random
+///                       walk after the frame (motion_sigma_<axis>, per sqrt(s), estimated
+///                       from the tracked motion), the frame's pose and evidence exponents
+///                       (EvidenceWeightOptions), its view novelty and correction steps
 /// "Explains" is the estimator's own inlier test (MeasurementModel::CountInliers): the
 /// Mahalanobis square of the match's residual at the filter mean after the frame's update
 /// below PoseFilterOptions::inlier_chi2. The matches are the ones F1 used (their count per
