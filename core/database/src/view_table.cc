@@ -46,10 +46,6 @@ void ViewTableGrid::Validate() const {
   }
 }
 
-int ViewTableGrid::BinFromIndices(int a, int e, int d) const {
-  return (d * num_elevation + e) * num_azimuth + a;
-}
-
 Eigen::Vector3i ViewTableGrid::BinIndices(int bin) const {
   const int a = bin % num_azimuth;
   const int e = (bin / num_azimuth) % num_elevation;
@@ -69,9 +65,7 @@ int ViewTableGrid::BinOf(const Eigen::Vector3d& p_OC) const {
   if (a < 0) a = 0;
   const int e = ClampIndex((el - min_elevation_rad) / (max_elevation_rad - min_elevation_rad) *
                                num_elevation, num_elevation);
-  const int d = ClampIndex((dist - min_distance_m) / (max_distance_m - min_distance_m) *
-                               num_distance, num_distance);
-  return BinFromIndices(a, e, d);
+  return BinFromIndices(a, e, DistanceIndex(dist));
 }
 
 int ViewTableGrid::BinOfRelativePose(const Eigen::Isometry3d& X_CO) const {

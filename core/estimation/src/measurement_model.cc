@@ -29,7 +29,10 @@ void MeasurementModelOptions::Validate() const {
 }
 
 MeasurementModel::MeasurementModel(const ModelEntry& model, const MeasurementModelOptions& options)
-    : model_(&model), options_(options), num_features_(model.num_features()) {
+    : model_(&model),
+      options_(options),
+      num_features_(model.num_features()),
+      bin_locator_(model.view_table.grid()) {
   options_.Validate();
   log_clutter_ = std::log(options_.clutter_density_per_m3);
   log_inlier_ = std::log1p(-options_.outlier_probability);
@@ -146,7 +149,7 @@ void MeasurementModel::AddMatchTerm(LogAddExpSum* sum, double hit_bonus, double 
 
 int MeasurementModel::ViewBin(const Eigen::Isometry3d& X_CO) const {
   const ViewTable& table = model_->view_table;
-  return table.empty() ? 0 : table.grid().BinOfRelativePose(X_CO);
+  return table.empty() ? 0 : bin_locator_.BinOfRelativePose(X_CO);
 }
 
 template <typename Visit>

@@ -513,6 +513,7 @@ void FastExpectedEntropy::ListInformativeEntries(int i, Candidate* c, SourceEntr
   const FeatureIdentities& ids = *identities_;
   const ModelEntry& mi = state.database().model(i);
   const ViewTableGrid& grid = mi.view_table.grid();
+  const ViewBinLocator& bins = measurement_models_[i]->view_bins();
   const int S = options_.fast_pose_samples;
   const Vector6d step = StepSigma(state.filter(i).options(), c->horizon);
   out->touches.clear();
@@ -526,7 +527,7 @@ void FastExpectedEntropy::ListInformativeEntries(int i, Candidate* c, SourceEntr
   for (int s = 0; s < S; ++s) {
     const int b = mi.view_table.empty()
                       ? 0
-                      : grid.BinOf(CameraInObject(pose_samples_[i][s], step, unit_noise_[i][s],
+                      : bins.BinOf(CameraInObject(pose_samples_[i][s], step, unit_noise_[i][s],
                                                   c->p_WC));
     int& list = out->list_of_bin[b];
     if (list < 0) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <iosfwd>
 #include <limits>
@@ -53,7 +55,14 @@ struct ViewTableGrid {
   Eigen::Vector3d BinCenter(int bin) const;
   /// (azimuth, elevation, distance) indices of a bin.
   Eigen::Vector3i BinIndices(int bin) const;
-  int BinFromIndices(int azimuth, int elevation, int distance) const;
+  int BinFromIndices(int azimuth, int elevation, int distance) const {
+    return (distance * num_elevation + elevation) * num_azimuth + azimuth;
+  }
+  /// The distance index of a camera at `distance_m` from O (clamped), as BinOf takes it.
+  int DistanceIndex(double distance_m) const {
+    const double t = (distance_m - min_distance_m) / (max_distance_m - min_distance_m) * num_distance;
+    return std::clamp(static_cast<int>(std::floor(t)), 0, num_distance - 1);
+  }
 
   bool operator==(const ViewTableGrid& other) const;
 };

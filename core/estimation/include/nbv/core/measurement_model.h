@@ -10,6 +10,7 @@
 #include "nbv/core/model_database.h"
 #include "nbv/core/model_matcher.h"
 #include "nbv/core/name_value.h"
+#include "nbv/core/view_bin_locator.h"
 
 namespace nbv {
 
@@ -150,6 +151,8 @@ class MeasurementModel {
   double log_unmatched() const { return log_unmatched_; }
 
   const ModelEntry& model() const { return *model_; }
+  /// The view table's grid with ViewTableGrid::BinOf's bins, found without atan2.
+  const ViewBinLocator& view_bins() const { return bin_locator_; }
   const MeasurementModelOptions& options() const { return options_; }
   double log_clutter() const { return log_clutter_; }
 
@@ -170,6 +173,7 @@ class MeasurementModel {
   const ModelEntry* model_;
   MeasurementModelOptions options_;
   int num_features_;
+  ViewBinLocator bin_locator_;  // the view table's grid, binned without atan2
   double log_clutter_;
   double log_inlier_;   // log(1 - eps)
   double log_outlier_;  // log(eps * c), -inf when eps = 0
