@@ -31,7 +31,11 @@
 // common error marginalised, this world's exact error model) the particle filter is
 // overconfident here, 12.0 static and 17.9 moving (7.9 and 8.3 with 3000 particles; 44
 // and 563 without progressive correction): its sharper rotation likelihood is more than
-// 300 particles represent, which is why it is not the default.
+// 300 particles represent, which is why it is not the default. That was mostly the
+// marginal's own error: taken about no shift, a common error of a few point sigmas made the
+// precise points outliers and the likelihood followed them (one frame's z posterior half
+// the Gaussian answer). Taken about the shift's mode (2026-12-21; the one-frame test below)
+// it is 4.4 static and 10.1 moving: the moving object is still overconfident.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -42,6 +46,7 @@
 
 #include "nbv/core/action_space.h"
 #include "nbv/core/multi_model_tracker.h"
+#include "nbv/core/pose_algebra.h"
 
 namespace nbv {
 namespace {
@@ -144,6 +149,78 @@ TEST(FilterConsistency, MovingObjectIsNotOverconfident) {
   RecordProperty("mean_nees_single_likelihood", std::to_string(single));
   EXPECT_LT(single, kBandHigh) << "overconfident";
   EXPECT_GT(single, kBandLow / 2.0) << "more than 2x too cautious";
+}
+
+
+// One frame's pose update with the common error marginalised
+// (MultiModelTrackerOptions::pose_common_mode_marginal) against the Gaussian answer: a set
+// drawn from a known Gaussian prior about the truth (z sd 2 mm; the other axes nearly
+// fixed, or spread too), one frame whose points share a 2 mm common error, no motion. The
+// frame carries 1/sigma^2 of z information (sigma the common error; the points' own share is
+// negligible), so z's posterior variance is 1 / (1/4 + 1/4) = 2 mm^2 whatever the data, and
+// the error of the posterior mean has that variance too. Measured 2026-12-21: 2.01 / 2.05
+// mm^2 (40 seeds); before the marginal was taken about the shift's mode it was 1.04 / 1.33
+// with errors of 3.9 / 3.0 mm^2 (every precise point an outlier about no shift, so the
+// likelihood followed the points as if their shift were the pose's).
+TEST(FilterConsistency, CommonModeMarginalUpdateOfOneFrameIsTheGaussianPosterior) {
+  const test::PaperBoxWorld& w = test::SharedPaperBoxWorld();
+  for (int variant = 0; variant < 2; ++variant) {
+    double sum_var = 0.0, sum_err2 = 0.0;
+    int n = 0;
+    for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+      MultiModelTrackerOptions o;
+      o.filter.num_particles = 2000;
+      o.seed = seed;
+      o.measurement.model_point_sigma_m = 1e-4;
+      o.pose_common_mode_marginal = true;
+      o.adapt_motion_noise = false;
+      o.filter.reinitialize_when_lost = false;
+      o.filter.motion_sigma_per_sqrt_s.setZero();
+      o.filter.min_step_sigma.setConstant(1e-7);
+      MultiModelTracker t(w.db, o);
+      std::mt19937_64 rng(1000 + seed);
+      std::normal_distribution<double> normal(0.0, 1.0);
+      const double common_sigma = o.evidence.pose_frame_position_sigma_m;
+      const Pose6 truth{0.02, -0.01, 0.0, 0.0, 0.0, 0.3};
+      auto update = [&](int k) {
+        const Eigen::Isometry3d X_WC = RingBasePose(0.2 * k, 1.0) * DefaultRingCameraMount();
+        Measurement m = w.world.Observe(0, truth.ToIsometry(), X_WC, 0.2 * k, rng);
+        const Eigen::Vector3d common(common_sigma * normal(rng), common_sigma * normal(rng),
+                                     common_sigma * normal(rng));
+        for (StereoFeature& f : m.features) f.p_C += common;
+        t.Update(m, X_WC);
+      };
+      update(0);  // initialises the support; then it is replaced by the prior below
+      Vector6d sd;
+      if (variant == 0) sd << 1e-6, 1e-6, 0.002, 1e-6, 1e-6, 1e-6;
+      if (variant == 1) sd << 0.002, 0.002, 0.002, 0.003, 0.003, 0.01;
+      // The prior's centre is itself a draw from the prior about the truth.
+      Vector6d offset;
+      for (int j = 0; j < 6; ++j) offset[j] = sd[j] * normal(rng);
+      const Pose6 centre = PosePlus(truth, offset);
+      std::vector<Pose6> particles(o.filter.num_particles);
+      for (Pose6& p : particles) {
+        Vector6d tau;
+        for (int j = 0; j < 6; ++j) tau[j] = sd[j] * normal(rng);
+        p = PosePlus(centre, tau);
+      }
+      const std::vector<double> uniform(particles.size(), 1.0);
+      for (int i = 0; i < t.num_models(); ++i) t.mutable_filter(i).SetParticles(particles, uniform);
+      update(1);
+      const ModelEstimate e = t.Estimate(0);
+      const Vector6d err = PoseMinus(e.mean_X_WO, truth);
+      sum_var += e.covariance(2, 2);
+      sum_err2 += err[2] * err[2];
+      ++n;
+    }
+    const double var_mm2 = 1e6 * sum_var / n, err2_mm2 = 1e6 * sum_err2 / n;
+    RecordProperty("posterior_var_z_mm2_" + std::to_string(variant), std::to_string(var_mm2));
+    RecordProperty("err2_z_mm2_" + std::to_string(variant), std::to_string(err2_mm2));
+    EXPECT_NEAR(var_mm2, 2.0, 0.2) << "variant " << variant;
+    // The mean of 24 chi-square(1) samples is within [0.52, 1.64] 95% of the time.
+    EXPECT_GT(err2_mm2 / var_mm2, 0.45) << "variant " << variant;
+    EXPECT_LT(err2_mm2 / var_mm2, 1.8) << "variant " << variant;
+  }
 }
 
 }  // namespace

@@ -204,33 +204,63 @@ double MeasurementModel::CommonModeMarginalLogLikelihood(const PreparedMeasureme
                                                          double common_variance_m2,
                                                          bool with_detection) const {
   const int bin = with_detection ? ViewBin(X_CO) : 0;
-  double ll = (with_detection ? log_miss_sum_[bin] : 0.0) + prepared.num_unmatched * log_unmatched_;
+  const double base =
+      (with_detection ? log_miss_sum_[bin] : 0.0) + prepared.num_unmatched * log_unmatched_;
   const float* bonus = hit_bonus_.data() + static_cast<size_t>(bin) * num_features_;
   const Eigen::Matrix3d R = X_CO.linear();
   const Eigen::Vector3d t = X_CO.translation();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-  for (const PreparedMeasurement::Term& term : prepared.matched) {
-    const Eigen::Vector3d d = term.p_C - (R * model_->points_O[term.model_feature] + t);
-    const Eigen::Vector3d Wd = term.information * d;
-    const double hit = with_detection ? static_cast<double>(bonus[term.model_feature]) : 0.0;
-    const double m2 = d.dot(Wd);
-    const double whole = LogMatchTerm(hit, m2, term.log_normalizer);
-    ll += whole;
-    // gamma: the inlier branch's share of the term, exp(inlier branch - term); with either
-    // outlier model (LogMatchTerm) the inlier branch is log((1 - eps) N) + hit.
-    const double gamma = std::exp(log_inlier_ + term.log_normalizer - 0.5 * m2 + hit - whole);
-    b += gamma * Wd;
-    J += gamma * term.information;
+  // f(c) = the terms with every residual taken less the common shift c; its gradient b and
+  // (Gauss-Newton) Hessian J at c, the responsibilities gamma_j those of the shifted
+  // residuals.
+  auto terms_at = [&](const Eigen::Vector3d& c, Eigen::Vector3d* b, Eigen::Matrix3d* J) {
+    double f = 0.0;
+    b->setZero();
+    J->setZero();
+    for (const PreparedMeasurement::Term& term : prepared.matched) {
+      const Eigen::Vector3d d = term.p_C - (R * model_->points_O[term.model_feature] + t) - c;
+      const Eigen::Vector3d Wd = term.information * d;
+      const double hit = with_detection ? static_cast<double>(bonus[term.model_feature]) : 0.0;
+      const double m2 = d.dot(Wd);
+      const double whole = LogMatchTerm(hit, m2, term.log_normalizer);
+      f += whole;
+      // gamma: the inlier branch's share of the term, exp(inlier branch - term); with either
+      // outlier model (LogMatchTerm) the inlier branch is log((1 - eps) N) + hit.
+      const double gamma = std::exp(log_inlier_ + term.log_normalizer - 0.5 * m2 + hit - whole);
+      *b += gamma * Wd;
+      *J += gamma * term.information;
+    }
+    return f;
+  };
+  Eigen::Vector3d b;
+  Eigen::Matrix3d J;
+  double f = terms_at(Eigen::Vector3d::Zero(), &b, &J);
+  if (!(common_variance_m2 > 0.0)) return base + f;
+  const double v = common_variance_m2;
+  // Laplace's approximation of log of the integral of exp(f(c)) N(c; 0, v 1) dc about a
+  // centre c0: with g = b - c0 / v and A = J + 1 / v (b, J at c0),
+  //   f(c0) - |c0|^2 / (2 v) + 1/2 g^T A^-1 g - 1/2 log det(1 + v J),
+  // exact for any c0 when every term is Gaussian. About c0 = 0 (as before 2026-12-21) the
+  // responsibilities are those of the unshifted residuals: a common shift of a few point
+  // sigmas makes every precise point an outlier there, and the likelihood then follows the
+  // points as if the shift were the pose's (the synthetic world's moving object: z's
+  // posterior variance half the Gaussian answer). So the centre is the shift's mode,
+  // reached from 0 by up to three Newton steps on f's quadratic model times the prior,
+  // each re-weighing the residuals less the current shift (EM on the responsibilities).
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
+  for (int step = 0; step < 3; ++step) {
+    // The mode of f's quadratic model at c0 times the prior: A (c - c0) = g.
+    const Eigen::Matrix3d A = J + Eigen::Matrix3d::Identity() / v;
+    const Eigen::Vector3d g = b - c0 / v;
+    const Eigen::Vector3d next = c0 + A.ldlt().solve(g);
+    if ((next - c0).norm() < 1e-9) break;
+    c0 = next;
+    f = terms_at(c0, &b, &J);
   }
-  if (common_variance_m2 > 0.0) {
-    // (J + 1 / v)^-1 = v (1 + v J)^-1.
-    const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() + common_variance_m2 * J;
-    const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
-    ll += 0.5 * common_variance_m2 * b.dot(ldlt.solve(b)) -
-          0.5 * ldlt.vectorD().array().log().sum();
-  }
-  return ll;
+  const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() + v * J;  // v (J + 1 / v)
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+  const Eigen::Vector3d g = b - c0 / v;
+  return base + f - 0.5 * c0.squaredNorm() / v + 0.5 * v * g.dot(ldlt.solve(g)) -
+         0.5 * ldlt.vectorD().array().log().sum();
 }
 
 int MeasurementModel::CountInliers(const PreparedMeasurement& prepared,

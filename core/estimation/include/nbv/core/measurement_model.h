@@ -110,12 +110,14 @@ class MeasurementModel {
                                        const Eigen::Isometry3d& X_CO) const;
   /// log p(D | X_CO, M_i) with the frame's points sharing a common translation error
   /// c ~ N(0, common_variance_m2 1) marginalised out (EvidenceWeightOptions; the pose
-  /// update's likelihood, Eq. 12): with each match's inlier responsibility gamma_j (its
-  /// inlier branch's share of its term), b = sum_j gamma_j W_j r_j and J = sum_j gamma_j W_j
-  /// (W_j the information, r_j the residual),
-  ///   log p = sum of the terms + 1/2 b^T (J + 1 / v)^-1 b - 1/2 log det(1 + v J),
-  /// exact for inliers (residuals linear in c; the responsibilities are the EM-style
-  /// linearisation of the outlier mixture). v = 0: the likelihood itself.
+  /// update's likelihood, Eq. 12), by Laplace's method about the shift's mode c0: with the
+  /// terms f taken at the residuals less c0, each match's inlier responsibility gamma_j (its
+  /// inlier branch's share of its term), b = sum_j gamma_j W_j (r_j - c0) and
+  /// J = sum_j gamma_j W_j (W_j the information, r_j the residual), g = b - c0 / v,
+  ///   log p = f(c0) - |c0|^2 / (2 v) + 1/2 g^T (J + 1 / v)^-1 g - 1/2 log det(1 + v J),
+  /// exact for inliers whatever c0 (residuals linear in c); c0 is reached from 0 by up to
+  /// three Newton steps that re-weigh the shifted residuals, so a shift of many point sigmas
+  /// does not make the precise points outliers. v = 0: the likelihood itself.
   /// with_detection: also the view table's detection terms (as LogLikelihood), else
   /// without them (as LogLikelihoodWithoutDetection).
   double CommonModeMarginalLogLikelihood(const PreparedMeasurement& prepared,

@@ -77,7 +77,11 @@ struct MultiModelTrackerOptions {
   /// 7.7 -> 3.3 mrad RMS), but on the synthetic world, whose errors are exactly this
   /// model's, the particle filter is then overconfident (filter_consistency_test's static
   /// and moving object: NEES 12 and 18 against a band of 5.1-7.0; 7.9 and 8.3 with 3000
-  /// particles), where with kappa it is cautious; so it is not the default. Where the
+  /// particles), where with kappa it is cautious; so it is not the default. Since the
+  /// marginal is taken about the common shift's mode (MeasurementModel::
+  /// CommonModeMarginalLogLikelihood, 2026-12-21) one frame's update is the Gaussian
+  /// posterior (tested) and the synthetic world's NEES is 4.4 static and 10.1 moving: the
+  /// moving object is still overconfident. Where the
   /// excess is (2026-12-21, 192 samples each): per axis its error is 0.8-1.2 of the sd it
   /// reports at rest, but along the reported covariance's smallest eigen-direction (80% the
   /// world's z) the mean squared error is 5-7 times the eigenvalue (5.3 with 600
