@@ -17,7 +17,7 @@ nbv_add_test(NAME nees_test SOURCES nees_test.cc LIBS nbv::experiments LABELS un
 nbv_add_test(NAME stop_rule_test SOURCES stop_rule_test.cc LIBS nbv::experiments LABELS unit)
 nbv_add_test(NAME run_profile_test SOURCES run_profile_test.cc
              LIBS nbv::experiments nlohmann_json::nlohmann_json LABELS unit)
-nbv_add_test(NAME paper_box4_run_test SOURCES paper_box4_run_test.cc LIBS nbv_test_common
+nbv_add_test(NAME paper_box4_run_test SOURCES paper_box4_run_test.cc LIBS nbv_test_common nlohmann_json::nlohmann_json
              LABELS integration TIMEOUT 900)
 add_dependencies(paper_box4_run_test nbv)
 # The box4 database is trained once, by this fixture, for every test that runs the paper's

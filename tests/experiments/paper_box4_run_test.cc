@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "run_command.h"
+#include "run_directory_check.h"
 
 namespace nbv {
 namespace {
@@ -35,24 +36,14 @@ std::string JsonValue(const std::string& json, const std::string& key) {
   return v;
 }
 
-std::vector<std::string> SplitComma(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream ss(line);
-  for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
-  return fields;
-}
-
-// Column `name` of a CSV file as numbers, one per row (empty when there is no such column).
-std::vector<double> CsvColumn(const fs::path& p, const std::string& name) {
-  std::ifstream in(p);
-  std::string line;
-  if (!std::getline(in, line)) return {};
-  const std::vector<std::string> header = SplitComma(line);
-  const auto it = std::find(header.begin(), header.end(), name);
-  if (it == header.end()) return {};
-  const size_t k = static_cast<size_t>(it - header.begin());
+// Column `name` of a CSV read by test::ReadCsvStrict, as numbers (empty when there is no
+// such column).
+std::vector<double> CsvColumn(const test::CsvFile& csv, const std::string& name) {
+  const auto it = std::find(csv.header.begin(), csv.header.end(), name);
+  if (it == csv.header.end()) return {};
+  const size_t k = static_cast<size_t>(it - csv.header.begin());
   std::vector<double> values;
-  while (std::getline(in, line)) values.push_back(std::stod(SplitComma(line).at(k)));
+  for (const std::vector<std::string>& row : csv.rows) values.push_back(std::stod(row.at(k)));
   return values;
 }
 
@@ -136,7 +127,9 @@ TEST(PaperBox4, ShippedTrialIdentifiesTheTrueModel) {
   // 1 s), and by the end, the object long at rest, it is back at the floor the filter
   // options set (0.005 rad per sqrt(s)); the exponents are in (0, 1] and the evidence's
   // (kappa nu) at most the pose's (kappa).
-  const fs::path details = out / "frame_details.csv";
+  std::vector<std::string> problems;
+  const test::CsvFile details = test::ReadCsvStrict(out / "frame_details.csv", &problems);
+  EXPECT_TRUE(problems.empty()) << problems.front();
   const std::vector<double> t = CsvColumn(details, "t");
   const std::vector<double> yaw_sigma = CsvColumn(details, "motion_sigma_gamma");
   const std::vector<double> kappa = CsvColumn(details, "pose_exponent");
