@@ -103,7 +103,8 @@ double PlanningEvidenceExponent(const MultiModelTracker& state, const CandidateA
   const double s2 = state.options().measurement.model_point_sigma_m *
                     state.options().measurement.model_point_sigma_m;
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
-  for (const ViewEntry& e : m.view_table.Entries(m.view_table.grid().BinOfRelativePose(X_CO))) {
+  const int bin = state.filter(best).measurement_model().ViewBin(X_CO);
+  for (const ViewEntry& e : m.view_table.Entries(bin)) {
     const Eigen::Vector3d variance =
         e.sigma_C.cast<double>().cwiseAbs2() + Eigen::Vector3d::Constant(s2);
     information.diagonal() += static_cast<double>(e.detect_probability) * variance.cwiseInverse();
@@ -371,7 +372,6 @@ std::vector<double> FastExpectedEntropy::EvaluateAll(
 FastExpectedEntropy::Candidate FastExpectedEntropy::PredictHypotheses(
     const CandidateAction& u) const {
   const MultiModelTracker& state = *state_;
-  const ModelDatabase& db = state.database();
   const int M = state.num_models();
   Candidate c;
   c.horizon = PredictionHorizon(u, options_);
@@ -390,7 +390,7 @@ FastExpectedEntropy::Candidate FastExpectedEntropy::PredictHypotheses(
     if (!initialized_[j]) continue;
     c.X_CO[j] = c.X_CW * mean_[j].ToIsometry();
     const MeasurementModel& mm = state.filter(j).measurement_model();
-    c.bin[j] = db.model(j).view_table.grid().BinOfRelativePose(c.X_CO[j]);
+    c.bin[j] = mm.ViewBin(c.X_CO[j]);
     c.base[j] += c.kappa * mm.LogMissSum(c.bin[j]);
   }
   c.informative.assign(identities_->num_identities(), -1);
