@@ -208,7 +208,8 @@ BENCHMARK(BM_CalcCurrentEntropy)->Unit(benchmark::kMillisecond);
 // view table's detection terms, both likelihoods in one pass over the matches
 // (MeasurementModel::LogLikelihoodPair); 1: with them (pose_negative_information, one
 // likelihood); 2: pose_common_mode_marginal (the pose likelihood with the common error
-// marginalised, a second pass over the residuals); 3: the defaults with every model's terms
+// marginalised, two to four passes over the residuals to centre it on the shift's mode, the
+// evidence's likelihood with the shared terms); 3: the defaults with every model's terms
 // evaluated on their own (share_identical_terms false, the reference of the shared terms).
 void BM_TrackerUpdate(benchmark::State& state) {
   const World& w = GetWorld(4);

@@ -57,5 +57,22 @@ TEST(LogAddExpSum, MissingBranchAndConstants) {
   EXPECT_EQ(LogAddExpSum().value(), 0.0);
 }
 
+// AddWithShare returns the first branch's share e^a / (e^a + e^b), against the long double
+// quotient, either side larger, near-equal and far apart; 1 or 0 with one branch -inf.
+TEST(LogAddExpSum, AddWithShareReturnsTheFirstBranchsShare) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> level(-40.0, 30.0), gap(-60.0, 60.0);
+  for (int k = 0; k < 2000; ++k) {
+    const double a = level(rng), b = a + (k < 10 ? 1e-9 * k : gap(rng));
+    LogAddExpSum sum;
+    const long double expected = 1.0L / (1.0L + std::exp(static_cast<long double>(b) - a));
+    EXPECT_NEAR(sum.AddWithShare(a, b), static_cast<double>(expected), 1e-15) << a << " " << b;
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  LogAddExpSum sum;
+  EXPECT_EQ(sum.AddWithShare(-3.0, -inf), 1.0);
+  EXPECT_EQ(sum.AddWithShare(-inf, 2.0), 0.0);
+}
+
 }  // namespace
 }  // namespace nbv

@@ -147,6 +147,15 @@ void MeasurementModel::AddMatchTerm(LogAddExpSum* sum, double hit_bonus, double 
   }
 }
 
+double MeasurementModel::AddMatchTermWithInlierShare(LogAddExpSum* sum, double hit_bonus,
+                                                     double mahalanobis_sq,
+                                                     double log_normalizer) const {
+  const double inlier = log_inlier_ + log_normalizer - 0.5 * mahalanobis_sq;
+  if (options_.symmetric_outliers) return sum->AddWithShare(inlier + hit_bonus, log_outlier_);
+  sum->AddConstant(hit_bonus);
+  return sum->AddWithShare(inlier, log_outlier_);
+}
+
 int MeasurementModel::ViewBin(const Eigen::Isometry3d& X_CO) const {
   const ViewTable& table = model_->view_table;
   return table.empty() ? 0 : bin_locator_.BinOfRelativePose(X_CO);
@@ -212,24 +221,23 @@ double MeasurementModel::CommonModeMarginalLogLikelihood(const PreparedMeasureme
   // f(c) = the terms with every residual taken less the common shift c; its gradient b and
   // (Gauss-Newton) Hessian J at c, the responsibilities gamma_j those of the shifted
   // residuals.
+  // The terms are summed as the likelihoods sum them (AddMatchTerm's one exp a term, which
+  // also gives gamma; term by term with LogMatchTerm and gamma = exp(inlier branch - term)
+  // the same to rounding, at three times the cost).
   auto terms_at = [&](const Eigen::Vector3d& c, Eigen::Vector3d* b, Eigen::Matrix3d* J) {
-    double f = 0.0;
+    LogAddExpSum sum;
     b->setZero();
     J->setZero();
     for (const PreparedMeasurement::Term& term : prepared.matched) {
       const Eigen::Vector3d d = term.p_C - (R * model_->points_O[term.model_feature] + t) - c;
       const Eigen::Vector3d Wd = term.information * d;
       const double hit = with_detection ? static_cast<double>(bonus[term.model_feature]) : 0.0;
-      const double m2 = d.dot(Wd);
-      const double whole = LogMatchTerm(hit, m2, term.log_normalizer);
-      f += whole;
-      // gamma: the inlier branch's share of the term, exp(inlier branch - term); with either
-      // outlier model (LogMatchTerm) the inlier branch is log((1 - eps) N) + hit.
-      const double gamma = std::exp(log_inlier_ + term.log_normalizer - 0.5 * m2 + hit - whole);
+      // gamma: the inlier branch's share of the term.
+      const double gamma = AddMatchTermWithInlierShare(&sum, hit, d.dot(Wd), term.log_normalizer);
       *b += gamma * Wd;
       *J += gamma * term.information;
     }
-    return f;
+    return sum.value();
   };
   Eigen::Vector3d b;
   Eigen::Matrix3d J;
@@ -246,14 +254,19 @@ double MeasurementModel::CommonModeMarginalLogLikelihood(const PreparedMeasureme
   // posterior variance half the Gaussian answer). So the centre is the shift's mode,
   // reached from 0 by up to three Newton steps on f's quadratic model times the prior,
   // each re-weighing the residuals less the current shift (EM on the responsibilities).
+  // A step the quadratic model values at under kStepGain nats is not taken: the formula
+  // already adds that gain (1/2 g^T A^-1 g) about c0, and is exact there for Gaussian
+  // terms, so what the step would change is the non-Gaussian remainder of a smaller
+  // gain. (Always taking three steps cost a pass over the residuals each, 2026-12-21.)
+  constexpr double kStepGain = 1e-4;
   Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
   for (int step = 0; step < 3; ++step) {
     // The mode of f's quadratic model at c0 times the prior: A (c - c0) = g.
     const Eigen::Matrix3d A = J + Eigen::Matrix3d::Identity() / v;
     const Eigen::Vector3d g = b - c0 / v;
-    const Eigen::Vector3d next = c0 + A.ldlt().solve(g);
-    if ((next - c0).norm() < 1e-9) break;
-    c0 = next;
+    const Eigen::Vector3d delta = A.ldlt().solve(g);
+    if (0.5 * g.dot(delta) < kStepGain) break;
+    c0 += delta;
     f = terms_at(c0, &b, &J);
   }
   const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() + v * J;  // v (J + 1 / v)

@@ -258,13 +258,13 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   const bool marginal = options_.pose_common_mode_marginal;
   const double common_variance = PoseCommonVariance();
   if (marginal) kappa = 1.0;
-  // share_identical_terms: the terms several models share are evaluated once for all.
+  // share_identical_terms: the terms several models share are evaluated once for all (with
+  // the marginal, those of the evidence's likelihood; the marginal's own terms are each
+  // model's, as its common shift is).
   std::optional<SharedTermLikelihoods> shared_terms;
-  if (!term_classes_.empty() && !marginal) {
-    shared_terms.emplace(MeasurementModels(), term_classes_, prepared);
-  }
+  if (!term_classes_.empty()) shared_terms.emplace(MeasurementModels(), term_classes_, prepared);
   auto evaluate = [&](bool evidence_too) {
-    if (shared_terms) {
+    if (shared_terms && !marginal) {
       if (!split) {
         shared_terms->Evaluate(filters_[0].particles(), X_WC, &ll, nullptr);
       } else {
@@ -272,9 +272,12 @@ std::vector<double> MultiModelTracker::SharedUpdate(
       }
       return;
     }
+    if (marginal && evidence_too && shared_terms) {
+      shared_terms->Evaluate(filters_[0].particles(), X_WC, &ll_full, nullptr);
+    }
     for (int i = 0; i < n_models; ++i) {
       if (marginal) {
-        if (evidence_too) {
+        if (evidence_too && !shared_terms) {
           ll_full[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
         }
         ll[i] = filters_[i].ParticleCommonModeMarginalLogLikelihoods(prepared[i], X_WC,

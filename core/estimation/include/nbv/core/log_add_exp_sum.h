@@ -17,16 +17,23 @@ namespace nbv {
 class LogAddExpSum {
  public:
   /// Adds log(e^a + e^b).
-  void Add(double a, double b) {
-    if (a < b) std::swap(a, b);
+  void Add(double a, double b) { AddWithShare(a, b); }
+  /// Add that also returns a's share e^a / (e^a + e^b) of the term (the mixture's
+  /// responsibility of branch a), from the same exp.
+  double AddWithShare(double a, double b) {
+    const bool swapped = a < b;
+    if (swapped) std::swap(a, b);
     max_sum_ += a;
-    if (b == -std::numeric_limits<double>::infinity()) return;
-    product_ *= 1.0 + std::exp(b - a);
+    if (b == -std::numeric_limits<double>::infinity()) return swapped ? 0.0 : 1.0;
+    const double e = std::exp(b - a);
+    product_ *= 1.0 + e;
     if (++pending_ == kFold) {
       log_sum_ += std::log(product_);
       product_ = 1.0;
       pending_ = 0;
     }
+    const double larger_share = 1.0 / (1.0 + e);
+    return swapped ? e * larger_share : larger_share;
   }
   /// Adds a constant term.
   void AddConstant(double c) { max_sum_ += c; }

@@ -162,6 +162,10 @@ class MeasurementModel {
   /// sum their terms this way (one exp a term, LogAddExpSum), LogMatchTerm is the reference.
   void AddMatchTerm(LogAddExpSum* sum, double hit_bonus, double mahalanobis_sq,
                     double log_normalizer) const;
+  /// AddMatchTerm that also returns the inlier branch's share of the term (its
+  /// responsibility, in [0, 1]; a division more a term, so not for the likelihoods).
+  double AddMatchTermWithInlierShare(LogAddExpSum* sum, double hit_bonus, double mahalanobis_sq,
+                                     double log_normalizer) const;
   /// The view bin of X_CO (0 without a view table).
   int ViewBin(const Eigen::Isometry3d& X_CO) const;
 
