@@ -149,6 +149,30 @@ TEST(MultiModelTracker, TheCommonModeMarginalChangesOnlyThePoseUpdate) {
   EXPECT_THROW(MultiModelTracker(w.db, unshared), std::invalid_argument);
 }
 
+// With the marginal, a model whose matched terms are an earlier model's takes that model's
+// marginal instead of computing it again (share_identical_terms): the particle weights are
+// bit for bit those of every model computing its own, on a view of shared faces only (all
+// four copy) and on views with a face that names a model (whose terms differ).
+TEST(MultiModelTracker, CopiedCommonModeMarginalsAreTheModelsOwn) {
+  const World& w = GetWorld();
+  MultiModelTrackerOptions copied = Options();
+  copied.pose_common_mode_marginal = true;
+  MultiModelTrackerOptions own = copied;
+  own.share_identical_terms = false;
+  // Model 1's distinguishing face, at the identity pose, faces ring angle -pi/2.
+  for (const double angle : {M_PI / 2, -M_PI / 2, -M_PI / 2 + 0.5}) {
+    MultiModelTracker a(w.db, copied), b(w.db, own);
+    const Eigen::Isometry3d X_WC = RingBasePose(angle, 1.0) * DefaultRingCameraMount();
+    std::mt19937_64 rng(4);
+    const Measurement m = w.world.Observe(1, Eigen::Isometry3d::Identity(), X_WC, 0.0, rng);
+    a.Update(m, X_WC);
+    b.Update(m, X_WC);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(a.filter(i).weights(), b.filter(i).weights()) << "model " << i << ", ring angle " << angle;
+    }
+  }
+}
+
 TEST(MultiModelTracker, CommonRandomNumbersKeepSharedFaceEvidenceExactlyEqual) {
   const World& w = GetWorld();
   MultiModelTracker t(w.db, Options());

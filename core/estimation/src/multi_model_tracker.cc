@@ -20,6 +20,22 @@ void MultiModelTrackerOptions::Validate() const {
 }
 
 namespace {
+
+// Whether two models' prepared terms are the same term by term: the same measured features,
+// in the same order, matched to features of one term class (SharedTermLikelihoods::
+// TermClasses: the same point, hit bonuses, grid and measurement scalars), and the same
+// number of unmatched features.
+bool SameTerms(const PreparedMeasurement& a, const std::vector<int>& classes_a,
+               const PreparedMeasurement& b, const std::vector<int>& classes_b) {
+  if (a.matched.size() != b.matched.size() || a.num_unmatched != b.num_unmatched) return false;
+  for (size_t t = 0; t < a.matched.size(); ++t) {
+    if (a.matched[t].measured != b.matched[t].measured ||
+        classes_a[a.matched[t].model_feature] != classes_b[b.matched[t].model_feature]) {
+      return false;
+    }
+  }
+  return true;
+}
 const ModelDatabase& Validated(const ModelDatabase& db, const MultiModelTrackerOptions& o) {
   db.Validate();
   o.Validate();
@@ -263,6 +279,23 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   // model's, as its common shift is).
   std::optional<SharedTermLikelihoods> shared_terms;
   if (!term_classes_.empty()) shared_terms.emplace(MeasurementModels(), term_classes_, prepared);
+  // With the marginal: a model whose matched terms are an earlier model's, term by term
+  // (the same measured features matched, in the same order, to features of the same term
+  // classes; the same unmatched count), has that model's marginal at every particle, when
+  // the marginal leaves out the detection terms (or there are none): it is copied, not
+  // computed again. On box4 that is every model whenever only shared faces are in view.
+  std::vector<int> marginal_of(n_models);
+  for (int i = 0; i < n_models; ++i) {
+    marginal_of[i] = i;
+    if (!marginal || term_classes_.empty() || (!split && options_.measurement.negative_information)) {
+      continue;
+    }
+    for (int k = 0; k < i && marginal_of[i] == i; ++k) {
+      if (marginal_of[k] == k && SameTerms(prepared[k], term_classes_[k], prepared[i], term_classes_[i])) {
+        marginal_of[i] = k;
+      }
+    }
+  }
   auto evaluate = [&](bool evidence_too) {
     if (shared_terms && !marginal) {
       if (!split) {
@@ -280,8 +313,9 @@ std::vector<double> MultiModelTracker::SharedUpdate(
         if (evidence_too && !shared_terms) {
           ll_full[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
         }
-        ll[i] = filters_[i].ParticleCommonModeMarginalLogLikelihoods(prepared[i], X_WC,
-                                                                     common_variance, !split);
+        ll[i] = marginal_of[i] != i ? ll[marginal_of[i]]
+                                    : filters_[i].ParticleCommonModeMarginalLogLikelihoods(
+                                          prepared[i], X_WC, common_variance, !split);
       } else if (!split) {
         ll[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
       } else if (evidence_too) {
