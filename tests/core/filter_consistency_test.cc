@@ -35,7 +35,14 @@
 // marginal's own error: taken about no shift, a common error of a few point sigmas made the
 // precise points outliers and the likelihood followed them (one frame's z posterior half
 // the Gaussian answer). Taken about the shift's mode (2026-12-21; the one-frame test below)
-// it is 4.4 static and 10.1 moving: the moving object is still overconfident.
+// it is 4.4 static and 10.1 moving: the moving object is still overconfident. That is the
+// particle count (2026-12-21, later): with the shipped 500 particles
+// (PoseFilterOptions::num_particles) instead of this test's 300 it is 4.1 static and 6.9
+// moving (inside the band; per axis 0.6-1.7, z the most confident), with 1000 3.8 and 6.1;
+// 300 particles whose progressive correction keeps half the sample a step
+// (correction_ess_fraction 0.5, not 0.1) give 5.5 moving. With the view table's detection
+// terms in the marginal (pose_negative_information) the moving object stays overconfident at
+// 500 particles too (13.2).
 #include <cmath>
 #include <random>
 #include <vector>
