@@ -74,6 +74,7 @@ FrameKeeper::FrameKeeper(const std::string& dir, const std::vector<std::string>&
     details_ << ",motion_sigma_" << axis;
   }
   details_ << ",pose_exponent,evidence_exponent,view_novelty,correction_steps";
+  for (const std::string& m : model_names_) details_ << ",detection_" << m;
   details_ << "\n" << std::flush;
 }
 
@@ -155,6 +156,9 @@ void FrameKeeper::Keep(const FrameRecord& record, const cv::Mat& left,
   details_ << "," << Num(tracker_.last_common_mode_exponent()) << ","
            << Num(tracker_.last_evidence_exponent()) << "," << Num(tracker_.last_view_novelty())
            << "," << tracker_.last_correction_steps();
+  // The detection terms' share of each model's evidence this frame (the view table's hits
+  // and misses; MultiModelTracker::last_detection_log_likelihoods).
+  for (double d : tracker_.last_detection_log_likelihoods()) details_ << "," << Num(d);
   details_ << "\n" << std::flush;
   if (!features_ || !details_) {
     throw std::runtime_error("run directory '" + dir_ +

@@ -173,6 +173,48 @@ TEST(MultiModelTracker, CopiedCommonModeMarginalsAreTheModelsOwn) {
   }
 }
 
+// last_detection_log_likelihoods: the evidence exponent times the mean, under the model's
+// predicted weights, of the likelihood with the detection terms less the likelihood
+// without, model by model, against each filter's own likelihoods of the same support (the
+// first frame: uniform weights on the initial support, which no resampling replaces here).
+// With the marginal too, and on views with and without the face that names model 1.
+TEST(MultiModelTracker, TheDetectionTermsShareOfTheEvidenceIsReported) {
+  const World& w = GetWorld();
+  for (const bool marginal : {false, true}) {
+    for (const double angle : {-M_PI / 2, 0.3}) {
+      MultiModelTrackerOptions o = Options();
+      o.pose_common_mode_marginal = marginal;
+      o.filter.resample_ess_fraction = 1e-9;
+      o.filter.reinitialize_when_lost = false;
+      MultiModelTracker t(w.db, o);
+      const Eigen::Isometry3d X_WC = RingBasePose(angle, 1.0) * DefaultRingCameraMount();
+      std::mt19937_64 rng(5);
+      const Measurement m = w.world.Observe(1, Eigen::Isometry3d::Identity(), X_WC, 0.0, rng);
+      const std::vector<std::vector<FeatureMatch>> matches = t.matcher().Match(m);
+      t.Update(m, matches, X_WC);
+      ASSERT_EQ(t.last_detection_log_likelihoods().size(), 4u);
+      for (int i = 0; i < 4; ++i) {
+        const PoseFilter& f = t.filter(i);
+        const PreparedMeasurement prepared = f.measurement_model().Prepare(m, matches[i]);
+        std::vector<double> without;
+        const std::vector<double> with = f.ParticleLogLikelihoods(prepared, X_WC, &without);
+        double mean = 0.0;
+        for (size_t p = 0; p < with.size(); ++p) mean += (with[p] - without[p]) / with.size();
+        const double expected = t.last_evidence_exponent() * mean;
+        EXPECT_NEAR(t.last_detection_log_likelihoods()[i], expected, 1e-9 * (1.0 + std::abs(expected)))
+            << "model " << i << ", marginal " << marginal << ", ring angle " << angle;
+      }
+    }
+  }
+  MultiModelTrackerOptions single = Options();
+  single.pose_negative_information = true;
+  MultiModelTracker t(w.db, single);
+  const Eigen::Isometry3d X_WC = RingBasePose(0.3, 1.0) * DefaultRingCameraMount();
+  std::mt19937_64 rng(5);
+  t.Update(w.world.Observe(1, Eigen::Isometry3d::Identity(), X_WC, 0.0, rng), X_WC);
+  EXPECT_TRUE(std::isnan(t.last_detection_log_likelihoods()[0])) << "not computed with one likelihood";
+}
+
 TEST(MultiModelTracker, CommonRandomNumbersKeepSharedFaceEvidenceExactlyEqual) {
   const World& w = GetWorld();
   MultiModelTracker t(w.db, Options());

@@ -21,6 +21,8 @@ void MultiModelTrackerOptions::Validate() const {
 
 namespace {
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 // Whether two models' prepared terms are the same term by term: the same measured features,
 // in the same order, matched to features of one term class (SharedTermLikelihoods::
 // TermClasses: the same point, hit bonuses, grid and measurement scalars), and the same
@@ -56,6 +58,7 @@ MultiModelTracker::MultiModelTracker(const ModelDatabase& database,
     filters_.emplace_back(database.model(i), options_.filter, options_.measurement, seed);
   }
   last_log_likelihoods_.assign(database.num_models(), 0.0);
+  last_detection_log_likelihoods_.assign(database.num_models(), kNaN);
   last_num_matches_.assign(database.num_models(), 0);
   last_ess_.assign(database.num_models(), 0.0);
   shared_rng_.seed(options_.seed ^ 0x5eedc0ffee123457ull);
@@ -235,6 +238,8 @@ std::vector<double> MultiModelTracker::SharedUpdate(
     prepared.push_back(filters_[i].measurement_model().Prepare(measurement, matches[i]));
   }
   std::vector<double> log_l(n_models);
+  last_detection_log_likelihoods_.assign(
+      n_models, options_.measurement.negative_information ? kNaN : 0.0);
   // A support (re-)initialised this frame is spread about a RANSAC hypothesis kept as one
   // particle, which in 6-D is closer than any draw; correcting in steps would resample it
   // away (a kidnapped box was then tracked 2 cm and 0.12 rad off for 10 s), so that frame
@@ -264,6 +269,9 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   // ll: what the particles are weighted with (Eq. 12); ll_evidence: what Eq. (10)'s
   // marginal integrates (the same, unless the pose update leaves out the detection terms).
   std::vector<std::vector<double>> ll(n_models), ll_full(n_models), log_prior(n_models);
+  // The likelihood without the detection terms, for last_detection_log_likelihoods (split:
+  // the pose update's ll itself, or with the marginal its own vector).
+  std::vector<std::vector<double>> ll_without(n_models);
   const bool split = split_pose_likelihood_;
   const std::vector<std::vector<double>>& ll_evidence =
       split || options_.pose_common_mode_marginal ? ll_full : ll;
@@ -306,12 +314,13 @@ std::vector<double> MultiModelTracker::SharedUpdate(
       return;
     }
     if (marginal && evidence_too && shared_terms) {
-      shared_terms->Evaluate(filters_[0].particles(), X_WC, &ll_full, nullptr);
+      shared_terms->Evaluate(filters_[0].particles(), X_WC, &ll_full, split ? &ll_without : nullptr);
     }
     for (int i = 0; i < n_models; ++i) {
       if (marginal) {
         if (evidence_too && !shared_terms) {
-          ll_full[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC);
+          ll_full[i] = filters_[i].ParticleLogLikelihoods(prepared[i], X_WC,
+                                                          split ? &ll_without[i] : nullptr);
         }
         ll[i] = marginal_of[i] != i ? ll[marginal_of[i]]
                                     : filters_[i].ParticleCommonModeMarginalLogLikelihoods(
@@ -337,6 +346,14 @@ std::vector<double> MultiModelTracker::SharedUpdate(
         log_evidence[p] = tau * ll_evidence[i][p] + log_prior[i][p];
       }
       log_l[i] = LogSumExp(log_evidence);
+      if (split) {
+        const std::vector<double>& without = marginal ? ll_without[i] : ll[i];
+        double detection = 0.0;
+        for (size_t p = 0; p < w.size(); ++p) {
+          detection += std::exp(log_prior[i][p]) * (ll_evidence[i][p] - without[p]);
+        }
+        last_detection_log_likelihoods_[i] = tau * detection;
+      }
       filters_[i].SetParticles(filters_[i].particles(), TemperedWeights(log_prior[i], ll[i], kappa));
     }
   };

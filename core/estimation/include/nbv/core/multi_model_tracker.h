@@ -179,6 +179,15 @@ class MultiModelTracker {
     return filters_[0].options().motion_sigma_per_sqrt_s;
   }
   int num_updates() const { return num_updates_; }
+  /// Per model, the last frame's detection terms (the view table's hits and misses, Eq. 2's
+  /// log P_d and log(1 - P_d)) in its evidence: tau times their mean under the model's
+  /// predicted weights, sum_p w_p (log p(D | X_p) - the same without them). A diagnostic of
+  /// how much of a frame's evidence the table's detection probabilities carry; NaN without
+  /// shared support, with pose_negative_information, or before the object is found (0
+  /// without detection terms).
+  const std::vector<double>& last_detection_log_likelihoods() const {
+    return last_detection_log_likelihoods_;
+  }
   /// The steps the last update applied its likelihood in (PoseFilterOptions::
   /// progressive_correction; 1 when it was not needed or is off).
   int last_correction_steps() const {
@@ -200,6 +209,7 @@ class MultiModelTracker {
   // The filters' measurement models, in model order.
   std::vector<const MeasurementModel*> MeasurementModels() const;
   std::vector<double> last_log_likelihoods_;
+  std::vector<double> last_detection_log_likelihoods_;
   std::vector<int> last_num_matches_;
   std::vector<double> last_ess_;
   double last_stamp_s_ = -1.0;
