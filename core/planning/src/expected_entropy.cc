@@ -440,7 +440,10 @@ const Eigen::Vector3d& FastExpectedEntropy::PredictedPoint(Candidate* c, int j, 
   return p;
 }
 
-FastExpectedEntropy::MatchInputs FastExpectedEntropy::MatchContributionInputs(
+// inline: ListInformativeEntries calls it for every owner of every listed entry, and the
+// call returned its inputs through memory (2026-12-21: BM_DecisionFast/4 6.03-6.41 ->
+// 5.73-6.14 ms, 64 models 122-125 -> 90 ms, 256 models 590-603 -> 427-430 ms).
+inline FastExpectedEntropy::MatchInputs FastExpectedEntropy::MatchContributionInputs(
     Candidate* c, int j, int g, const Eigen::Vector3d& p, const Eigen::Vector3f& sigma) const {
   const double inflate = c->inflate0[j] + c->inflate_rot[j] * (*points_O_[j])[g].squaredNorm();
   MatchInputs in;
