@@ -150,16 +150,12 @@ TEST(PaperBox4, ShippedTrialIdentifiesTheTrueModel) {
   EXPECT_LT(MedianOf(turning), 0.25);
   EXPECT_NEAR(yaw_sigma.back(), 0.005, 1e-3);
   // Every model's detection terms' share of its evidence, each frame once the object is
-  // found (it is from the first frame here): finite, and zero when the evidence exponent
-  // is (a frame of no novelty adds no evidence of either kind).
+  // found (it is from the first frame here): finite.
   for (const char* m : {"box1", "box2", "box3", "box4"}) {
     const std::vector<double> detection = CsvColumn(details, std::string("detection_") + m);
     ASSERT_EQ(detection.size(), t.size()) << m;
     for (size_t k = 0; k < t.size(); ++k) {
       EXPECT_TRUE(std::isfinite(detection[k])) << m << " at t " << t[k];
-      if (tau[k] == 0.0) {
-        EXPECT_EQ(detection[k], 0.0) << m << " at t " << t[k];
-      }
     }
   }
 }

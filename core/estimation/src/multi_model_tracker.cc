@@ -350,7 +350,8 @@ std::vector<double> MultiModelTracker::SharedUpdate(
         const std::vector<double>& without = marginal ? ll_without[i] : ll[i];
         double detection = 0.0;
         for (size_t p = 0; p < w.size(); ++p) {
-          detection += std::exp(log_prior[i][p]) * (ll_evidence[i][p] - without[p]);
+          const double prior = uniform_prior ? 1.0 / static_cast<double>(w.size()) : w[p];
+          detection += prior * (ll_evidence[i][p] - without[p]);
         }
         last_detection_log_likelihoods_[i] = tau * detection;
       }
