@@ -87,7 +87,12 @@ struct MultiModelTrackerOptions {
   /// world's z) the mean squared error is 5-7 times the eigenvalue (5.3 with 600
   /// particles); neither shrinking the resampling kernel's covariance (OAS), three times
   /// min_step_sigma, 20 correction steps at an ESS fraction of 0.3, resampling every frame,
-  /// nor z's floor raised to x's brought it near 1 (3.6-6.3 at rest).
+  /// nor z's floor raised to x's brought it near 1 (3.6-6.3 at rest). With the shipped 500
+  /// particles instead of the test's 300 the synthetic NEES is 4.1 static and 6.9 moving,
+  /// inside the band (2026-12-21, later); what keeps it from being the default now is the
+  /// rendered varied4 set with the adversarial operator, where it needed 7.12 decisions to
+  /// identify against 5.97 and let a wrong model reach 0.916 against 0.718 (README, "The
+  /// marginal, cheaper, and why it is still not the default").
   bool pose_common_mode_marginal = false;
   /// Shared support: a matched term that several models share (the same measured feature
   /// on a shared face, SharedTermLikelihoods) is evaluated once per particle and added to
