@@ -44,11 +44,41 @@ TEST(TrainingViewpoints, RingsAtEveryDistanceAndHeightLookingAtTheAxis) {
     const Eigen::Vector3d p = views[k].translation();
     EXPECT_NEAR(std::hypot(p.x(), p.y()), o.distances_m[d], 1e-12);
     EXPECT_NEAR(p.z(), o.heights_m[h], 1e-12);
-    EXPECT_NEAR(std::atan2(p.y(), p.x()), std::remainder(2 * M_PI * a / 12, 2 * M_PI), 1e-9);
+    // Sector centres: half a step (15 degrees) past 0.
+    EXPECT_NEAR(std::atan2(p.y(), p.x()), std::remainder(2 * M_PI * (a + 0.5) / 12, 2 * M_PI), 1e-9);
     // The optical axis meets the object's z axis, pitched down by 0.1 rad.
     const Eigen::Vector3d z = views[k].linear().col(2);
     EXPECT_NEAR(std::asin(-z.z()), 0.1, 1e-12);
     EXPECT_NEAR(p.head<2>().normalized().dot(z.head<2>().normalized()), -1.0, 1e-12);
+  }
+}
+
+// Each bin's view-table statistics come from the views that fall in it, so the views must
+// fill the bins evenly and lie inside them, not on their edges (where rounding put a view of
+// the old a_k = 2 pi k / 36 into one bin or the next: 6 of the default 36 bins had none).
+TEST(TrainingViewpoints, EveryAzimuthBinOfTheGridHoldsItsShareOfTheViewsAtItsCentres) {
+  for (const int per_bin : {1, 2, 3}) {
+    TrainingOptions o;  // 3 rings, 36 bins
+    o.num_azimuths = per_bin * o.view_table_grid.num_azimuth;
+    for (const double first : {0.0, -M_PI}) {
+      o.first_azimuth_rad = first;
+      std::vector<int> views_in_bin(o.view_table_grid.num_bins(), 0);
+      const double bin_width = 2 * M_PI / o.view_table_grid.num_azimuth;
+      for (const Eigen::Isometry3d& X_OC : TrainingViewpoints(o)) {
+        const Eigen::Vector3d p = X_OC.translation();
+        const int bin = o.view_table_grid.BinOf(p);
+        ++views_in_bin[bin];
+        // The view's offset into its bin, in bin widths: (j + 1/2) / per_bin, well inside.
+        const double az = std::atan2(p.y(), p.x()) + M_PI;
+        const double offset = az / bin_width - o.view_table_grid.BinIndices(bin)[0];
+        const double nearest = (std::floor(offset * per_bin) + 0.5) / per_bin;
+        EXPECT_NEAR(offset, nearest, 1e-9) << per_bin << " views a bin, first " << first;
+      }
+      for (int b = 0; b < o.view_table_grid.num_bins(); ++b) {
+        EXPECT_EQ(views_in_bin[b], per_bin * 3) << "bin " << b << ", " << per_bin
+                                                << " azimuths a bin, first " << first;
+      }
+    }
   }
 }
 

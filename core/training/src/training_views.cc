@@ -65,7 +65,7 @@ std::vector<Eigen::Isometry3d> TrainingViewpoints(const TrainingOptions& options
   for (double d : options.distances_m) {
     for (double h : options.heights_m) {
       for (int k = 0; k < options.num_azimuths; ++k) {
-        const double a = options.first_azimuth_rad + 2.0 * M_PI * k / options.num_azimuths;
+        const double a = options.first_azimuth_rad + 2.0 * M_PI * (k + 0.5) / options.num_azimuths;
         const Eigen::Vector3d p(d * std::cos(a), d * std::sin(a), h);
         const Eigen::Vector3d target(0, 0, h - d * std::tan(options.pitch_down_rad));
         views.push_back(LookAt(p, target));

@@ -26,16 +26,23 @@ namespace nbv {
 /// allowed to learn each object from varying viewpoints").
 ///
 /// Viewpoints: for every distance d and height h, `num_azimuths` camera positions evenly
-/// round the object at p_OC = (d cos a, d sin a, h) in the object frame O, azimuth a from
-/// `first_azimuth_rad`, each looking at the object's z axis, pitched down by
-/// `pitch_down_rad` from horizontal (0: optical axis horizontal, like the ER-1's head).
+/// round the object at p_OC = (d cos a, d sin a, h) in the object frame O, each looking at
+/// the object's z axis, pitched down by `pitch_down_rad` from horizontal (0: optical axis
+/// horizontal, like the ER-1's head). The azimuths are the centres of `num_azimuths` equal
+/// sectors from `first_azimuth_rad`: a_k = first_azimuth_rad + (k + 1/2) 2 pi / num_azimuths.
+/// With num_azimuths a multiple of view_table_grid.num_azimuth and first_azimuth_rad on a bin
+/// edge (0 and -pi are), every azimuth bin holds the same number of views and none lies on
+/// a bin's edge, so a bin's detection probabilities average over the bin. (Views on the
+/// edges, a_k = 2 pi k / 36 as before, fell into one bin or its neighbour by rounding: 6 of
+/// the 36 bins had no view and copied a neighbour's, 5 had two azimuths, and every bin's
+/// statistics came from its edge, 10 degrees from where its other edge sees the object.)
 struct TrainingOptions {
   std::vector<double> distances_m = {0.85, 1.0, 1.15};  ///< camera to O's z axis (m), > 0
   /// Height of the optical centre above O's origin (m). Default: the ER-1 camera (0.32 m)
   /// over an object standing on the 0.10 m turntable.
   std::vector<double> heights_m = {0.22};
   int num_azimuths = 36;           ///< views per (distance, height), >= 1
-  double first_azimuth_rad = 0.0;  ///< azimuth of the first view (rad)
+  double first_azimuth_rad = 0.0;  ///< where the first view's sector starts (rad)
   double pitch_down_rad = 0.0;     ///< downward pitch of the optical axis (rad), |.| < pi/2
   /// Where the model is shown (O in W). Default: origin, z up.
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
@@ -72,8 +79,9 @@ struct TrainingOptions {
   /// How the view tables catalogue relative poses. The default suits the default views:
   /// 36 azimuth bins (10 degrees, one per azimuth), one elevation bin (a ring camera at
   /// one height sees the object from one elevation) and one distance bin over
-  /// [0.7, 1.3] m, so each bin holds the 3 views of the 3 rings and its detection
-  /// probabilities are estimated from 3 looks (with independent pixel noise) instead of 1.
+  /// [0.7, 1.3] m, so each bin holds the 3 views of the 3 rings, at its centre, and its
+  /// detection probabilities are estimated from 3 looks (with independent pixel noise)
+  /// instead of 1.
   /// Bins that no training view falls in copy the nearest trained bin, so a grid finer than
   /// the views only makes the database bigger; add elevation bins along with heights_m.
   ViewTableGrid view_table_grid = DefaultTrainingGrid();
@@ -200,7 +208,8 @@ ModelDatabase TrainModelDatabase(const ModelSet& set, TrainingStage& stage,
 /// twins of another model's observation in the same view but went to another feature are
 /// not counted as detections (AmbiguousObservations in training.cc). 3: the cross-model
 /// feature identities are decided in training and stored (ShareFeaturesAcrossModels).
-inline constexpr int kTrainingAlgorithmVersion = 3;
+/// 4: the views sit at the centres of their azimuth sectors (TrainingViewpoints).
+inline constexpr int kTrainingAlgorithmVersion = 4;
 
 /// A hash of everything in `options` that decides the trained database, and of
 /// kTrainingAlgorithmVersion. TrainModelDatabase stores it in the database's fingerprint,
