@@ -4,7 +4,7 @@ nbv_add_test(NAME stereo_calibration_test SOURCES stereo_calibration_test.cc
              LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
 nbv_add_test(NAME paper_scenario_test SOURCES paper_scenario_test.cc
              LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)
-foreach(name pose6 pose_algebra model_belief view_table view_bin_locator model_database name_value stage_times splitmix64
+foreach(name pose6 pose_algebra laplace_proposal model_belief view_table view_bin_locator model_database name_value stage_times splitmix64
              emergency_stop
              detection_region)
   nbv_add_test(NAME ${name}_test SOURCES ${name}_test.cc LIBS nbv::core nbv::core_testing nbv_test_common LABELS unit)

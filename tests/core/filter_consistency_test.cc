@@ -230,5 +230,67 @@ TEST(FilterConsistency, CommonModeMarginalUpdateOfOneFrameIsTheGaussianPosterior
   }
 }
 
+// The frame that initialises the support (MultiModelTrackerOptions::laplace_initial_proposal):
+// Eq. (12) on the spread's draws in one step leaves the weight on a few particles, the
+// RANSAC hypothesis and its nearest, when the likelihood is much narrower than the spread;
+// the set then reports a covariance of ~0 whatever its error. The first frame's NEES over 48
+// seeds, a static truth seen with a common error, and the mean effective sample fraction.
+// Measured 2026-12-21 (300 particles): with the marginal (its likelihood the sharper) one step
+// gives NEES 11062 at an ESS fraction of 0.002, the Laplace proposal 6.35 at 0.987 (in the
+// band); with the exponent (the default, flatter) 0.49 at 0.041 and 2.74 at 0.146. In the
+// rendered paper_box4 the exponent's one step collapsed too: box2's yaw sd 0.4-0.6 mrad after
+// the first frame against an error of 5-18 mrad.
+double FirstFrameMeanNees(bool laplace, bool marginal, double* mean_ess_fraction = nullptr) {
+  const test::PaperBoxWorld& w = test::SharedPaperBoxWorld();
+  double sum = 0.0, sum_ess = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 48; ++seed) {
+    MultiModelTrackerOptions o;
+    o.seed = seed;
+    o.measurement.model_point_sigma_m = 1e-4;
+    o.laplace_initial_proposal = laplace;
+    o.pose_common_mode_marginal = marginal;
+    MultiModelTracker t(w.db, o);
+    std::mt19937_64 rng(1000 + seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const double common_sigma = o.evidence.pose_frame_position_sigma_m;
+    const Pose6 truth{0.02, -0.01, 0.0, 0.0, 0.0, 0.3};
+    const Eigen::Isometry3d X_WC = RingBasePose(0.1 * static_cast<double>(seed), 1.0) *
+                                   DefaultRingCameraMount();
+    Measurement m = w.world.Observe(0, truth.ToIsometry(), X_WC, 0.0, rng);
+    const Eigen::Vector3d common(common_sigma * normal(rng), common_sigma * normal(rng),
+                                 common_sigma * normal(rng));
+    for (StereoFeature& f : m.features) f.p_C += common;
+    t.Update(m, X_WC);
+    const ModelEstimate e = t.Estimate(0);
+    if (!e.initialized) continue;
+    const Vector6d err = PoseMinus(e.mean_X_WO, truth);
+    sum += err.dot(e.covariance.ldlt().solve(err));
+    sum_ess += e.effective_sample_size / o.filter.num_particles;
+    ++n;
+  }
+  EXPECT_EQ(n, 48);
+  if (mean_ess_fraction != nullptr) *mean_ess_fraction = sum_ess / n;
+  return sum / n;
+}
+
+TEST(FilterConsistency, TheFirstFrameReportsACovarianceThatCoversItsError) {
+  double ess = 0.0, ess_marginal = 0.0, ess_marginal_one_step = 0.0;
+  const double nees = FirstFrameMeanNees(true, false, &ess);
+  const double marginal = FirstFrameMeanNees(true, true, &ess_marginal);
+  const double marginal_one_step = FirstFrameMeanNees(false, true, &ess_marginal_one_step);
+  RecordProperty("first_frame_nees", std::to_string(nees));
+  RecordProperty("first_frame_nees_marginal", std::to_string(marginal));
+  RecordProperty("first_frame_nees_marginal_one_step", std::to_string(marginal_one_step));
+  EXPECT_LT(nees, kBandHigh) << "overconfident";
+  EXPECT_GT(nees, kBandLow / 4.0) << "more than 4x too cautious";
+  EXPECT_LT(marginal, kBandHigh) << "overconfident (the marginal)";
+  EXPECT_GT(marginal, kBandLow / 2.0) << "more than 2x too cautious (the marginal)";
+  EXPECT_GT(ess_marginal, 0.5) << "the proposal is not the marginal's posterior";
+  // Without the proposal the marginal's first frame is the collapsed set.
+  EXPECT_GT(marginal_one_step, 10.0 * kBandHigh);
+  EXPECT_LT(ess_marginal_one_step, 0.05);
+}
+
 }  // namespace
 }  // namespace nbv

@@ -176,7 +176,8 @@ TEST(MultiModelTracker, CopiedCommonModeMarginalsAreTheModelsOwn) {
 // last_detection_log_likelihoods: the evidence exponent times the mean, under the model's
 // predicted weights, of the likelihood with the detection terms less the likelihood
 // without, model by model, against each filter's own likelihoods of the same support (the
-// first frame: uniform weights on the initial support, which no resampling replaces here).
+// first frame: uniform weights on the initial support, which no resampling replaces here,
+// nor the Laplace proposal, which would redraw the support after the evidence is taken).
 // With the marginal too, and on views with and without the face that names model 1.
 TEST(MultiModelTracker, TheDetectionTermsShareOfTheEvidenceIsReported) {
   const World& w = GetWorld();
@@ -186,6 +187,7 @@ TEST(MultiModelTracker, TheDetectionTermsShareOfTheEvidenceIsReported) {
       o.pose_common_mode_marginal = marginal;
       o.filter.resample_ess_fraction = 1e-9;
       o.filter.reinitialize_when_lost = false;
+      o.laplace_initial_proposal = false;
       MultiModelTracker t(w.db, o);
       const Eigen::Isometry3d X_WC = RingBasePose(angle, 1.0) * DefaultRingCameraMount();
       std::mt19937_64 rng(5);

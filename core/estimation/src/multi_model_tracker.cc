@@ -9,6 +9,7 @@
 
 #include "nbv/core/bounds_check.h"
 #include "nbv/core/check.h"
+#include "nbv/core/laplace_proposal.h"
 #include "nbv/core/progressive_correction.h"
 #include "nbv/core/shared_term_likelihoods.h"
 
@@ -372,6 +373,40 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   // support too few particles. The criterion and the resampling between steps are of the
   // defensive mixture SharedResample draws from, with this frame's posterior model
   // probabilities; the marginals above are of the predicted support and stay.
+  if (initialized_now && options_.laplace_initial_proposal) {
+    const int b = hypothesis_model_;
+    const Vector6d spread = filters_[b].options().init_spread;
+    // The likelihood the weights take, of model b (as `evaluate` computes it), at `poses`.
+    const std::vector<Pose6> support = filters_[b].particles();
+    const std::vector<double> weights = filters_[b].weights();
+    auto pose_ll = [&](const std::vector<Pose6>& poses) {
+      filters_[b].SetParticles(poses, std::vector<double>(poses.size(), 1.0));
+      if (marginal) {
+        return filters_[b].ParticleCommonModeMarginalLogLikelihoods(prepared[b], X_WC,
+                                                                    common_variance, !split);
+      }
+      return split ? filters_[b].ParticleLogLikelihoodsWithoutDetection(prepared[b], X_WC)
+                   : filters_[b].ParticleLogLikelihoods(prepared[b], X_WC);
+    };
+    // Steps of a hundredth of the spread: 0.1-0.8 mm and mrad, under the posterior's sd.
+    const std::optional<LaplaceApproximation> laplace =
+        (spread.array() > 0.0).all()
+            ? LaplacePosterior(hypothesis_, hypothesis_, spread, kappa, 0.01 * spread, pose_ll)
+            : std::nullopt;
+    if (laplace) {
+      const ProposalDraws draws = DrawGaussianProposal(
+          *laplace, hypothesis_, spread, static_cast<int>(support.size()), shared_rng_);
+      const std::vector<double> uniform(draws.poses.size(), 1.0);
+      for (int i = 0; i < n_models; ++i) filters_[i].SetParticles(draws.poses, uniform);
+      evaluate(/*evidence_too=*/false);
+      for (int i = 0; i < n_models; ++i) {
+        filters_[i].SetParticles(draws.poses,
+                                 TemperedWeights(draws.log_prior_over_proposal, ll[i], kappa));
+      }
+    } else {
+      filters_[b].SetParticles(support, weights);
+    }
+  }
   last_correction_steps_ = 1;
   if (!options_.filter.progressive_correction || initialized_now) return log_l;
   ModelBelief posterior = belief_;
@@ -444,6 +479,8 @@ bool MultiModelTracker::SharedInitialize(const Measurement& measurement,
   const std::vector<double> uniform(probe.particles().size(), 1.0);
   for (int i = 0; i < num_models(); ++i) filters_[i].SetParticles(probe.particles(), uniform);
   shared_initialized_ = true;
+  hypothesis_model_ = best;
+  hypothesis_ = probe.particles()[0];  // PoseFilter::Initialize keeps the hypothesis there
   return true;
 }
 

@@ -100,6 +100,18 @@ struct MultiModelTrackerOptions {
   /// summation (1e-12 relative, tested); false: every model's terms on their own
   /// (PoseFilter::ParticleLogLikelihoods), the reference.
   bool share_identical_terms = true;
+  /// Shared support: the frame that (re-)initialises the support weighs a support redrawn
+  /// from Laplace's approximation of the hypothesis model's posterior (laplace_proposal.h:
+  /// the spread PoseFilterOptions::init_spread about the RANSAC hypothesis as the prior, the
+  /// pose update's likelihood to its exponent, curvature by central differences), each
+  /// model's weights prior / proposal times its likelihood (importance sampling); the
+  /// frame's evidence (Eq. 10) stays that of the spread. Eq. (12) on the spread itself in
+  /// one step (false, as before 2026-12-21) leaves the weight on the hypothesis particle
+  /// alone (a likelihood of 200 points is far narrower than the spread's draws in 6-D):
+  /// after paper_box4's first frame box2 reported a yaw sd of 0.4-0.6 mrad with an error
+  /// of 5-18 mrad, one frame of NEES in the thousands. When the approximation does not
+  /// exist (not positive definite) the one-step update stays.
+  bool laplace_initial_proposal = true;
 
   /// The fields, the parts' own, and their ranges (name_value.h).
   template <typename Archive>
@@ -118,6 +130,7 @@ struct MultiModelTrackerOptions {
     a->Visit(NBV_NVP(pose_negative_information));
     a->Visit(NBV_NVP(pose_common_mode_marginal));
     a->Visit(NBV_NVP(share_identical_terms));
+    a->Visit(NBV_NVP(laplace_initial_proposal));
   }
 
   /// Throws std::invalid_argument naming the field and value outside the Bounds
@@ -262,6 +275,10 @@ class MultiModelTracker {
   int last_correction_steps_ = 1;
   std::mt19937_64 shared_rng_;
   bool shared_initialized_ = false;
+  // The model whose matches gave the last (re-)initialisation's hypothesis, and that
+  // hypothesis (the prior's mean of laplace_initial_proposal).
+  int hypothesis_model_ = 0;
+  Pose6 hypothesis_;
   int num_shared_reinitializations_ = 0;
 };
 
