@@ -100,6 +100,7 @@ struct PlannerConfig {
     a->Visit(MakeNameValue("pose_negative_information", &tracker.pose_negative_information));
     a->Visit(MakeNameValue("pose_common_mode_marginal", &tracker.pose_common_mode_marginal));
     a->Visit(MakeNameValue("share_identical_terms", &tracker.share_identical_terms));
+    a->Visit(MakeNameValue("laplace_initial_proposal", &tracker.laplace_initial_proposal));
     ModelMatcherOptions& mm = tracker.matcher;
     a->Visit(MakeNameValue("matcher", &mm.method), ModelMatcherOptions::MethodNames());
     VisitWithRangeOf(a, "matcher_checks", mm, mm.max_checks);
