@@ -373,6 +373,10 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   // support too few particles. The criterion and the resampling between steps are of the
   // defensive mixture SharedResample draws from, with this frame's posterior model
   // probabilities; the marginals above are of the predicted support and stay.
+  // A frame that (re-)initialised the support takes Eq. (12) in one step instead, on a
+  // support drawn from Laplace's approximation of the hypothesis model's posterior
+  // (laplace_initial_proposal): on the spread itself one step leaves the weight on the
+  // hypothesis particle alone. The evidence above stays that of the spread.
   if (initialized_now && options_.laplace_initial_proposal) {
     const int b = hypothesis_model_;
     const Vector6d spread = filters_[b].options().init_spread;
