@@ -380,17 +380,19 @@ std::vector<double> MultiModelTracker::SharedUpdate(
   if (initialized_now && options_.laplace_initial_proposal) {
     const int b = hypothesis_model_;
     const Vector6d spread = filters_[b].options().init_spread;
-    // The likelihood the weights take, of model b (as `evaluate` computes it), at `poses`.
-    const std::vector<Pose6> support = filters_[b].particles();
-    const std::vector<double> weights = filters_[b].weights();
+    // The support set to `poses` (uniform weights) and every model's likelihood there as
+    // the weights take it, into ll (`evaluate`); restored below if there is no proposal.
+    const std::vector<Pose6> support = filters_[0].particles();
+    std::vector<std::vector<double>> weights(n_models);
+    for (int i = 0; i < n_models; ++i) weights[i] = filters_[i].weights();
+    auto evaluate_at = [&](const std::vector<Pose6>& poses) {
+      const std::vector<double> uniform(poses.size(), 1.0);
+      for (int i = 0; i < n_models; ++i) filters_[i].SetParticles(poses, uniform);
+      evaluate(/*evidence_too=*/false);
+    };
     auto pose_ll = [&](const std::vector<Pose6>& poses) {
-      filters_[b].SetParticles(poses, std::vector<double>(poses.size(), 1.0));
-      if (marginal) {
-        return filters_[b].ParticleCommonModeMarginalLogLikelihoods(prepared[b], X_WC,
-                                                                    common_variance, !split);
-      }
-      return split ? filters_[b].ParticleLogLikelihoodsWithoutDetection(prepared[b], X_WC)
-                   : filters_[b].ParticleLogLikelihoods(prepared[b], X_WC);
+      evaluate_at(poses);
+      return ll[b];
     };
     // Steps of a hundredth of the spread: 0.1-0.8 mm and mrad, under the posterior's sd.
     const std::optional<LaplaceApproximation> laplace =
@@ -400,15 +402,13 @@ std::vector<double> MultiModelTracker::SharedUpdate(
     if (laplace) {
       const ProposalDraws draws = DrawGaussianProposal(
           *laplace, hypothesis_, spread, static_cast<int>(support.size()), shared_rng_);
-      const std::vector<double> uniform(draws.poses.size(), 1.0);
-      for (int i = 0; i < n_models; ++i) filters_[i].SetParticles(draws.poses, uniform);
-      evaluate(/*evidence_too=*/false);
+      evaluate_at(draws.poses);
       for (int i = 0; i < n_models; ++i) {
         filters_[i].SetParticles(draws.poses,
                                  TemperedWeights(draws.log_prior_over_proposal, ll[i], kappa));
       }
     } else {
-      filters_[b].SetParticles(support, weights);
+      for (int i = 0; i < n_models; ++i) filters_[i].SetParticles(support, weights[i]);
     }
   }
   last_correction_steps_ = 1;
