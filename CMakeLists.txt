@@ -11,7 +11,18 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(NBV_WERROR "Treat compiler warnings in project targets as errors" OFF)
-option(NBV_PCH "Tests reuse one precompiled header (GoogleTest, Eigen, OpenCV core)" OFF)
+# ON since 2026-12-21 (it was the sanitizer tree's alone): a test's Release compile parses
+# GoogleTest, Eigen and OpenCV core once per tree instead of once per test.
+option(NBV_PCH "Tests reuse one precompiled header (GoogleTest, Eigen, OpenCV core)" ON)
+# Unity builds (CMake's UNITY_BUILD, batches of 8 sources): a library's sources share one
+# parse of Eigen, OpenCV and the standard headers. Measured 2026-12-21 on 2 cores: the core
+# libraries' compile 235 -> 81 CPU-s; every build tree CI makes (Release, fuzz, sanitizer)
+# pays it. OFF for quick one-file rebuilds while editing (a change recompiles its batch).
+# A source that cannot share a unit (a pimpl with anonymous-namespace fields trips gcc's
+# -Wsubobject-linkage there) sets SKIP_UNITY_BUILD_INCLUSION, with its reason.
+option(NBV_UNITY_BUILD "Compile each target's sources in batches of 8 (CMake UNITY_BUILD)" ON)
+set(CMAKE_UNITY_BUILD ${NBV_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 option(NBV_BUILD_BENCHMARKS "Build the Google Benchmarks under tests/bench (make bench)" ON)
 # The libFuzzer targets of tests/fuzz/ (`make fuzz`): a clang build tree of its own with
 # every library under -fsanitize=fuzzer-no-link,address,undefined and no other tests.

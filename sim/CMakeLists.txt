@@ -3,6 +3,10 @@
 file(GLOB NBV_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(nbv_sim ${NBV_SIM_SOURCES})
 add_library(nbv::sim ALIAS nbv_sim)
+# Their pimpls (Impl) hold types of the file's anonymous namespace: fine in a file of its
+# own, but inside a unity source gcc takes the file for a header (-Wsubobject-linkage).
+set_source_files_properties(src/sim_backend.cc src/stereo_renderer.cc
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(nbv_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nbv_sim PUBLIC nbv::core

@@ -8,7 +8,7 @@
 namespace nbv::experiments {
 namespace {
 
-std::string Number(double v) {
+std::string ProfileNumber(double v) {
   if (!std::isfinite(v)) return "null";
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.6g", v);
@@ -24,17 +24,17 @@ double OtherS(const RunProfile& p) { return std::max(0.0, p.wall_s - p.stages.To
 std::string ProfileJson(const RunProfile& p, int indent) {
   const std::string pad(indent, ' ');
   std::ostringstream os;
-  os << pad << "\"wall_s\": " << Number(p.wall_s);
+  os << pad << "\"wall_s\": " << ProfileNumber(p.wall_s);
   for (const StageTimes::Stage& s : p.stages.stages()) {
     os << ",\n"
-       << pad << "\"" << s.name << "\": {\"total_s\": " << Number(s.total_s())
-       << ", \"calls\": " << s.calls << ", \"mean_ms\": " << Number(s.mean_ms())
-       << ", \"share\": " << Number(Share(s.total_s(), p.wall_s)) << "}";
+       << pad << "\"" << s.name << "\": {\"total_s\": " << ProfileNumber(s.total_s())
+       << ", \"calls\": " << s.calls << ", \"mean_ms\": " << ProfileNumber(s.mean_ms())
+       << ", \"share\": " << ProfileNumber(Share(s.total_s(), p.wall_s)) << "}";
   }
   const double other = OtherS(p);
   os << ",\n"
-     << pad << "\"other\": {\"total_s\": " << Number(other)
-     << ", \"calls\": null, \"mean_ms\": null, \"share\": " << Number(Share(other, p.wall_s))
+     << pad << "\"other\": {\"total_s\": " << ProfileNumber(other)
+     << ", \"calls\": null, \"mean_ms\": null, \"share\": " << ProfileNumber(Share(other, p.wall_s))
      << "}\n";
   return os.str();
 }

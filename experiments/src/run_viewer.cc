@@ -32,7 +32,7 @@ std::string ReadText(const fs::path& path, const std::string& what) {
   return ss.str();
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
+void WriteTextAtomically(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary);
@@ -322,7 +322,7 @@ std::string WriteRunView(const std::string& run_dir, const ViewOptions& options)
   }
   const json data = RunData(run, lib.version);
   const fs::path out = run / "view.html";
-  WriteText(out, Page(options, "run_view", lib, "", data,
+  WriteTextAtomically(out, Page(options, "run_view", lib, "", data,
                       "nbv run " + fs::absolute(run).lexically_normal().filename().string()));
   return out.string();
 }
@@ -336,7 +336,7 @@ std::string WriteSweepView(const std::string& sweep_dir, const ViewOptions& opti
   }
   // One copy of the library for every trial page.
   const std::string library_name = "plotly-" + lib.version + ".js";
-  WriteText(sweep / library_name, lib.text);
+  WriteTextAtomically(sweep / library_name, lib.text);
   std::vector<fs::path> dirs;
   for (const auto& e : fs::directory_iterator(trials)) {
     if (e.is_directory() && fs::exists(e.path() / "frames.csv")) dirs.push_back(e.path());
@@ -345,7 +345,7 @@ std::string WriteSweepView(const std::string& sweep_dir, const ViewOptions& opti
   json pages = json::array();
   for (const fs::path& d : dirs) {
     const json data = RunData(d, lib.version);
-    WriteText(d / "view.html", Page(options, "run_view", lib, "../../" + library_name, data,
+    WriteTextAtomically(d / "view.html", Page(options, "run_view", lib, "../../" + library_name, data,
                                     "nbv trial " + d.filename().string()));
     pages.push_back({{"trial", d.filename().string()},
                      {"page", "trials/" + d.filename().string() + "/view.html"},
@@ -371,7 +371,7 @@ std::string WriteSweepView(const std::string& sweep_dir, const ViewOptions& opti
   }
   data["fig4"] = std::move(figures);
   const fs::path out = sweep / "view.html";
-  WriteText(out, Page(options, "sweep_view", lib, library_name, data,
+  WriteTextAtomically(out, Page(options, "sweep_view", lib, library_name, data,
                       "nbv sweep " + fs::absolute(sweep).lexically_normal().filename().string()));
   return out.string();
 }

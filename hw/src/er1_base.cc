@@ -32,7 +32,8 @@ std::int64_t NowNs() {
       .count();
 }
 
-[[noreturn]] void Bad(const std::string& field, double value, const std::string& allowed) {
+[[noreturn]] void BadBaseOption(const std::string& field, double value,
+                                const std::string& allowed) {
   std::ostringstream os;
   os << "hw.base." << field << " = " << value << " is invalid: " << allowed;
   throw std::invalid_argument(os.str());
@@ -51,13 +52,13 @@ void Er1BaseOptions::Validate() const {
     throw std::invalid_argument(os.str());
   }
   if (!std::isfinite(initial_ring_angle_rad)) {
-    Bad("initial_ring_angle_rad", initial_ring_angle_rad, "must be finite");
+    BadBaseOption("initial_ring_angle_rad", initial_ring_angle_rad, "must be finite");
   }
   if (!(control_period_s >= 0.005 && control_period_s <= 1.0)) {
-    Bad("control_period_s", control_period_s, "must be in [0.005, 1] s");
+    BadBaseOption("control_period_s", control_period_s, "must be in [0.005, 1] s");
   }
   if (!(stop_deadline_s > 0.0 && stop_deadline_s <= 1.0)) {
-    Bad("stop_deadline_s", stop_deadline_s, "must be in (0, 1] s");
+    BadBaseOption("stop_deadline_s", stop_deadline_s, "must be in (0, 1] s");
   }
 }
 

@@ -6,13 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "nbv/core/check.h"
 
 namespace nbv::sim::internal {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // ER-1 body (Player's footprint about 0.425 x 0.25 m), a box kept just off the ground so
 // that only its wheels (the commanded twist) move it.
 constexpr double kRobotLength = 0.425, kRobotWidth = 0.25, kRobotHeight = 0.25;
@@ -134,7 +134,7 @@ SimWorld::SimWorld(const SimOptions& options)
   // camera (looking along +y_B) faces the ring centre.
   const double a = options_.robot_start_angle_rad;
   const double R = options_.ring_radius_m;
-  const Eigen::Isometry3d X_WB0 = PlanarToX(R * std::cos(a), R * std::sin(a), a + kPi / 2, 0.0);
+  const Eigen::Isometry3d X_WB0 = PlanarToX(R * std::cos(a), R * std::sin(a), a + std::numbers::pi / 2, 0.0);
   b.robot_state = std::make_unique<btDefaultMotionState>(
       ToBt(X_WB0 * Eigen::Translation3d(0, 0, kRobotClearance + kRobotHeight / 2)));
   btVector3 inertia(0, 0, 0);
@@ -154,7 +154,7 @@ SimWorld::SimWorld(const SimOptions& options)
   // Odometry starts at the true pose (the robot is told where it starts).
   odo_x_ = X_WB0.translation().x();
   odo_y_ = X_WB0.translation().y();
-  odo_yaw_ = a + kPi / 2;
+  odo_yaw_ = a + std::numbers::pi / 2;
   odo_ring_angle_ = a;
   std::normal_distribution<double> scale(0.0, options_.odometry.scale_sigma);
   scale_left_ = options_.odometry.scale_sigma > 0 ? scale(odometry_engine_) : 0.0;

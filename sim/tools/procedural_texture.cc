@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -11,7 +12,6 @@
 namespace nbv::sim::tools {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Value noise: uniform values on a grid of spacing (wx, wy) px, cubic-interpolated to `size`.
 cv::Mat ValueNoise(AssetRng& rng, cv::Size size, double wx, double wy) {
@@ -101,7 +101,7 @@ cv::Mat Terrazzo(AssetRng& rng, cv::Size size, const Palette& p) {
       std::vector<cv::Point> chip;
       const int n = rng.Int(4, 7);
       for (int k = 0; k < n; ++k) {
-        const double a = 2 * kPi * (k + rng.Real(0, 0.6)) / n;
+        const double a = 2 * std::numbers::pi * (k + rng.Real(0, 0.6)) / n;
         const double d = r * rng.Real(0.5, 1.0);
         chip.emplace_back(c.x + static_cast<int>(d * std::cos(a)), c.y + static_cast<int>(d * std::sin(a)));
       }
@@ -120,7 +120,7 @@ cv::Mat Bark(AssetRng& rng, cv::Size size, const Palette& p) {
   cv::Mat t(size, CV_32F);
   for (int r = 0; r < size.height; ++r) {
     for (int c = 0; c < size.width; ++c) {
-      const double s = std::sin(2 * kPi * c / period + 7.0 * warp.at<float>(r, c));
+      const double s = std::sin(2 * std::numbers::pi * c / period + 7.0 * warp.at<float>(r, c));
       t.at<float>(r, c) = static_cast<float>(0.15 + 0.55 * (0.5 + 0.5 * s) + 0.3 * grain.at<float>(r, c));
     }
   }
@@ -178,12 +178,12 @@ cv::Mat Lichen(AssetRng& rng, cv::Size size, const Palette& p) {
 cv::Mat Marble(AssetRng& rng, cv::Size size, const Palette& p) {
   const cv::Mat warp = Fbm(rng, size, 192, 0.55);
   const cv::Mat cloud = Fbm(rng, size, 96, 0.6);
-  const double angle = rng.Real(0, kPi), period = rng.Real(90, 140);
+  const double angle = rng.Real(0, std::numbers::pi), period = rng.Real(90, 140);
   const double dx = std::cos(angle), dy = std::sin(angle);
   cv::Mat image(size, CV_32FC3);
   for (int r = 0; r < size.height; ++r) {
     for (int c = 0; c < size.width; ++c) {
-      const double s = std::sin(2 * kPi * (c * dx + r * dy) / period + 9.0 * warp.at<float>(r, c));
+      const double s = std::sin(2 * std::numbers::pi * (c * dx + r * dy) / period + 9.0 * warp.at<float>(r, c));
       const float vein = static_cast<float>(std::pow(1.0 - std::abs(s), 6.0));
       const cv::Vec3f ground = Mix(p.mid, p.light, 0.3f + 0.7f * cloud.at<float>(r, c));
       image.at<cv::Vec3f>(r, c) = Mix(ground, p.dark, vein);

@@ -3,6 +3,7 @@
 #include "nbv/core/opencv_yaml_text.h"
 
 #include <cmath>
+#include <numbers>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -13,7 +14,6 @@
 namespace nbv {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
   throw std::runtime_error("stereo calibration '" + path + "': " + what);
@@ -109,8 +109,8 @@ std::pair<std::string, std::string> FindProblem(const StereoCalibration& c) {
   for (const auto& [field, f, side] :
        {std::tuple<const char*, double, int>{"fx", c.fx(), c.size.width},
         {"fy", c.fy(), c.size.height}}) {
-    const double lo = side / (2.0 * std::tan(C::kMaxFieldOfViewDeg * kPi / 360.0));
-    const double hi = side / (2.0 * std::tan(C::kMinFieldOfViewDeg * kPi / 360.0));
+    const double lo = side / (2.0 * std::tan(C::kMaxFieldOfViewDeg * std::numbers::pi / 360.0));
+    const double hi = side / (2.0 * std::tan(C::kMinFieldOfViewDeg * std::numbers::pi / 360.0));
     if (!(f >= lo && f <= hi)) {
       std::ostringstream os;
       os << "must be in [" << lo << ", " << hi << "] px for an image side of " << side

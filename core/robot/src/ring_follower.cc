@@ -4,13 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
 namespace nbv {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 void RequirePositive(const char* field, double value) {
   if (!(value > 0) || !std::isfinite(value)) {
@@ -71,7 +71,7 @@ WheelCommand RingFollower::Step(const Eigen::Isometry3d& X_WB) {
   if (first_step_) {
     // Choose the turn of the current angle that leaves between -pi/4 and 7pi/4 to go in
     // the direction of travel: the action's target is reached without a spurious full turn.
-    angle = RingAngle(X_WB, action_.target_angle_rad - direction * 0.75 * kPi);
+    angle = RingAngle(X_WB, action_.target_angle_rad - direction * 0.75 * std::numbers::pi);
     first_step_ = false;
   } else {
     angle = RingAngle(X_WB, last_angle_rad_);
@@ -102,7 +102,7 @@ WheelCommand RingFollower::Step(const Eigen::Isometry3d& X_WB) {
       std::clamp(direction * options_.radial_gain * radial_error,
                  -options_.max_heading_correction_rad, options_.max_heading_correction_rad);
   const double ring_angle = std::atan2(p.y(), p.x());
-  const double desired_heading = ring_angle + kPi / 2.0 + correction;
+  const double desired_heading = ring_angle + std::numbers::pi / 2.0 + correction;
   const Eigen::Vector3d x_B = X_WB.linear().col(0);
   const double heading = std::atan2(x_B.y(), x_B.x());
   w += options_.heading_gain * WrapAngle(desired_heading - heading);
