@@ -34,7 +34,8 @@ std::string ProfileJson(const RunProfile& p, int indent) {
   const double other = OtherS(p);
   os << ",\n"
      << pad << "\"other\": {\"total_s\": " << ProfileNumber(other)
-     << ", \"calls\": null, \"mean_ms\": null, \"share\": " << ProfileNumber(Share(other, p.wall_s))
+     << ", \"calls\": null, \"mean_ms\": null, \"share\": "
+     << ProfileNumber(Share(other, p.wall_s))
      << "}\n";
   return os.str();
 }

@@ -322,8 +322,8 @@ std::string WriteRunView(const std::string& run_dir, const ViewOptions& options)
   }
   const json data = RunData(run, lib.version);
   const fs::path out = run / "view.html";
-  WriteTextAtomically(out, Page(options, "run_view", lib, "", data,
-                      "nbv run " + fs::absolute(run).lexically_normal().filename().string()));
+  const std::string title = "nbv run " + fs::absolute(run).lexically_normal().filename().string();
+  WriteTextAtomically(out, Page(options, "run_view", lib, "", data, title));
   return out.string();
 }
 
@@ -345,8 +345,9 @@ std::string WriteSweepView(const std::string& sweep_dir, const ViewOptions& opti
   json pages = json::array();
   for (const fs::path& d : dirs) {
     const json data = RunData(d, lib.version);
-    WriteTextAtomically(d / "view.html", Page(options, "run_view", lib, "../../" + library_name, data,
-                                    "nbv trial " + d.filename().string()));
+    WriteTextAtomically(d / "view.html",
+                        Page(options, "run_view", lib, "../../" + library_name, data,
+                             "nbv trial " + d.filename().string()));
     pages.push_back({{"trial", d.filename().string()},
                      {"page", "trials/" + d.filename().string() + "/view.html"},
                      {"finished", fs::exists(d / "summary.json")}});
@@ -371,8 +372,9 @@ std::string WriteSweepView(const std::string& sweep_dir, const ViewOptions& opti
   }
   data["fig4"] = std::move(figures);
   const fs::path out = sweep / "view.html";
-  WriteTextAtomically(out, Page(options, "sweep_view", lib, library_name, data,
-                      "nbv sweep " + fs::absolute(sweep).lexically_normal().filename().string()));
+  const std::string title =
+      "nbv sweep " + fs::absolute(sweep).lexically_normal().filename().string();
+  WriteTextAtomically(out, Page(options, "sweep_view", lib, library_name, data, title));
   return out.string();
 }
 

@@ -25,10 +25,15 @@ namespace {
 void Er1Options::Validate() const {
   serial.Validate();
   ThrowUnlessInBounds(*this, "hw.er1.");
-  if (left_sign != 1 && left_sign != -1) BadDriverOption("left_sign", left_sign, "must be +1 or -1");
-  if (right_sign != 1 && right_sign != -1) BadDriverOption("right_sign", right_sign, "must be +1 or -1");
+  if (left_sign != 1 && left_sign != -1) {
+    BadDriverOption("left_sign", left_sign, "must be +1 or -1");
+  }
+  if (right_sign != 1 && right_sign != -1) {
+    BadDriverOption("right_sign", right_sign, "must be +1 or -1");
+  }
   if (max_wheel_speed_mps / metres_per_tick > 2.0e9) {
-    BadDriverOption("max_wheel_speed_mps", max_wheel_speed_mps, "overflows SETVEL's 32-bit argument");
+    BadDriverOption("max_wheel_speed_mps", max_wheel_speed_mps,
+                    "overflows SETVEL's 32-bit argument");
   }
 }
 

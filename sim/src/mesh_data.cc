@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <filesystem>
 #include <stdexcept>
@@ -20,7 +20,6 @@
 namespace nbv::sim::internal {
 namespace {
 namespace fs = std::filesystem;
-
 
 void UpdateBounds(MeshData* mesh) {
   bool first = true;
@@ -193,7 +192,8 @@ MeshData MakeCylinderMesh(double radius_m, double height_m, const Eigen::Vector3
   SubMesh part;
   part.diffuse_rgb = rgb;
   for (int i = 0; i < segments; ++i) {
-    const double a0 = 2 * std::numbers::pi * i / segments, a1 = 2 * std::numbers::pi * (i + 1) / segments;
+    const double a0 = 2 * std::numbers::pi * i / segments;
+    const double a1 = 2 * std::numbers::pi * (i + 1) / segments;
     const Eigen::Vector3d d0(std::cos(a0), std::sin(a0), 0), d1(std::cos(a1), std::sin(a1), 0);
     const Eigen::Vector3d up(0, 0, height_m);
     const Eigen::Vector3d n = (d0 + d1).normalized();

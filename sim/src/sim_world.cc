@@ -134,7 +134,8 @@ SimWorld::SimWorld(const SimOptions& options)
   // camera (looking along +y_B) faces the ring centre.
   const double a = options_.robot_start_angle_rad;
   const double R = options_.ring_radius_m;
-  const Eigen::Isometry3d X_WB0 = PlanarToX(R * std::cos(a), R * std::sin(a), a + std::numbers::pi / 2, 0.0);
+  const Eigen::Isometry3d X_WB0 =
+      PlanarToX(R * std::cos(a), R * std::sin(a), a + std::numbers::pi / 2, 0.0);
   b.robot_state = std::make_unique<btDefaultMotionState>(
       ToBt(X_WB0 * Eigen::Translation3d(0, 0, kRobotClearance + kRobotHeight / 2)));
   btVector3 inertia(0, 0, 0);

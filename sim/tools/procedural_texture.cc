@@ -12,7 +12,6 @@
 namespace nbv::sim::tools {
 namespace {
 
-
 // Value noise: uniform values on a grid of spacing (wx, wy) px, cubic-interpolated to `size`.
 cv::Mat ValueNoise(AssetRng& rng, cv::Size size, double wx, double wy) {
   const int gw = static_cast<int>(std::ceil(size.width / wx)) + 3;
@@ -183,7 +182,8 @@ cv::Mat Marble(AssetRng& rng, cv::Size size, const Palette& p) {
   cv::Mat image(size, CV_32FC3);
   for (int r = 0; r < size.height; ++r) {
     for (int c = 0; c < size.width; ++c) {
-      const double s = std::sin(2 * std::numbers::pi * (c * dx + r * dy) / period + 9.0 * warp.at<float>(r, c));
+      const double s = std::sin(2 * std::numbers::pi * (c * dx + r * dy) / period +
+                                9.0 * warp.at<float>(r, c));
       const float vein = static_cast<float>(std::pow(1.0 - std::abs(s), 6.0));
       const cv::Vec3f ground = Mix(p.mid, p.light, 0.3f + 0.7f * cloud.at<float>(r, c));
       image.at<cv::Vec3f>(r, c) = Mix(ground, p.dark, vein);

@@ -3,9 +3,9 @@
 #include "nbv/core/opencv_yaml_text.h"
 
 #include <cmath>
-#include <numbers>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -13,7 +13,6 @@
 
 namespace nbv {
 namespace {
-
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
   throw std::runtime_error("stereo calibration '" + path + "': " + what);

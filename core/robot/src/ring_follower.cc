@@ -11,7 +11,6 @@
 namespace nbv {
 namespace {
 
-
 void RequirePositive(const char* field, double value) {
   if (!(value > 0) || !std::isfinite(value)) {
     std::ostringstream os;
