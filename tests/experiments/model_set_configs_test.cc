@@ -74,5 +74,29 @@ TEST(ModelSetSweepConfig, Pairs4StartsWithBothIdentifyingFacesAway) {
   EXPECT_TRUE(FacesRobotAtStart(c, Eigen::Vector3d(0, -1, 0)));
 }
 
+// experiments/configs/many_64.yaml (issue 16): the 64-box set of make_many_assets, the
+// four planners, the stopping rule, and only the shared -y face towards the robot at the
+// start (+x, +y and -x, which name a model together, are edge-on or away).
+TEST(ModelSetSweepConfig, Many64LoadsItsSixtyFourModelsWithTheSharedFaceTowardsTheRobot) {
+  const std::string path = (fs::path(NBV_SOURCE_DIR) / "experiments/configs/many_64.yaml").string();
+  const ExperimentConfig c = LoadExperimentConfig(path);
+  ASSERT_EQ(c.model_set.models.size(), 64u);
+  EXPECT_EQ(fs::path(c.database_path).lexically_normal(),
+            (fs::path(NBV_SOURCE_DIR) / "build/databases/many64.nbvdb").lexically_normal());
+  EXPECT_NE(c.model_set.models[0].mesh_path.find("assets/models/many64/"), std::string::npos);
+  EXPECT_EQ(c.planner.compare,
+            (std::vector<std::string>{"information_gain", "random", "fixed_sweep", "greedy"}));
+  EXPECT_FALSE(YAML::LoadFile(path)["planner"]["motion_sigma_per_sqrt_s"]);
+  EXPECT_TRUE(FacesRobotAtStart(c, Eigen::Vector3d(0, -1, 0)));
+  for (const Eigen::Vector3d& n :
+       {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(-1, 0, 0)}) {
+    EXPECT_FALSE(FacesRobotAtStart(c, n)) << n.transpose();
+  }
+  // The other sets of the generator by --set, as the config's comment says.
+  const ExperimentConfig c16 = LoadExperimentConfig(
+      path, {"models=../../assets/models/many16/models.yaml", "true_model=m00"});
+  EXPECT_EQ(c16.model_set.models.size(), 16u);
+}
+
 }  // namespace
 }  // namespace nbv::experiments

@@ -8,6 +8,7 @@
 #include <iterator>
 #include <set>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -20,6 +21,7 @@ struct Generator {
   const char* set;   // folder under assets/models
   const char* tool;  // the generator's executable
   int files;         // how many files it writes
+  const char* args = "";  // after the output folder
 };
 
 std::string Bytes(const fs::path& p) {
@@ -36,7 +38,8 @@ std::set<fs::path> Names(const fs::path& dir) {
 fs::path Generate(const Generator& g, const std::string& tag) {
   const fs::path out = fs::temp_directory_path() / ("nbv_" + std::string(g.set) + "_" + tag);
   fs::remove_all(out);
-  const std::string command = std::string(g.tool) + " " + out.string() + " > /dev/null";
+  const std::string command =
+      std::string(g.tool) + " " + out.string() + " " + g.args + " > /dev/null";
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
   return out;
 }
@@ -72,11 +75,37 @@ TEST_P(ModelSetGenerator, IsDeterministicAndReproducesTheCommittedFiles) {
   EXPECT_EQ(files, g.files);
 }
 
+// The exit status and standard error of `command`.
+std::pair<int, std::string> RunTool(const std::string& command) {
+  const fs::path err = fs::temp_directory_path() / "nbv_generator_stderr.txt";
+  const int status = std::system((command + " > /dev/null 2> " + err.string()).c_str());
+  EXPECT_TRUE(WIFEXITED(status)) << command;
+  return {WEXITSTATUS(status), Bytes(err)};
+}
+
 TEST(ModelSetGenerator, WithoutAnOutputFolderPrintsItsUsage) {
-  const std::string command = std::string(NBV_MAKE_VARIED4_ASSETS) + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(RunTool(NBV_MAKE_VARIED4_ASSETS).first, 2);
+  const auto [status, err] = RunTool(NBV_MAKE_MANY_ASSETS);
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(err.find("usage:"), std::string::npos) << err;
+}
+
+// A bad count names the face, the value and what is allowed, and writes nothing.
+TEST(ModelSetGenerator, ManyRefusesBadCountsNamingThem) {
+  const fs::path out = fs::temp_directory_path() / "nbv_many_bad";
+  fs::remove_all(out);
+  const std::string tool = std::string(NBV_MAKE_MANY_ASSETS) + " " + out.string();
+  for (const auto& [args, expected] :
+       {std::pair{"4 0 1 1 1", "K_py = '0' is invalid: allowed an integer 1-10"},
+        std::pair{"4 4 x 1 1", "K_mx = 'x' is invalid"},
+        std::pair{"11 1 1 1 1", "K_px = '11' is invalid"},
+        std::pair{"1 1 1 1 1", "the set would have 1 models: allowed 2-4096"},
+        std::pair{"4 4", "usage:"}}) {
+    const auto [status, err] = RunTool(tool + " " + args);
+    EXPECT_EQ(status, 2) << args;
+    EXPECT_NE(err.find(expected), std::string::npos) << args << ": " << err;
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -86,7 +115,11 @@ INSTANTIATE_TEST_SUITE_P(
         Generator{"box4", NBV_MAKE_BOX4_ASSETS, 17},
         Generator{"varied4", NBV_MAKE_VARIED4_ASSETS, 17},
         // 4 x (obj, mtl) + 2 textures on +x + 2 on +y + 3 shared + models.yaml
-        Generator{"pairs4", NBV_MAKE_PAIRS4_ASSETS, 16}),
+        Generator{"pairs4", NBV_MAKE_PAIRS4_ASSETS, 16},
+        // N x (obj, mtl) + sum of K_f textures + models.yaml
+        Generator{"many16", NBV_MAKE_MANY_ASSETS, 16 * 2 + 11 + 1, "4 4 1 1 1"},
+        Generator{"many64", NBV_MAKE_MANY_ASSETS, 64 * 2 + 14 + 1, "4 4 4 1 1"},
+        Generator{"many256", NBV_MAKE_MANY_ASSETS, 256 * 2 + 17 + 1, "4 4 4 4 1"}),
     [](const testing::TestParamInfo<Generator>& p) { return std::string(p.param.set); });
 
 }  // namespace

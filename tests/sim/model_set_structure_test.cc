@@ -5,6 +5,8 @@
 //                  the distinguishing face differs on every pair.
 //   pairs4: no face names a model (each texture is on at least two models), every two
 //           models differ on some face, and no model has a distinguishing normal.
+//   many16, many64, many256 (make_many_assets): face f has K_f textures, the models are
+//           every combination, each texture on N / K_f models, no two models alike.
 #include <filesystem>
 #include <map>
 #include <string>
@@ -166,6 +168,70 @@ TEST(ModelSetStructure, Pairs4NamesAModelOnlyByTwoFaces) {
   EXPECT_EQ(differing["+y"], 4);
   EXPECT_EQ(differing["-x"] + differing["-y"] + differing["+z"], 0);
 }
+
+struct ManySet {
+  const char* set;
+  std::vector<int> textures_per_face;  // K_f in kTexturedFaces' order
+};
+
+class ManyModelSetStructure : public testing::TestWithParam<ManySet> {};
+
+TEST_P(ManyModelSetStructure, IsEveryCombinationOfItsFacesTextures) {
+  const ManySet& p = GetParam();
+  const auto models = LoadSet(p.set);
+  ExpectTexturedBoxes(models);
+  size_t n = 1;
+  for (int k : p.textures_per_face) n *= static_cast<size_t>(k);
+  ASSERT_EQ(models.size(), n);
+  for (const LoadedModel& m : models) {
+    EXPECT_FALSE(m.spec.distinguishing_normal_O.has_value()) << m.spec.name;
+    EXPECT_EQ(m.spec.size_m, models[0].spec.size_m) << m.spec.name << ": sizes differ";
+    EXPECT_NEAR(m.spec.prior, 1.0 / static_cast<double>(n), 1e-12) << m.spec.name;
+  }
+  // Face f's distinct textures, and on how many models each is; signature[i][f]: which of
+  // them model i has on face f (a texture is compared with each distinct one found so
+  // far, K_f <= 4 of them, not with every model's).
+  std::vector<std::vector<int>> signature(models.size());
+  std::vector<cv::Mat> all_distinct;
+  for (size_t f = 0; f < kTexturedFaces.size(); ++f) {
+    std::vector<cv::Mat> distinct;
+    std::vector<size_t> owners;
+    for (size_t i = 0; i < models.size(); ++i) {
+      const cv::Mat& t = models[i].textures.at(kTexturedFaces[f]);
+      size_t k = 0;
+      while (k < distinct.size() && !Identical(distinct[k], t)) ++k;
+      if (k == distinct.size()) {
+        distinct.push_back(t);
+        owners.push_back(0);
+      }
+      ++owners[k];
+      signature[i].push_back(static_cast<int>(k));
+    }
+    EXPECT_EQ(static_cast<int>(distinct.size()), p.textures_per_face[f]) << kTexturedFaces[f];
+    for (size_t o : owners) {
+      EXPECT_EQ(o, n / static_cast<size_t>(p.textures_per_face[f])) << kTexturedFaces[f];
+    }
+    all_distinct.insert(all_distinct.end(), distinct.begin(), distinct.end());
+  }
+  // The faces' textures tell every two models apart: n different signatures.
+  std::map<std::vector<int>, std::string> named;
+  for (size_t i = 0; i < models.size(); ++i) {
+    const auto [it, inserted] = named.emplace(signature[i], models[i].spec.name);
+    EXPECT_TRUE(inserted) << models[i].spec.name << " looks like " << it->second;
+  }
+  // No texture is on two faces.
+  for (size_t a = 0; a < all_distinct.size(); ++a) {
+    for (size_t b = a + 1; b < all_distinct.size(); ++b) {
+      EXPECT_FALSE(Identical(all_distinct[a], all_distinct[b])) << "textures " << a << ", " << b;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sets, ManyModelSetStructure,
+    testing::Values(ManySet{"many16", {4, 4, 1, 1, 1}}, ManySet{"many64", {4, 4, 4, 1, 1}},
+                    ManySet{"many256", {4, 4, 4, 4, 1}}),
+    [](const testing::TestParamInfo<ManySet>& p) { return std::string(p.param.set); });
 
 }  // namespace
 }  // namespace nbv::sim
