@@ -165,9 +165,10 @@ struct DiscretePlanner {
     ring.num_positions = 1;
     return std::make_unique<NextBestViewPlanner>(std::make_unique<RingActionSpace>(ring), po);
   }
-  double Estimate(int n, std::uint64_t seed) {
+  double Estimate(int n, std::uint64_t seed, int max_sources = 16) {
     NextBestViewPlannerOptions po = planner->options();
     po.num_samples = n;
+    po.fast_max_sources = max_sources;
     // A fresh planner per N (options are fixed at construction), on the same state.
     std::mt19937_64 rng(seed);
     return MakeNbvPlanner(po)->CalcExpectedEntropy(*tracker, u, rng);
@@ -235,6 +236,57 @@ TEST(ExpectedInformationGain, NonNegativeOnRandomDiscreteCases) {
       EXPECT_GE(gain, -3.0 * std::sqrt(exact.variance_one_sample / 200) - 1e-9)
           << "trial " << trial << " mode " << static_cast<int>(mode);
     }
+  }
+}
+
+// A7: with more source models than fast_max_sources, F2's fast path simulates that many
+// drawn in proportion to their probabilities. The estimate stays unbiased (its mean over
+// seeds is the enumeration's within 4 standard errors of that mean), it does sample (the
+// estimates differ from the full sum's), and with the budget at or above the number of
+// sources it is the full sum bit for bit.
+TEST(ExpectedEntropyFast, SampledSourcesAreUnbiasedAndTheFullSumWithinTheBudget) {
+  // 12 models, every pair of one of labels 0-3 and one of 4-6, all with the shared label 7:
+  // no single label names a model (as in the many-box sets). Priors from 1 to 27 and label
+  // a seen less the more probable its models, so the sources' expected entropies differ
+  // and a wrongly weighted draw would be biased.
+  std::vector<DiscreteModel> models;
+  double total = 0.0;
+  for (int a = 0; a < 4; ++a) {
+    for (int b = 4; b < 7; ++b) {
+      const double prior = std::pow(3.0, a);
+      total += prior;
+      models.push_back({prior, {{a, 0.9 - 0.25 * a}, {b, 0.5}, {7, 0.9}}});
+    }
+  }
+  for (DiscreteModel& m : models) m.prior /= total;
+  const Exact exact = Enumerate(models);
+  DiscretePlanner dp(models, Mode::kFast);
+  EXPECT_EQ(dp.Estimate(50, 3, 12), dp.Estimate(50, 3, 1000)) << "12 sources within a budget of 12";
+  constexpr int kSeeds = 64;
+  double sum = 0.0, sum_sq = 0.0;
+  int differ = 0;
+  for (int s = 0; s < kSeeds; ++s) {
+    const double sampled = dp.Estimate(50, 500 + s, 3);
+    sum += sampled;
+    sum_sq += sampled * sampled;
+    differ += sampled != dp.Estimate(50, 500 + s, 1000) ? 1 : 0;
+  }
+  const double mean = sum / kSeeds;
+  const double sd = std::sqrt(std::max(0.0, sum_sq / kSeeds - mean * mean));
+  EXPECT_GT(sd, 0.0);
+  EXPECT_NEAR(mean, exact.expected_entropy, 4.0 * sd / std::sqrt(double(kSeeds)))
+      << "sd " << sd;
+  EXPECT_GT(differ, kSeeds / 2) << "3 of 12 sources: the estimates should be samples";
+}
+
+TEST(ExpectedEntropyFast, RefusesABudgetOfNoSources) {
+  NextBestViewPlannerOptions po;
+  po.fast_max_sources = 0;
+  try {
+    po.Validate();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("fast_max_sources"));
   }
 }
 

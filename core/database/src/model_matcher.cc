@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <map>
 #include <numeric>
 #include <unordered_map>
@@ -10,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/flann.hpp>
 
@@ -220,9 +222,27 @@ std::vector<std::vector<int>> MatchFeatureIdentities(const ModelDatabase& db,
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
+  // Model i's matches against every later model j are found concurrently (each j has its
+  // own trained matcher, which only its task searches), then joined in the order of j, as
+  // one loop would: the identities do not depend on the number of threads.
+  std::vector<std::vector<FeatureMatch>> against;  // [j - i - 1]
   for (int i = 0; i < db.num_models(); ++i) {
+    against.assign(db.num_models() - i - 1, {});
+    std::exception_ptr error;  // the first, rethrown here (not from a worker thread)
+    std::mutex error_mutex;
+    cv::parallel_for_(cv::Range(i + 1, db.num_models()), [&](const cv::Range& range) {
+      for (int j = range.start; j < range.end; ++j) {
+        try {
+          against[j - i - 1] = matcher.MatchDescriptors(db.model(i).descriptors, j);
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+        }
+      }
+    });
+    if (error) std::rethrow_exception(error);
     for (int j = i + 1; j < db.num_models(); ++j) {
-      for (const FeatureMatch& m : matcher.MatchDescriptors(db.model(i).descriptors, j)) {
+      for (const FeatureMatch& m : against[j - i - 1]) {
         const double apart =
             (db.model(i).points_O[m.measured] - db.model(j).points_O[m.model_feature]).norm();
         if (!(apart <= max_point_distance_m)) continue;  // alike, but not the same place

@@ -28,6 +28,11 @@
 //     of models.
 //  A6 Models with p_k,i < fast_prune_probability are not simulated as sources (their
 //     share of Eq. 19 is dropped and the rest renormalised); they remain hypotheses M_j.
+//  A7 With more than fast_max_sources models left, Eq. 19's sum over sources is estimated
+//     from fast_max_sources draws among them in proportion to p_k,i (systematic sampling),
+//     each drawn source weighted by its count: with many equally plausible models (a
+//     64-box set at its uniform prior) the cost per candidate then grows with the models
+//     a simulated feature touches (its owners), not also with the number of sources.
 // And, for speed only (the same numbers to rounding): the contributions of a source's
 // lists are computed in one vectorised batch (MeasurementModel::LogMatchTerms);
 // a pose sample's bin is found from the camera centre rotated into it (CameraInObject)
@@ -253,9 +258,39 @@ FastExpectedEntropy::FastExpectedEntropy(const MultiModelTracker& state,
     }
     if (p_[j] >= options.fast_prune_probability) {  // A6
       sources_.push_back(j);
+      source_weights_.push_back(p_[j]);
       source_weight_sum_ += p_[j];
     }
   }
+  if (static_cast<int>(sources_.size()) > options.fast_max_sources) SampleSources(rng);  // A7
+}
+
+void FastExpectedEntropy::SampleSources(std::mt19937_64& rng) {
+  // Systematic sampling of B = fast_max_sources draws from the sources in proportion to
+  // their p: pointers (u + b) / B, b = 0..B-1, over the cumulative shares. A source
+  // drawn c times keeps weight c / B (a source of p above 1/B is drawn at least once).
+  const int B = options_.fast_max_sources;
+  std::vector<int> drawn;
+  std::vector<double> weights;
+  const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  double cumulative = 0.0;
+  int b = 0;
+  for (size_t k = 0; k < sources_.size() && b < B; ++k) {
+    cumulative += source_weights_[k] / source_weight_sum_;
+    int count = 0;
+    while (b < B && (static_cast<double>(b) + u) / B < cumulative) {
+      ++count;
+      ++b;
+    }
+    if (k + 1 == sources_.size()) count += B - b;  // rounding: the rest go to the last
+    if (count > 0) {
+      drawn.push_back(sources_[k]);
+      weights.push_back(static_cast<double>(count) / B);
+    }
+  }
+  sources_ = std::move(drawn);
+  source_weights_ = std::move(weights);
+  source_weight_sum_ = 1.0;
 }
 
 // The per-candidate state of Evaluate: model j's predicted pose, bin and baseline under
@@ -359,10 +394,12 @@ std::vector<double> FastExpectedEntropy::EvaluateAll(
   // Sources outer, candidates inner: a source's view table, points and pose samples stay
   // in the caches over all the candidates. Each candidate still takes its sources in
   // order on its own engine, so its E[H+] is the one it has alone, bit for bit.
-  for (int i : sources_) {
+  for (size_t k = 0; k < sources_.size(); ++k) {
+    const int i = sources_[k];
     for (size_t m = 0; m < n; ++m) {
       ListInformativeEntries(i, &c[m], &entries);
-      H_plus[m] += SampleSourceEntropyNats(c[m], entries, &scratch, (*rngs)[m]) * p_[i];
+      H_plus[m] +=
+          SampleSourceEntropyNats(c[m], entries, &scratch, (*rngs)[m]) * source_weights_[k];
     }
   }
   for (double& h : H_plus) h = h / source_weight_sum_ / kLn2;

@@ -95,7 +95,11 @@ class FastExpectedEntropy {
   std::vector<double> var_rotation_;    // [model] isotropic rotation-vector variance (rad^2)
   std::vector<std::vector<Eigen::Isometry3d>> pose_samples_;  // [model][s]
   std::vector<std::vector<Vector6d>> unit_noise_;   // [model][s]
+  /// A7: replaces sources_ by fast_max_sources draws in proportion to their weights.
+  void SampleSources(std::mt19937_64& rng);
+
   std::vector<int> sources_;            // models simulated as the source of D~
+  std::vector<double> source_weights_;  // [k] the share of sources_[k] in Eq. 19 (A6, A7)
   double source_weight_sum_ = 0.0;
 };
 

@@ -68,6 +68,7 @@ struct PlannerConfig {
     a->Visit(MakeNameValue("include_current", &ring.include_current));
     // F2 (Eq. 16-19).
     VisitWithRangeOf(a, "monte_carlo_samples", nbv, nbv.num_samples);
+    VisitWithRangeOf(a, "max_source_models", nbv, nbv.fast_max_sources);
     a->Visit(MakeNameValue("mode", &nbv.mode), NextBestViewPlannerOptions::ModeNames());
     // Pose filters (Eq. 11-13) and measurement model.
     PoseFilterOptions& f = tracker.filter;

@@ -42,6 +42,13 @@ struct NextBestViewPlannerOptions {
   /// Models with p_k,i below this are not simulated as the source of D~ (their share of
   /// Eq. 19 is dropped and the rest renormalised), in [0, 1).
   double fast_prune_probability = 1e-6;
+  /// At most this many source models are simulated per decision, > 0 (A7 in
+  /// expected_entropy.cc). With more models above fast_prune_probability, this many
+  /// draws are taken from them in proportion to p_k,i (systematic sampling, one stream per
+  /// decision) and each drawn model's share of Eq. 19 is its count over the draws: an
+  /// unbiased estimate of the sum over all of them at a cost that no longer grows with the
+  /// number of plausible models. With this many or fewer the sum is exact, as before.
+  int fast_max_sources = 16;
   /// Skip F2 for a candidate that cannot be chosen: E[H+] >= 0, so its score
   /// H_k - E[H+] - cost is at most H_k - cost, and Algorithm 1 keeps only a score above
   /// I_max = 0; with cost >= H_k (every candidate once H_k = 0, as after identification
@@ -64,6 +71,7 @@ struct NextBestViewPlannerOptions {
     a->Visit(NBV_NVP(fast_pose_samples), Bounds{1, kMaxInt});
     a->Visit(NBV_NVP(fast_uninformative_tolerance_nats), Bounds{0.0, kFiniteMax});
     a->Visit(NBV_NVP(fast_prune_probability), Bounds{0.0, 0.999});
+    a->Visit(NBV_NVP(fast_max_sources), Bounds{1, kMaxInt});
     a->Visit(NBV_NVP(fast_skip_unwinnable));
   }
 
