@@ -31,13 +31,13 @@ double Extent(const std::array<double, 3>& size_m, const double d[3]) {
   return std::abs(d[0]) * size_m[0] + std::abs(d[1]) * size_m[1] + std::abs(d[2]) * size_m[2];
 }
 
+}  // namespace
+
 std::ofstream OpenForWriting(const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path);
   return out;
 }
-
-}  // namespace
 
 cv::Size FaceTextureSize(const std::array<double, 3>& size_m, BoxFace face, double px_per_m) {
   const FaceFrame& f = kFaces[face];
@@ -100,12 +100,19 @@ void WriteBoxModel(const std::string& dir, const BoxModel& model, const std::str
 
 void WriteModelsYaml(const std::string& dir, const std::vector<std::string>& comment,
                      const std::vector<BoxModel>& models) {
+  std::vector<ModelYamlEntry> entries;
+  for (const BoxModel& m : models) entries.push_back({m.name, m.size_m, m.distinguishing_normal});
+  WriteModelsYaml(dir, comment, entries);
+}
+
+void WriteModelsYaml(const std::string& dir, const std::vector<std::string>& comment,
+                     const std::vector<ModelYamlEntry>& models) {
   const std::string path = dir + "/models.yaml";
   std::ofstream yaml = OpenForWriting(path);
   for (const std::string& line : comment) yaml << "# " << line << "\n";
   yaml << "models:\n";
   const double prior = 1.0 / static_cast<double>(models.size());
-  for (const BoxModel& m : models) {
+  for (const ModelYamlEntry& m : models) {
     yaml << "  - name: " << m.name << "\n    mesh: " << m.name << ".obj\n    size: ["
          << m.size_m[0] << ", " << m.size_m[1] << ", " << m.size_m[2] << "]\n    prior: "
          << prior << "\n";

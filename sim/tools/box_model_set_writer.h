@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,9 @@ struct BoxModel {
 /// on the top, u is +y and v is -x.
 cv::Size FaceTextureSize(const std::array<double, 3>& size_m, BoxFace face, double px_per_m);
 
+/// Opens `path` for writing; throws std::runtime_error naming it when it cannot.
+std::ofstream OpenForWriting(const std::string& path);
+
 /// Writes `image` as PNG with fixed compression settings (the bytes do not depend on
 /// OpenCV's defaults); prints the path. Throws std::runtime_error naming the path.
 void WritePng(const std::string& path, const cv::Mat& image);
@@ -43,8 +47,18 @@ void WritePng(const std::string& path, const cv::Mat& image);
 /// Throws std::runtime_error naming the file when it cannot be written.
 void WriteBoxModel(const std::string& dir, const BoxModel& model, const std::string& tool);
 
+/// What models.yaml says of one model (its mesh is NAME.obj in the set's folder).
+struct ModelYamlEntry {
+  std::string name;
+  std::array<double, 3> size_m{};
+  std::optional<std::array<int, 3>> distinguishing_normal;
+};
+
 /// Writes DIR/models.yaml (experiments/include/nbv/experiments/model_set_yaml.h): the
 /// `comment` lines (each written as "# line"), then every model with prior 1/N.
+void WriteModelsYaml(const std::string& dir, const std::vector<std::string>& comment,
+                     const std::vector<ModelYamlEntry>& models);
+/// The same for a set of boxes.
 void WriteModelsYaml(const std::string& dir, const std::vector<std::string>& comment,
                      const std::vector<BoxModel>& models);
 

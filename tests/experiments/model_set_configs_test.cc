@@ -1,7 +1,8 @@
 // The sweep configs of the test model sets (experiments/configs/varied4_sweep.yaml,
-// pairs4_sweep.yaml) load, point at their sets and databases, compare the four planners
-// under the adversarial operator with the default motion noise, take the other operators
-// by --set as their comments say, and start with the identifying faces turned away.
+// pairs4_sweep.yaml, prisms4_sweep.yaml) load, point at their sets and databases, compare
+// the four planners under the adversarial operator with the default motion noise, take the
+// other operators by --set as their comments say, and start with the identifying faces
+// turned away.
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -56,7 +57,7 @@ TEST_P(ModelSetSweepConfig, TakesTheOtherOperatorsBySet) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Sets, ModelSetSweepConfig, testing::Values("varied4", "pairs4"));
+INSTANTIATE_TEST_SUITE_P(Sets, ModelSetSweepConfig, testing::Values("varied4", "pairs4", "prisms4"));
 
 TEST(ModelSetSweepConfig, Varied4StartsWithItsDistinguishingFaceAway) {
   const ExperimentConfig c = LoadExperimentConfig(Config("varied4"));
@@ -64,6 +65,13 @@ TEST(ModelSetSweepConfig, Varied4StartsWithItsDistinguishingFaceAway) {
   EXPECT_EQ(n, Eigen::Vector3d(0, -1, 0));
   EXPECT_FALSE(FacesRobotAtStart(c, n));
   EXPECT_TRUE(FacesRobotAtStart(c, -n));
+}
+
+TEST(ModelSetSweepConfig, Prisms4StartsWithItsDistinguishingSideAway) {
+  const ExperimentConfig c = LoadExperimentConfig(Config("prisms4"));
+  EXPECT_EQ(*c.model_set.models[0].distinguishing_normal_O, Eigen::Vector3d(1, 0, 0));
+  EXPECT_FALSE(FacesRobotAtStart(c, Eigen::Vector3d(1, 0, 0)));
+  EXPECT_TRUE(FacesRobotAtStart(c, Eigen::Vector3d(-1, 0, 0)));
 }
 
 TEST(ModelSetSweepConfig, Pairs4StartsWithBothIdentifyingFacesAway) {

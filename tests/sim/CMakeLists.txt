@@ -13,9 +13,10 @@ target_compile_definitions(model_set_generators_test PRIVATE
                            NBV_MAKE_BOX4_ASSETS="$<TARGET_FILE:nbv_make_box4_assets>"
                            NBV_MAKE_VARIED4_ASSETS="$<TARGET_FILE:nbv_make_varied4_assets>"
                            NBV_MAKE_PAIRS4_ASSETS="$<TARGET_FILE:nbv_make_pairs4_assets>"
-                           NBV_MAKE_MANY_ASSETS="$<TARGET_FILE:nbv_make_many_assets>")
+                           NBV_MAKE_MANY_ASSETS="$<TARGET_FILE:nbv_make_many_assets>"
+                           NBV_MAKE_PRISMS4_ASSETS="$<TARGET_FILE:nbv_make_prisms4_assets>")
 add_dependencies(model_set_generators_test nbv_make_box4_assets nbv_make_varied4_assets
-                 nbv_make_pairs4_assets nbv_make_many_assets)
+                 nbv_make_pairs4_assets nbv_make_many_assets nbv_make_prisms4_assets)
 nbv_add_test(NAME model_set_structure_test SOURCES model_set_structure_test.cc
              LIBS nbv::sim nbv::experiments LABELS unit)
 target_include_directories(model_set_structure_test PRIVATE ${NBV_SOURCE_DIR}/sim/src)

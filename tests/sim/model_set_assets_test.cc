@@ -50,16 +50,18 @@ TEST(Box4ModelSet, EveryModelBuildsASimulatedWorld) {
   }
 }
 
-// The sets made for testing (sim/tools/make_varied4_assets.cc, make_pairs4_assets.cc):
-// every model stands in a simulated world and fills part of the first frame.
+// The sets made for testing (sim/tools/make_varied4_assets.cc, make_pairs4_assets.cc,
+// make_prisms4_assets.cc, and make_many_assets.cc's many16, four of its models): every
+// model stands in a simulated world and fills part of the first frame.
 TEST(TestModelSets, EveryModelBuildsASimulatedWorld) {
-  for (const char* set : {"varied4", "pairs4"}) {
+  for (const char* set : {"varied4", "pairs4", "prisms4", "many16"}) {
     SimOptions options;
     options.model_set = experiments::LoadModelSet(
         (fs::path(NBV_SOURCE_DIR) / "assets/models" / set / "models.yaml").string());
     options.pixel_noise_sigma = 0;
-    ASSERT_EQ(options.model_set.models.size(), 4u) << set;
-    for (int i = 0; i < 4; ++i) {
+    ASSERT_GE(options.model_set.models.size(), 4u) << set;
+    const int n = static_cast<int>(options.model_set.models.size());
+    for (int i = 0; i < n; i += n / 4) {
       options.true_model_index = i;
       SimBackend backend(options);
       backend.camera().Grab();

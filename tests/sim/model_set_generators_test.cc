@@ -119,7 +119,9 @@ INSTANTIATE_TEST_SUITE_P(
         // N x (obj, mtl) + sum of K_f textures + models.yaml
         Generator{"many16", NBV_MAKE_MANY_ASSETS, 16 * 2 + 11 + 1, "4 4 1 1 1"},
         Generator{"many64", NBV_MAKE_MANY_ASSETS, 64 * 2 + 14 + 1, "4 4 4 1 1"},
-        Generator{"many256", NBV_MAKE_MANY_ASSETS, 256 * 2 + 17 + 1, "4 4 4 4 1"}),
+        Generator{"many256", NBV_MAKE_MANY_ASSETS, 256 * 2 + 17 + 1, "4 4 4 4 1"},
+        // 4 x (obj, mtl, distinct side png) + 5 shared sides + top + models.yaml
+        Generator{"prisms4", NBV_MAKE_PRISMS4_ASSETS, 19}),
     [](const testing::TestParamInfo<Generator>& p) { return std::string(p.param.set); });
 
 }  // namespace

@@ -7,6 +7,9 @@
 //           models differ on some face, and no model has a distinguishing normal.
 //   many16, many64, many256 (make_many_assets): face f has K_f textures, the models are
 //           every combination, each texture on N / K_f models, no two models alike.
+//   prisms4: hexagonal prisms (not boxes): six sides at 60-degree steps and a top, the
+//           bounding box of models.yaml's size; the side facing +x differs, the rest shared.
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -225,6 +228,46 @@ TEST_P(ManyModelSetStructure, IsEveryCombinationOfItsFacesTextures) {
       EXPECT_FALSE(Identical(all_distinct[a], all_distinct[b])) << "textures " << a << ", " << b;
     }
   }
+}
+
+TEST(ModelSetStructure, Prisms4AreHexagonalPrismsThatDifferOnlyOnTheirPlusXSide) {
+  const ModelSet set = experiments::LoadModelSet(
+      (fs::path(NBV_SOURCE_DIR) / "assets/models/prisms4/models.yaml").string());
+  ASSERT_EQ(set.models.size(), 4u);
+  // Each model's textured parts by the azimuth of their normal (degrees; 1000: the top).
+  std::vector<std::map<int, cv::Mat>> parts;
+  for (const ModelSpec& spec : set.models) {
+    ASSERT_TRUE(spec.distinguishing_normal_O.has_value()) << spec.name;
+    EXPECT_EQ(*spec.distinguishing_normal_O, Eigen::Vector3d(1, 0, 0)) << spec.name;
+    const internal::MeshData mesh = internal::LoadMeshFile(spec.mesh_path);
+    // The bounding box is models.yaml's size, O at the centre of the bottom face.
+    const Eigen::Vector3d& s = spec.size_m;
+    EXPECT_TRUE(mesh.min_corner.isApprox(Eigen::Vector3d(-s.x() / 2, -s.y() / 2, 0), 1e-5))
+        << spec.name << " min " << mesh.min_corner.transpose();
+    EXPECT_TRUE(mesh.max_corner.isApprox(Eigen::Vector3d(s.x() / 2, s.y() / 2, s.z()), 1e-5))
+        << spec.name << " max " << mesh.max_corner.transpose();
+    std::map<int, cv::Mat> by_azimuth;
+    for (const internal::SubMesh& part : mesh.parts) {
+      if (part.texture_bgr.empty()) continue;
+      const float* n = part.vertices.front().normal;
+      const int key = n[2] > 0.99f ? 1000
+                                   : static_cast<int>(std::lround(
+                                         std::atan2(n[1], n[0]) * 180.0 / M_PI + 360.0)) % 360;
+      EXPECT_EQ(by_azimuth.count(key), 0u) << spec.name << ": two textured parts at " << key;
+      by_azimuth[key] = part.texture_bgr;
+    }
+    EXPECT_EQ(by_azimuth.size(), 7u) << spec.name << ": six sides and a top";
+    for (int a = 0; a < 360; a += 60) EXPECT_EQ(by_azimuth.count(a), 1u) << spec.name << " " << a;
+    parts.push_back(std::move(by_azimuth));
+  }
+  for (const auto& [key, texture] : parts[0]) {
+    for (size_t i = 1; i < parts.size(); ++i) {
+      EXPECT_EQ(Identical(texture, parts[i].at(key)), key != 0)
+          << set.models[0].name << " and " << set.models[i].name << " at " << key;
+    }
+  }
+  EXPECT_FALSE(Identical(parts[1].at(0), parts[2].at(0)));
+  EXPECT_FALSE(Identical(parts[2].at(0), parts[3].at(0)));
 }
 
 INSTANTIATE_TEST_SUITE_P(
