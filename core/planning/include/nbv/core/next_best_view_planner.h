@@ -47,8 +47,12 @@ struct NextBestViewPlannerOptions {
   /// draws are taken from them in proportion to p_k,i (systematic sampling, one stream per
   /// decision) and each drawn model's share of Eq. 19 is its count over the draws: an
   /// unbiased estimate of the sum over all of them at a cost that no longer grows with the
-  /// number of plausible models. With this many or fewer the sum is exact, as before.
-  int fast_max_sources = 16;
+  /// number of sources. With this many or fewer the sum is exact, as before. The default
+  /// keeps the paper configuration's Monte Carlo budget, 4 models x N draws of D~ per
+  /// candidate, for any number of models (measured 2026-12-22 on the many64 set's first
+  /// decision, every model at 1/64: 4.1 s with all 64 sources, 1.1 s with 16, 0.55-0.78 s
+  /// with 8, 0.32-0.39 s with 4, against 29 ms for paper_box4's first decision).
+  int fast_max_sources = 4;
   /// Skip F2 for a candidate that cannot be chosen: E[H+] >= 0, so its score
   /// H_k - E[H+] - cost is at most H_k - cost, and Algorithm 1 keeps only a score above
   /// I_max = 0; with cost >= H_k (every candidate once H_k = 0, as after identification
