@@ -1,5 +1,6 @@
 #include "box_model_set_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -87,15 +88,25 @@ void WriteBoxModel(const std::string& dir, const BoxModel& model, const std::str
     obj << "\n";
     vertex += 4;
   }
-  std::ofstream mtl = OpenForWriting(dir + "/" + name + ".mtl");
+  if (!obj) throw std::runtime_error("cannot write " + dir + "/" + name + ".obj");
+  WriteMaterials(dir, name, {model.faces.begin(), model.faces.end()}, tool);
+  std::cout << "wrote " << dir << "/" << name << ".obj and .mtl\n";
+}
+
+void WriteMaterials(const std::string& dir, const std::string& name,
+                    const std::vector<FaceMaterial>& textured, const std::string& tool) {
+  const std::string path = dir + "/" + name + ".mtl";
+  std::ofstream mtl = OpenForWriting(path);
   mtl << "# materials of " << name << ".obj; written by " << tool << "\n";
-  for (const FaceMaterial& m : model.faces) {
-    mtl << "newmtl " << m.material << "\nKa 0 0 0\nKd 1 1 1\nKs 0 0 0\nd 1\nillum 1\nmap_Kd "
-        << m.texture_png << "\n\n";
+  for (size_t k = 0; k < textured.size(); ++k) {
+    const auto same = [&](const FaceMaterial& m) { return m.material == textured[k].material; };
+    if (std::any_of(textured.begin(), textured.begin() + k, same)) continue;  // written once
+    mtl << "newmtl " << textured[k].material
+        << "\nKa 0 0 0\nKd 1 1 1\nKs 0 0 0\nd 1\nillum 1\nmap_Kd " << textured[k].texture_png
+        << "\n\n";
   }
   mtl << "newmtl bottom\nKa 0 0 0\nKd 0.3 0.3 0.3\nKs 0 0 0\nd 1\nillum 1\n";
-  if (!obj || !mtl) throw std::runtime_error("cannot write " + dir + "/" + name + ".obj/.mtl");
-  std::cout << "wrote " << dir << "/" << name << ".obj and .mtl\n";
+  if (!mtl) throw std::runtime_error("cannot write " + path);
 }
 
 void WriteModelsYaml(const std::string& dir, const std::vector<std::string>& comment,

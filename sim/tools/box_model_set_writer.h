@@ -39,6 +39,12 @@ cv::Size FaceTextureSize(const std::array<double, 3>& size_m, BoxFace face, doub
 /// Opens `path` for writing; throws std::runtime_error naming it when it cannot.
 std::ofstream OpenForWriting(const std::string& path);
 
+/// Writes model `name`'s NAME.mtl in `dir`: one textured material per distinct material
+/// name of `textured` (in order; a name repeated is written once) and the plain `bottom`.
+/// Throws std::runtime_error naming the file when it cannot be written.
+void WriteMaterials(const std::string& dir, const std::string& name,
+                    const std::vector<FaceMaterial>& textured, const std::string& tool);
+
 /// Writes `image` as PNG with fixed compression settings (the bytes do not depend on
 /// OpenCV's defaults); prints the path. Throws std::runtime_error naming the path.
 void WritePng(const std::string& path, const cv::Mat& image);

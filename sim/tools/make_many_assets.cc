@@ -16,13 +16,12 @@
 // textures (procedural_texture.h), priors 1/N. Deterministic.
 #include <array>
 #include <charconv>
-#include <exception>
-#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "box_model_set_writer.h"
+#include "model_set_tool_main.h"
 #include "procedural_texture.h"
 
 namespace {
@@ -35,11 +34,6 @@ const char* const kFaceNames[kNumTexturedFaces] = {"px", "py", "mx", "my", "top"
 
 void WriteMany(const std::string& dir, const std::array<int, kNumTexturedFaces>& k) {
   const std::array<double, 3> size{0.32, 0.32, 0.36};
-  const TextureStyle styles[] = {TextureStyle::kPebbles, TextureStyle::kTerrazzo,
-                                 TextureStyle::kBark, TextureStyle::kLichen,
-                                 TextureStyle::kMarble};
-  const Palette* palettes[] = {&kStonePalette, &kEarthPalette, &kMossPalette,
-                               &kRustPalette,  &kSlatePalette, &kPlumPalette};
   // textures[f][t]: face f's texture t, texture n = 10 f + t of the set: its own seed, the
   // style n mod 5 and the palette (n / 5 + n) mod 6, so neighbouring textures differ in
   // both.
@@ -52,7 +46,7 @@ void WriteMany(const std::string& dir, const std::array<int, kNumTexturedFaces>&
       WritePng(dir + "/" + png,
                ProceduralTexture(900 + static_cast<std::uint64_t>(n),
                                  FaceTextureSize(size, static_cast<BoxFace>(f), kPxPerM),
-                                 styles[n % 5], *palettes[(n / 5 + n) % 6]));
+                                 kTextureStyles[n % 5], *kPalettes[(n / 5 + n) % 6]));
       textures[f].push_back({kFaceNames[f], png});
     }
   }
@@ -121,12 +115,6 @@ int main(int argc, char** argv) {
     return Usage(argv[0], "the set would have " + std::to_string(product) +
                               " models: allowed 2-" + std::to_string(kMaxModels));
   }
-  try {
-    std::filesystem::create_directories(argv[1]);
-    WriteMany(argv[1], k);
-  } catch (const std::exception& e) {
-    std::cerr << "make_many_assets: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return WriteModelSet("make_many_assets", argv[1],
+                       [&k](const std::string& dir) { WriteMany(dir, k); });
 }

@@ -29,16 +29,11 @@ void WritePrisms4(const std::string& dir) {
     WritePng(dir + "/" + png, ProceduralTexture(seed, size, style, palette));
     return FaceMaterial{name, png};
   };
-  const TextureStyle styles[] = {TextureStyle::kPebbles, TextureStyle::kTerrazzo,
-                                 TextureStyle::kBark, TextureStyle::kLichen,
-                                 TextureStyle::kMarble};
-  const Palette* palettes[] = {&kStonePalette, &kEarthPalette, &kMossPalette,
-                               &kRustPalette,  &kSlatePalette, &kPlumPalette};
   // Sides 1-5 (azimuths 60-300 degrees) and the top, shared.
   std::vector<FaceMaterial> shared_sides;
   for (int k = 1; k < 6; ++k) {
     shared_sides.push_back(texture("shared_side" + std::to_string(k), side_size, 800 + k,
-                                   styles[k % 5], *palettes[k % 6]));
+                                   kTextureStyles[k % 5], *kPalettes[k % 6]));
   }
   const FaceMaterial top = texture("shared_top", PrismTopTextureSize(shape, kPxPerM), 807,
                                    TextureStyle::kTerrazzo, kPlumPalette);
@@ -47,8 +42,8 @@ void WritePrisms4(const std::string& dir) {
   for (int i = 0; i < 4; ++i) {
     PrismModel m = shape;
     m.name = names[i];
-    m.side_faces.push_back(texture("distinct_" + m.name, side_size, 811 + i, styles[(i + 2) % 5],
-                                   *palettes[(i + 3) % 6]));
+    m.side_faces.push_back(texture("distinct_" + m.name, side_size, 811 + i,
+                                   kTextureStyles[(i + 2) % 5], *kPalettes[(i + 3) % 6]));
     m.side_faces.back().material = "distinct";
     m.side_faces.insert(m.side_faces.end(), shared_sides.begin(), shared_sides.end());
     m.top = top;

@@ -13,9 +13,14 @@ int RunModelSetTool(int argc, char** argv, const std::string& tool,
     std::cerr << "usage: " << argv[0] << " OUTPUT_DIR (e.g. " << example_dir << ")\n";
     return 2;
   }
+  return WriteModelSet(tool, argv[1], write);
+}
+
+int WriteModelSet(const std::string& tool, const std::string& dir,
+                  const std::function<void(const std::string& dir)>& write) {
   try {
-    std::filesystem::create_directories(argv[1]);
-    write(argv[1]);
+    std::filesystem::create_directories(dir);
+    write(dir);
   } catch (const std::exception& e) {
     std::cerr << tool << ": " << e.what() << "\n";
     return 1;

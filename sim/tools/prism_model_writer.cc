@@ -102,19 +102,10 @@ void WritePrismModel(const std::string& dir, const PrismModel& m, const std::str
   obj << "\nusemtl bottom\nf";
   for (int k = n - 1; k >= 0; --k) obj << " " << 1 + k << "/1/" << n + 2;
   obj << "\n";
-  std::ofstream mtl = OpenForWriting(dir + "/" + m.name + ".mtl");
-  mtl << "# materials of " << m.name << ".obj; written by " << tool << "\n";
+  if (!obj) throw std::runtime_error("cannot write " + dir + "/" + m.name + ".obj");
   std::vector<FaceMaterial> textured = m.side_faces;
   textured.push_back(m.top);
-  for (size_t k = 0; k < textured.size(); ++k) {
-    bool repeated = false;  // a material two sides share is written once
-    for (size_t j = 0; j < k; ++j) repeated = repeated || textured[j].material == textured[k].material;
-    if (repeated) continue;
-    mtl << "newmtl " << textured[k].material << "\nKa 0 0 0\nKd 1 1 1\nKs 0 0 0\nd 1\nillum 1\nmap_Kd "
-        << textured[k].texture_png << "\n\n";
-  }
-  mtl << "newmtl bottom\nKa 0 0 0\nKd 0.3 0.3 0.3\nKs 0 0 0\nd 1\nillum 1\n";
-  if (!obj || !mtl) throw std::runtime_error("cannot write " + dir + "/" + m.name + ".obj/.mtl");
+  WriteMaterials(dir, m.name, textured, tool);
   std::cout << "wrote " << dir << "/" << m.name << ".obj and .mtl\n";
 }
 

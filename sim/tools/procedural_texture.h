@@ -29,6 +29,13 @@ inline const Palette kRustPalette{{0.05f, 0.10f, 0.30f}, {0.15f, 0.35f, 0.75f}, 
 inline const Palette kSlatePalette{{0.25f, 0.12f, 0.08f}, {0.62f, 0.42f, 0.30f}, {0.95f, 0.85f, 0.78f}};
 inline const Palette kPlumPalette{{0.20f, 0.06f, 0.18f}, {0.55f, 0.25f, 0.50f}, {0.92f, 0.75f, 0.90f}};
 
+/// Every style and every palette, for generators that cycle through them.
+inline constexpr TextureStyle kTextureStyles[] = {TextureStyle::kPebbles, TextureStyle::kTerrazzo,
+                                                  TextureStyle::kBark, TextureStyle::kLichen,
+                                                  TextureStyle::kMarble};
+inline const Palette* const kPalettes[] = {&kStonePalette, &kEarthPalette, &kMossPalette,
+                                           &kRustPalette,  &kSlatePalette, &kPlumPalette};
+
 /// A `size` texture (CV_8UC3, BGR) of `style` in `palette`. Deterministic in `seed`.
 cv::Mat ProceduralTexture(std::uint64_t seed, cv::Size size, TextureStyle style,
                           const Palette& palette);

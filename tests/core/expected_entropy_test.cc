@@ -10,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.h"
 #include "nbv/core/action_space.h"
 #include "nbv/core/model_belief.h"
 #include "nbv/core/next_best_view_planner.h"
@@ -282,12 +283,8 @@ TEST(ExpectedEntropyFast, SampledSourcesAreUnbiasedAndTheFullSumWithinTheBudget)
 TEST(ExpectedEntropyFast, RefusesABudgetOfNoSources) {
   NextBestViewPlannerOptions po;
   po.fast_max_sources = 0;
-  try {
-    po.Validate();
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("fast_max_sources"));
-  }
+  EXPECT_THAT(test::ErrorOf<std::invalid_argument>([&] { po.Validate(); }),
+              ::testing::HasSubstr("fast_max_sources"));
 }
 
 }  // namespace
